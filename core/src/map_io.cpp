@@ -27,14 +27,22 @@ struct FileCloser {
 
 [[noreturn]] void fail(const std::string& path, const std::string& what) { throw MapLoadError(path + ": " + what); }
 
-std::string read_file(const std::string& path) {
+std::string read_file(const std::string& path, std::size_t max_bytes) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) fail(path, "is a directory, not a map file");
+  if (std::filesystem::is_fifo(path, ec)) fail(path, "is a pipe, not a map file");
   errno = 0;
   std::unique_ptr<std::FILE, FileCloser> file(std::fopen(path.c_str(), "rb"));
   if (!file) fail(path, std::string("cannot open file: ") + std::strerror(errno));
   std::string data;
   std::array<char, 1 << 16> buffer;
   std::size_t n = 0;
-  while ((n = std::fread(buffer.data(), 1, buffer.size(), file.get())) > 0) data.append(buffer.data(), n);
+  while ((n = std::fread(buffer.data(), 1, buffer.size(), file.get())) > 0) {
+    if (data.size() + n > max_bytes) {
+      fail(path, "holds more than " + std::to_string(max_bytes >> 20) + " MiB, more than any map this loader takes");
+    }
+    data.append(buffer.data(), n);
+  }
   if (std::ferror(file.get())) fail(path, std::string("cannot read file: ") + std::strerror(errno));
   return data;
 }

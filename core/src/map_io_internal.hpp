@@ -14,8 +14,12 @@ namespace bigha::map_io_detail {
 
 // Throws MapLoadError("<path>: <what>").
 [[noreturn]] void fail(const std::string& path, const std::string& what);
-// The whole file; MapLoadError naming the OS error when it cannot be opened or read.
-std::string read_file(const std::string& path);
+// No map file is larger (a 2048 x 2048 float64 .npy is 32 MiB); the bound stops a path such as
+// /dev/zero or a runaway file from exhausting memory.
+inline constexpr std::size_t kMaxMapFileBytes = std::size_t{1} << 28;  // 256 MiB
+// The whole file; MapLoadError naming the OS error when it cannot be opened or read, or when it is
+// not a regular file or character device, or holds more than max_bytes.
+std::string read_file(const std::string& path, std::size_t max_bytes = kMaxMapFileBytes);
 void check_resolution(const std::string& path, double resolution_m);
 void check_side(const std::string& path, const char* what, long long cells);
 // A short, printable excerpt of untrusted text for error messages.

@@ -531,6 +531,19 @@ TEST_F(MapIoTest, RosYamlWithPngImage) {
   EXPECT_EQ(load_ros_map(write("png.yaml", text)).traversability, (std::vector<uint8_t>{255, 0}));
 }
 
+TEST_F(MapIoTest, RosYamlImageThatIsNoFile) {
+  // An image path naming an endless device or a directory ends in a clear error, not a hang or an
+  // allocation without bound.
+  std::string text(kGoodYaml);
+  text.replace(text.find("room.pgm"), 8, "/dev/zero");
+  const std::string zero = write("zero.yaml", text);
+  EXPECT_THAT(load_error([&] { load_ros_map(zero); }), AllOf(HasSubstr("/dev/zero"), HasSubstr("MiB")));
+  text = kGoodYaml;
+  text.replace(text.find("room.pgm"), 8, "/tmp");
+  const std::string dir = write("dir.yaml", text);
+  EXPECT_THAT(load_error([&] { load_ros_map(dir); }), AllOf(HasSubstr("/tmp"), HasSubstr("directory")));
+}
+
 TEST_F(MapIoTest, RosYamlMissingKey) {
   write("room.pgm", pgm(1, 1, "\xfe"));
   std::string text(kGoodYaml);
