@@ -13,6 +13,7 @@ option(BIGHA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitize
 option(BIGHA_TSAN "Build with ThreadSanitizer" OFF)
 option(BIGHA_BUILD_SERVICE "Build the DDS wire layer, daemon and client" ON)
 option(BIGHA_BUILD_BENCH "Build the benchmarks" ON)
+option(BIGHA_BUILD_INTEGRATION_TESTS "Build the integration tests (real daemons over DDS)" ON)
 # libFuzzer targets (fuzz/, scripts/fuzz.sh): needs clang and libclang-rt-14-dev. Instruments every
 # project library with ASan + UBSan + fuzzer coverage and builds only core, the wire types, the service
 # library and fuzz/ (no tests, client or benchmarks).

@@ -230,8 +230,14 @@ int run_map_publish(const std::vector<std::string>& words) {
     Client client(options);
     const auto t0 = std::chrono::steady_clock::now();
     version = client.publish_map(id, grid, version);
-    const bool applied = client.wait_for_map_version(id, version, timeout_s);
+    std::string rejection;
+    const bool applied = client.wait_for_map_version(id, version, timeout_s, &rejection);
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    if (!applied && !rejection.empty()) {
+      std::fprintf(stderr, "bigha: map '%s' version %llu was refused by %s\n", id.c_str(),
+                   static_cast<unsigned long long>(version), rejection.c_str());
+      return kExitRefused;
+    }
     if (!applied) {
       std::fprintf(stderr, "bigha: map '%s' version %llu was delivered but no daemon reported it within %.1f s; see the daemon's log\n",
                    id.c_str(), static_cast<unsigned long long>(version), timeout_s);

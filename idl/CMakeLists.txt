@@ -22,7 +22,7 @@ target_include_directories(bigha_idl_types SYSTEM PUBLIC ${CMAKE_CURRENT_BINARY_
 target_link_libraries(bigha_idl_types PUBLIC fastrtps fastcdr)
 set_target_properties(bigha_idl_types PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-add_library(bigha_idl STATIC participant.cpp topics.cpp)
+add_library(bigha_idl STATIC client_filter.cpp participant.cpp topics.cpp)
 target_include_directories(bigha_idl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(bigha_idl PUBLIC bigha_idl_types fastrtps fastcdr)
 bigha_warnings(bigha_idl)

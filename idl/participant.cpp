@@ -1,5 +1,7 @@
 #include "bigha/wire/participant.hpp"
 
+#include "bigha/wire/client_filter.hpp"
+
 #include <charconv>
 #include <cstdlib>
 #include <memory>
@@ -58,7 +60,9 @@ ParticipantPtr create_participant(const ParticipantConfig& config) {
     throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(config.domain_id) +
                              " (is /dev/shm full or are stale segments left? try `fastdds shm clean`)");
   }
-  return ParticipantPtr(participant);
+  ParticipantPtr owned(participant);
+  register_client_filter(participant);
+  return owned;
 }
 
 int parse_domain_id(const std::string& text) {

@@ -78,6 +78,10 @@ dds::DataWriterQos writer_qos(TopicKind kind) {
     qos.liveliness().lease_duration = eprosima::fastrtps::Duration_t(kRequestLivelinessLeaseS);
     qos.liveliness().announcement_period = eprosima::fastrtps::Duration_t(kRequestLivelinessAssertS);
   }
+  // The clients' content filter (client_filter.hpp) is evaluated where samples arrive, not by the
+  // writer: Fast DDS 2.9's writer-side filtering made the daemon's memory grow without bound under
+  // the soak (+6.7% in 30 s, against +2.7% with reader-side filtering).
+  qos.writer_resource_limits().reader_filters_allocation = eprosima::fastrtps::ResourceLimitedContainerConfig(0, 0, 0);
   // Keep the default PREALLOCATED_WITH_REALLOC memory policy: the samples hold unbounded sequences.
   return qos;
 }

@@ -17,6 +17,7 @@ configure_file(default_config.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/default_config.
 
 add_library(bigha_service STATIC
   builtin_maps.cpp
+  client_rate_limiter.cpp
   config_loader.cpp
   daemon.cpp
   map_store.cpp

@@ -1,5 +1,6 @@
 #include "config_loader.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <set>
@@ -67,6 +68,12 @@ void validate_config(const DaemonConfig& c, const std::string& source) {
   require_at_least<uint64_t>(source, "limits.max_expansions", l.max_expansions(), 1);
   require_positive_finite(source, "limits.max_deadline_ms", l.max_deadline_ms());
   require_at_least<uint32_t>(source, "limits.max_id_length", l.max_id_length(), 8);
+  if (l.max_requests_per_s_per_client() != 0) {
+    require_positive_finite(source, "limits.max_requests_per_s_per_client", l.max_requests_per_s_per_client());
+    if (l.max_requests_per_s_per_client() > 1e6) {
+      fail(source, "limits.max_requests_per_s_per_client", "must be at most 1e6 requests/s");
+    }
+  }
   const Defaults& d = c.defaults();
   if (d.max_expansions_per_direction() > l.max_expansions()) {
     fail(source, "defaults.max_expansions_per_direction", "must not exceed limits.max_expansions (" +
@@ -109,6 +116,14 @@ void validate_config(const DaemonConfig& c, const std::string& source) {
   }
 }
 
+void apply_default_limits(DaemonConfig& config) {
+  Limits& l = *config.mutable_limits();
+  if (l.max_requests_per_s_per_client() == 0) l.set_max_requests_per_s_per_client(kDefaultRequestsPerSPerClient);
+  if (l.max_request_burst_per_client() == 0) l.set_max_request_burst_per_client(kDefaultRequestBurstPerClient);
+  if (l.max_queued_per_client() == 0) l.set_max_queued_per_client(kDefaultQueuedPerClient);
+  if (l.max_running_per_client() == 0) l.set_max_running_per_client(std::max<uint32_t>(config.slots(), 2) - 1);
+}
+
 DaemonConfig parse_config(std::string_view text, const std::string& source) {
   DaemonConfig config;
   google::protobuf::TextFormat::Parser parser;
@@ -118,6 +133,7 @@ DaemonConfig parse_config(std::string_view text, const std::string& source) {
     throw ConfigError(errors.first().empty() ? source + ": cannot parse the configuration" : errors.first());
   }
   validate_config(config, source);
+  apply_default_limits(config);
   return config;
 }
 

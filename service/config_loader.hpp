@@ -1,5 +1,6 @@
 #pragma once
 // Loads and validates the daemon's configuration (protobuf text format, schema config.proto).
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -26,5 +27,13 @@ DaemonConfig load_config_file(const std::string& path);
 
 // Checks every value; throws ConfigError naming the first bad field.
 void validate_config(const DaemonConfig& config, const std::string& source);
+
+// The per-client limits a configuration leaves at 0 (config.proto, Limits). A vehicle replans at up
+// to 25 Hz and cancels now and then: 50 requests/s with a burst of 25 leaves it twice that headroom.
+inline constexpr double kDefaultRequestsPerSPerClient = 50.0;
+inline constexpr uint32_t kDefaultRequestBurstPerClient = 25;
+inline constexpr uint32_t kDefaultQueuedPerClient = 4;
+// Sets those fields (parse_config calls it after validate_config).
+void apply_default_limits(DaemonConfig& config);
 
 }  // namespace bigha::service

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <map>
 #include <set>
+#include <sstream>
 #include <stdexcept>
 
 #include <fastdds/dds/core/status/SubscriptionMatchedStatus.hpp>
@@ -24,6 +25,8 @@
 #include "bigha/wire/participant.hpp"
 #include "bigha/wire/topics.hpp"
 #include "builtin_maps.hpp"
+#include "client_rate_limiter.hpp"
+#include "config_loader.hpp"
 #include "map_store.hpp"
 #include "pool_membership.hpp"
 #include "request_validation.hpp"
@@ -114,6 +117,7 @@ struct Daemon::Impl : SessionSink {
 
   MapStore maps;
   PoolMembership membership;
+  ClientRateLimiter rate_limiter;
   std::unique_ptr<SessionPool> pool;
 
   wire::ParticipantPtr participant;
@@ -131,6 +135,9 @@ struct Daemon::Impl : SessionSink {
   std::map<dds::InstanceHandle_t, std::set<std::string>> requests_by_writer;
   std::map<std::string, dds::InstanceHandle_t> writer_of_request;
 
+  std::mutex rate_log_mutex;
+  std::map<std::string, uint64_t> rate_limited;  // refused by the rate limit since the last summary, per client
+
   std::mutex status_mutex;
   std::condition_variable status_cv;
   bool status_now = false;
@@ -138,19 +145,29 @@ struct Daemon::Impl : SessionSink {
   std::thread status_thread;
   std::once_flag shutdown_once;
 
+  static DaemonOptions with_default_limits(DaemonOptions o) {
+    apply_default_limits(o.config);
+    return o;
+  }
+
   explicit Impl(DaemonOptions opts)
-      : options(std::move(opts)),
+      : options(with_default_limits(std::move(opts))),
         name(options.config.name()),
         maps(options.config.limits().max_maps(), options.config.limits().max_map_cells()),
-        membership(options.config.name(), options.config.status_period_s()) {
+        membership(options.config.name(), options.config.status_period_s()),
+        rate_limiter(options.config.limits().max_requests_per_s_per_client(),
+                     options.config.limits().max_request_burst_per_client()) {
     for (auto& snapshot : load_builtin_maps(options.config, options.config_dir)) maps.install(std::move(snapshot));
-    pool = std::make_unique<SessionPool>(options.config.slots(), options.config.queue_bound(), *this);
+    pool = std::make_unique<SessionPool>(options.config.slots(), options.config.queue_bound(), *this, PlanFunction{},
+                                         options.config.limits().max_queued_per_client(),
+                                         options.config.limits().max_running_per_client());
     pool->set_map_version_lookup([this](const std::string& map_id) -> uint64_t {
       const MapSnapshotPtr current = maps.get(map_id);
       return current ? current->version : 0;
     });
     join_domain();
     maps.set_on_installed([this](const MapInfo&) { request_status_now(); });
+    maps.set_on_rejected([this](const MapRejection&) { request_status_now(); });
     status_thread = std::thread([this] { status_loop(); });
     spdlog::info("bighad '{}' serving pool '{}' on DDS domain {}: {} slot(s), queue bound {}, {} map(s)", name,
                  options.config.pool(), options.domain_id, options.config.slots(), options.config.queue_bound(),
@@ -237,6 +254,21 @@ struct Daemon::Impl : SessionSink {
   void on_request(const wire::PlanRequest& r, const dds::InstanceHandle_t& writer) {
     if (!membership.should_take(r.target_daemon())) return;
     const auto received = Clock::now();
+    // First, before any other work: a flooding client costs one table lookup per request.
+    if (!rate_limiter.admit(r.client_id(), received)) {
+      std::ostringstream why;
+      why << "client '" << r.client_id() << "' sends more than limits.max_requests_per_s_per_client = "
+          << rate_limiter.rate_per_s() << " requests/s (burst " << rate_limiter.burst()
+          << "); slow down, or supersede requests with `replaces`";
+      // Logged as a summary by the status thread: a flood must not flood the log too.
+      pool->reject(r.request_id(), r.client_id(), wire::OVER_CAPACITY, why.str(), /*log=*/false);
+      {
+        std::lock_guard lock(rate_log_mutex);
+        // Bounded: ids beyond the first 64 of a period are counted together.
+        ++rate_limited[rate_limited.size() < 64 || rate_limited.count(r.client_id()) ? r.client_id() : "<other clients>"];
+      }
+      return;
+    }
     auto checked = validate_request(r, maps, options.config);
     if (auto* rejection = std::get_if<Rejection>(&checked)) {
       pool->reject(r.request_id(), r.client_id(), rejection->code, rejection->message);
@@ -332,10 +364,29 @@ struct Daemon::Impl : SessionSink {
     }
     s.expansions_per_s(expansions_per_s);
     s.status_period_s(options.config.status_period_s());
+    for (const auto& r : maps.recent_rejections()) {
+      wire::MapRejection w;
+      w.map_id(r.map_id);
+      w.version(r.version);
+      w.reason(r.reason.substr(0, 400));
+      s.map_rejections().push_back(std::move(w));
+    }
     write_sample(daemon_status_writer, &s);
   }
 
   // Publishes the daemon's status every period and at once after a map was installed.
+  void log_rate_limited() {
+    std::map<std::string, uint64_t> counts;
+    {
+      std::lock_guard lock(rate_log_mutex);
+      counts.swap(rate_limited);
+    }
+    for (const auto& [client, n] : counts) {
+      spdlog::warn("client '{}': {} request(s) REJECTED (OVER_CAPACITY) by limits.max_requests_per_s_per_client = {}/s",
+                   client, n, rate_limiter.rate_per_s());
+    }
+  }
+
   void status_loop() {
     const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.config.status_period_s()));
     const auto tick = std::min<Clock::duration>(period, std::chrono::milliseconds(250));
@@ -358,6 +409,7 @@ struct Daemon::Impl : SessionSink {
         }
         publish_daemon_status(expansions_per_s);
       }
+      log_rate_limited();
       lock.lock();
       status_cv.wait_for(lock, tick, [&] { return stopping || status_now; });
     }

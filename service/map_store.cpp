@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 #include <utility>
 
@@ -77,47 +78,52 @@ void MapStore::worker_loop() {
   }
 }
 
-bool MapStore::apply_to(GridMap& grid, uint64_t& version, bool& have_grid, MapUpdateData& u) const {
+std::string MapStore::apply_to(GridMap& grid, uint64_t& version, bool& have_grid, MapUpdateData& u) const {
+  std::ostringstream why;
   if (have_grid && u.version <= version) {
-    spdlog::debug("map '{}': version {} ignored, already at {}", u.map_id, u.version, version);
-    return false;
+    why << "version " << u.version << " is not newer than the version " << version << " the daemon holds";
+    return why.str();
   }
   const uint64_t cells = static_cast<uint64_t>(std::max(u.grid.width, 0)) * static_cast<uint64_t>(std::max(u.grid.height, 0));
   if (u.grid.width <= 0 || u.grid.height <= 0 || cells > max_map_cells_) {
-    spdlog::warn("map '{}' version {}: {} x {} cells is empty or exceeds limits.max_map_cells = {}; dropped",
-                 u.map_id, u.version, u.grid.width, u.grid.height, max_map_cells_);
-    return false;
+    why << u.grid.width << " x " << u.grid.height << " cells is empty or exceeds limits.max_map_cells = " << max_map_cells_;
+    return why.str();
   }
   if (u.grid.traversability.size() != cells || (!u.grid.elevation_m.empty() && u.grid.elevation_m.size() != cells)) {
-    spdlog::warn("map '{}' version {}: layer sizes do not match {} x {}; dropped", u.map_id, u.version, u.grid.width,
-                 u.grid.height);
-    return false;
+    why << "layer sizes do not match " << u.grid.width << " x " << u.grid.height;
+    return why.str();
   }
   if (!u.is_patch) {
+    // Checked here, per update: a full map that fails only when the batch's snapshot is built would
+    // take every valid update of the same batch down with it.
+    try {
+      u.grid.validate();
+    } catch (const std::invalid_argument& e) {
+      return e.what();
+    }
     grid = std::move(u.grid);
     version = u.version;
     have_grid = true;
-    return true;
+    return {};
   }
-  if (!have_grid) {
-    spdlog::warn("map '{}': patch version {} for a map this daemon does not hold; dropped (a full map must come first)",
-                 u.map_id, u.version);
-    return false;
-  }
+  if (!have_grid) return "a patch for a map this daemon does not hold (a full map must come first)";
   if (u.base_version != 0 && u.base_version != version) {
-    spdlog::warn("map '{}': patch version {} applies to version {} but the daemon holds {}; dropped", u.map_id,
-                 u.version, u.base_version, version);
-    return false;
+    why << "the patch applies to version " << u.base_version << " but the daemon holds " << version;
+    return why.str();
   }
-  if (u.patch_col < 0 || u.patch_row < 0 || u.patch_col + u.grid.width > grid.width ||
-      u.patch_row + u.grid.height > grid.height) {
-    spdlog::warn("map '{}': patch version {} ({} x {} at column {}, row {}) leaves the {} x {} map; dropped", u.map_id,
-                 u.version, u.grid.width, u.grid.height, u.patch_col, u.patch_row, grid.width, grid.height);
-    return false;
+  if (u.patch_col < 0 || u.patch_row < 0 || int64_t{u.patch_col} + u.grid.width > grid.width ||
+      int64_t{u.patch_row} + u.grid.height > grid.height) {
+    why << "the patch (" << u.grid.width << " x " << u.grid.height << " at column " << u.patch_col << ", row "
+        << u.patch_row << ") leaves the " << grid.width << " x " << grid.height << " map";
+    return why.str();
   }
-  if (!u.grid.elevation_m.empty() && !grid.has_elevation()) {
-    spdlog::warn("map '{}': patch version {} carries elevation but the map has none; dropped", u.map_id, u.version);
-    return false;
+  if (!u.grid.elevation_m.empty() && !grid.has_elevation()) return "the patch carries elevation but the map has none";
+  for (std::size_t i = 0; i < u.grid.elevation_m.size(); ++i) {
+    if (!std::isfinite(u.grid.elevation_m[i])) {
+      const auto w = static_cast<std::size_t>(u.grid.width);
+      why << "the patch has a non-finite elevation at patch cell (" << i % w << ", " << i / w << ")";
+      return why.str();
+    }
   }
   for (int r = 0; r < u.grid.height; ++r) {
     const std::size_t src = static_cast<std::size_t>(r) * u.grid.width;
@@ -128,7 +134,33 @@ bool MapStore::apply_to(GridMap& grid, uint64_t& version, bool& have_grid, MapUp
     }
   }
   version = u.version;
-  return true;
+  return {};
+}
+
+void MapStore::reject(const std::string& map_id, uint64_t version, const std::string& reason) {
+  spdlog::warn("map '{}' version {}: {}; dropped", map_id, version, reason);
+  MapRejection rejection{map_id, version, reason};
+  {
+    std::lock_guard lock(rejections_mutex_);
+    rejections_.push_back(rejection);
+    while (rejections_.size() > kRecentRejections) rejections_.pop_front();
+  }
+  std::function<void(const MapRejection&)> callback;
+  {
+    std::lock_guard lock(queue_mutex_);
+    callback = on_rejected_;
+  }
+  if (callback) callback(rejection);
+}
+
+void MapStore::set_on_rejected(std::function<void(const MapRejection&)> callback) {
+  std::lock_guard lock(queue_mutex_);
+  on_rejected_ = std::move(callback);
+}
+
+std::vector<MapRejection> MapStore::recent_rejections() const {
+  std::lock_guard lock(rejections_mutex_);
+  return {rejections_.begin(), rejections_.end()};
 }
 
 void MapStore::apply_batch(std::deque<MapUpdateData> batch) {
@@ -157,9 +189,12 @@ void MapStore::apply_batch(std::deque<MapUpdateData> batch) {
     if (u.is_patch && w.have_grid && w.grid.empty()) {
       if (MapSnapshotPtr current = get(u.map_id)) w.grid = current->grid;
     }
-    if (apply_to(w.grid, w.version, w.have_grid, u)) {
+    const uint64_t version = u.version;
+    if (std::string why = apply_to(w.grid, w.version, w.have_grid, u); why.empty()) {
       w.changed = true;
       ++w.applied;
+    } else {
+      reject(u.map_id, version, why);
     }
   }
   for (auto& [id, w] : work) {
@@ -167,8 +202,7 @@ void MapStore::apply_batch(std::deque<MapUpdateData> batch) {
     {
       std::lock_guard lock(maps_mutex_);
       if (!maps_.count(id) && maps_.size() >= max_maps_) {
-        spdlog::warn("map '{}' version {}: the daemon already holds limits.max_maps = {} maps; dropped", id, w.version,
-                     max_maps_);
+        reject(id, w.version, "the daemon already holds limits.max_maps = " + std::to_string(max_maps_) + " maps");
         continue;
       }
     }
@@ -176,7 +210,7 @@ void MapStore::apply_batch(std::deque<MapUpdateData> batch) {
     try {
       snapshot = MapSnapshot::build(std::move(w.grid), id, w.version);
     } catch (const std::exception& e) {
-      spdlog::warn("map '{}' version {}: {}; dropped", id, w.version, e.what());
+      reject(id, w.version, e.what());
       continue;
     }
     MapInfo info{id, snapshot->version, snapshot->grid.width, snapshot->grid.height};

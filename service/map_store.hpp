@@ -30,6 +30,13 @@ struct MapUpdateData {
   int patch_col = 0, patch_row = 0;
 };
 
+// An update the store dropped, and why (reported in the daemon's status so a publisher can tell).
+struct MapRejection {
+  std::string map_id;
+  uint64_t version = 0;
+  std::string reason;
+};
+
 struct MapInfo {
   std::string id;
   uint64_t version = 0;
@@ -51,11 +58,18 @@ class MapStore {
   void install(MapSnapshotPtr snapshot);
 
   // Queues an update for the worker. Cheap: the grid is moved, nothing is built here. Updates that
-  // cannot apply (stale version, patch on an unknown base, too big) are dropped with a warning.
+  // cannot apply (stale version, patch on an unknown base, too big, invalid) are dropped with a
+  // warning and listed in recent_rejections().
   void submit(MapUpdateData update);
+
+  // The last kRecentRejections updates the store dropped, oldest first.
+  static constexpr std::size_t kRecentRejections = 16;
+  std::vector<MapRejection> recent_rejections() const;
 
   // Called on the worker thread after a new version is installed.
   void set_on_installed(std::function<void(const MapInfo&)> callback);
+  // Called on the worker thread after an update was dropped.
+  void set_on_rejected(std::function<void(const MapRejection&)> callback);
 
   // Stops the worker; pending updates are dropped.
   void stop();
@@ -63,8 +77,10 @@ class MapStore {
  private:
   void worker_loop();
   void apply_batch(std::deque<MapUpdateData> batch);
-  // Applies one update to `grid` (the working copy of map_id at `version`); returns false to drop it.
-  bool apply_to(GridMap& grid, uint64_t& version, bool& have_grid, MapUpdateData& update) const;
+  // Applies one update to `grid` (the working copy of map_id at `version`); returns why it must be
+  // dropped, or an empty string when it applied.
+  std::string apply_to(GridMap& grid, uint64_t& version, bool& have_grid, MapUpdateData& update) const;
+  void reject(const std::string& map_id, uint64_t version, const std::string& reason);
 
   const uint32_t max_maps_;
   const uint64_t max_map_cells_;
@@ -72,11 +88,15 @@ class MapStore {
   mutable std::mutex maps_mutex_;
   std::map<std::string, MapSnapshotPtr> maps_;
 
+  mutable std::mutex rejections_mutex_;
+  std::deque<MapRejection> rejections_;
+
   std::mutex queue_mutex_;
   std::condition_variable queue_cv_;
   std::deque<MapUpdateData> queue_;
   bool stopping_ = false;
   std::function<void(const MapInfo&)> on_installed_;
+  std::function<void(const MapRejection&)> on_rejected_;
   std::thread worker_;
 };
 

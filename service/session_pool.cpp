@@ -1,5 +1,7 @@
 #include "session_pool.hpp"
 
+#include <algorithm>
+
 #include <spdlog/spdlog.h>
 
 namespace bigha::service {
@@ -30,9 +32,11 @@ struct SessionPool::Session {
   double best_cost = 0;
 };
 
-SessionPool::SessionPool(uint32_t slots, uint32_t queue_bound, SessionSink& sink, PlanFunction plan_function)
+SessionPool::SessionPool(uint32_t slots, uint32_t queue_bound, SessionSink& sink, PlanFunction plan_function,
+                         uint32_t max_queued_per_client, uint32_t max_running_per_client)
     : sink_(sink), plan_(plan_function ? std::move(plan_function) : PlanFunction(&bigha::plan)), slots_(slots),
-      queue_bound_(queue_bound) {
+      queue_bound_(queue_bound), max_queued_per_client_(max_queued_per_client),
+      max_running_per_client_(std::max<uint32_t>(max_running_per_client, 1)) {
   for (uint32_t i = 0; i < slots_; ++i) workers_.emplace_back([this] { worker_loop(); });
 }
 
@@ -85,7 +89,7 @@ bool SessionPool::finish(Session& s, StatusEvent e) {
 }
 
 void SessionPool::reject(const std::string& request_id, const std::string& client_id, wire::ErrorCode code,
-                         std::string message) {
+                         std::string message, bool log) {
   {
     std::lock_guard lock(mutex_);
     ++requests_total_;
@@ -96,7 +100,7 @@ void SessionPool::reject(const std::string& request_id, const std::string& clien
   e.status = wire::REJECTED;
   e.code = code;
   e.message = std::move(message);
-  spdlog::info("request {} REJECTED (error {}): {}", request_id, static_cast<int>(code), e.message);
+  if (log) spdlog::info("request {} REJECTED (error {}): {}", request_id, static_cast<int>(code), e.message);
   sink_.on_status(e);
 }
 
@@ -128,6 +132,14 @@ void SessionPool::submit(PoolJob job) {
       reject(id, session->job.client_id, wire::OVER_CAPACITY,
              "all " + std::to_string(slots_) + " planning slots are busy and " + std::to_string(queue_bound_) +
                  " requests are queued; retry later or raise slots / queue_bound in the daemon's configuration");
+      return;
+    }
+    if (!replaced && queued_of_client_locked(session->job.client_id) >= max_queued_per_client_) {
+      lock.unlock();
+      reject(id, session->job.client_id, wire::OVER_CAPACITY,
+             "client '" + session->job.client_id + "' already has " + std::to_string(max_queued_per_client_) +
+                 " requests waiting for a slot (limits.max_queued_per_client); send `replaces` to supersede one, "
+                 "or wait for them");
       return;
     }
     ++requests_total_;
@@ -173,6 +185,8 @@ bool SessionPool::cancel(const std::string& request_id, const std::string& clien
         break;
       }
     }
+    const std::string& client = session->job.client_id;
+    if (!running_by_client_.count(client) && queued_of_client_locked(client) == 0) last_start_of_client_.erase(client);
   }
   session->stop.store(true);
   StatusEvent e;
@@ -218,18 +232,55 @@ PoolStats SessionPool::stats() const {
   return s;
 }
 
+uint32_t SessionPool::queued_of_client_locked(const std::string& client_id) const {
+  uint32_t n = 0;
+  for (const auto& q : queue_) n += q->job.client_id == client_id ? 1 : 0;
+  return n;
+}
+
+std::shared_ptr<SessionPool::Session> SessionPool::take_next_locked() {
+  // Fewest running jobs first, then the client served least recently (never: 0), then queue order;
+  // clients already at max_running_per_client wait.
+  auto best = queue_.end();
+  std::pair<uint32_t, uint64_t> best_key{UINT32_MAX, UINT64_MAX};
+  for (auto q = queue_.begin(); q != queue_.end(); ++q) {
+    const std::string& client = (*q)->job.client_id;
+    auto r = running_by_client_.find(client);
+    auto l = last_start_of_client_.find(client);
+    const std::pair<uint32_t, uint64_t> key{r == running_by_client_.end() ? 0 : r->second,
+                                            l == last_start_of_client_.end() ? 0 : l->second};
+    if (key.first < max_running_per_client_ && key < best_key) {
+      best = q;
+      best_key = key;
+    }
+  }
+  if (best == queue_.end()) return nullptr;
+  std::shared_ptr<Session> session = *best;
+  queue_.erase(best);
+  last_start_of_client_[session->job.client_id] = ++starts_;
+  return session;
+}
+
 void SessionPool::worker_loop() {
   std::unique_lock lock(mutex_);
   while (true) {
-    cv_.wait(lock, [&] { return stopping_ || !queue_.empty(); });
-    if (stopping_) return;
-    std::shared_ptr<Session> session = queue_.front();
-    queue_.pop_front();
+    std::shared_ptr<Session> session;
+    cv_.wait(lock, [&] { return stopping_ || (!queue_.empty() && (session = take_next_locked()) != nullptr); });
+    if (stopping_) return;  // checked first in the predicate: nothing was taken
+    const std::string client = session->job.client_id;
     ++running_;
+    ++running_by_client_[client];
     lock.unlock();
     run(session);
     lock.lock();
     --running_;
+    if (auto r = running_by_client_.find(client); r != running_by_client_.end() && --r->second == 0) {
+      running_by_client_.erase(r);
+      // A client with nothing running or queued needs no history: the tables stay as small as the queue.
+      if (queued_of_client_locked(client) == 0) last_start_of_client_.erase(client);
+    }
+    // This client's waiting jobs may have become eligible for another worker.
+    if (!queue_.empty()) cv_.notify_all();
     auto it = active_.find(session->job.request_id);
     if (it != active_.end() && it->second == session) active_.erase(it);
   }

@@ -69,19 +69,29 @@ struct PoolStats {
   uint64_t expansions_total = 0;   // of finished requests
 };
 
+// Scheduling: a free slot takes the queued job whose client runs the fewest jobs at that moment;
+// among those, the client whose last job started longest ago (or never), then the oldest job of
+// that client (a replacement takes its predecessor's place at the head). Clients are served in
+// turn, so one that floods the queue waits behind every other client's next job; with
+// `max_queued_per_client` it cannot fill the queue either, and with `max_running_per_client` below
+// the number of slots it cannot hold every slot: another client's request always finds one free.
 class SessionPool {
  public:
-  SessionPool(uint32_t slots, uint32_t queue_bound, SessionSink& sink, PlanFunction plan_function = {});
+  SessionPool(uint32_t slots, uint32_t queue_bound, SessionSink& sink, PlanFunction plan_function = {},
+              uint32_t max_queued_per_client = UINT32_MAX, uint32_t max_running_per_client = UINT32_MAX);
   ~SessionPool();
   SessionPool(const SessionPool&) = delete;
   SessionPool& operator=(const SessionPool&) = delete;
 
-  // Publishes ACCEPTED and runs or queues the job, or publishes REJECTED (OVER_CAPACITY, or
+  // Publishes ACCEPTED and runs or queues the job, or publishes REJECTED (OVER_CAPACITY when the
+  // slots and the queue are full or the client already has max_queued_per_client jobs waiting, or
   // INVALID_REQUEST for a request id already in use). A job that replaces a request of the same
   // client cancels it (CANCELED) and takes its place ahead of the queue.
   void submit(PoolJob job);
   // Publishes a rejection of a request that never reached the pool (failed validation).
-  void reject(const std::string& request_id, const std::string& client_id, wire::ErrorCode code, std::string message);
+  // With log = false the caller logs (the daemon summarises rate-limit refusals).
+  void reject(const std::string& request_id, const std::string& client_id, wire::ErrorCode code, std::string message,
+              bool log = true);
   // Cancels a queued or running request: CANCELED at once; the search stops within about a millisecond.
   // Returns false when no such request is active (or it belongs to another client).
   bool cancel(const std::string& request_id, const std::string& client_id,
@@ -102,18 +112,27 @@ class SessionPool {
   // First terminal status wins; returns false when the session had already ended.
   bool finish(Session& session, StatusEvent event);
   void publish_status(Session& session, wire::StatusKind status);
+  // Under mutex_: removes and returns the job the next free slot runs (see the class comment), or
+  // null when every queued job's client already runs max_running_per_client jobs.
+  std::shared_ptr<Session> take_next_locked();
+  uint32_t queued_of_client_locked(const std::string& client_id) const;
 
   SessionSink& sink_;
   PlanFunction plan_;
   std::function<uint64_t(const std::string&)> map_version_lookup_;
   const uint32_t slots_;
   const uint32_t queue_bound_;
+  const uint32_t max_queued_per_client_;
+  const uint32_t max_running_per_client_;
 
   mutable std::mutex mutex_;
   std::condition_variable cv_;
   std::deque<std::shared_ptr<Session>> queue_;
   std::map<std::string, std::shared_ptr<Session>> active_;  // queued or running, by request id
   uint32_t running_ = 0;
+  std::map<std::string, uint32_t> running_by_client_;  // clients with at least one running job
+  std::map<std::string, uint64_t> last_start_of_client_;  // clients with a running or queued job: when one last started
+  uint64_t starts_ = 0;
   uint64_t requests_total_ = 0;
   std::atomic<uint64_t> expansions_total_{0};
   bool stopping_ = false;

@@ -22,10 +22,12 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/subscriber/qos/SubscriberQos.hpp>
+#include <fastdds/dds/topic/ContentFilteredTopic.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
 #include "bigha/wire/bighaPubSubTypes.h"
+#include "bigha/wire/client_filter.hpp"
 #include "bigha/wire/participant.hpp"
 #include "bigha/wire/topics.hpp"
 #include "wire_messages.hpp"
@@ -211,7 +213,8 @@ const PlanOutcome* PlanHandle::wait_for(std::chrono::milliseconds timeout) const
   return &state_->outcome;
 }
 
-const PlanOutcome& PlanHandle::wait() const { return *wait_for(std::chrono::hours(24 * 365)); }
+const PlanOutcome& PlanHandle::wait() const& { return *wait_for(std::chrono::hours(24 * 365)); }
+PlanOutcome PlanHandle::wait() const&& { return *wait_for(std::chrono::hours(24 * 365)); }
 
 // ---------------------------------------------------------------------------------------------
 struct Client::Impl {
@@ -265,12 +268,20 @@ struct Client::Impl {
   }
 
   template <class Sample>
-  dds::DataReader* make_reader(dds::Topic* topic, wire::TopicKind kind, std::function<void(const Sample&)> fn) {
+  dds::DataReader* make_reader(dds::TopicDescription* topic, wire::TopicKind kind, std::function<void(const Sample&)> fn) {
     auto listener = std::make_unique<TakeListener<Sample>>(std::move(fn));
     dds::DataReader* r = subscriber->create_datareader(topic, wire::reader_qos(kind), listener.get());
     if (r == nullptr) throw ClientError("cannot create a DDS reader of " + topic->get_name());
     reader_listeners.push_back(std::move(listener));
     return r;
+  }
+
+  // `topic` restricted to samples whose client_id is this client's (a DDS content filter).
+  dds::ContentFilteredTopic* own_samples_of(dds::Topic* topic) {
+    dds::ContentFilteredTopic* filtered = participant->create_contentfilteredtopic(
+        topic->get_name() + "/client", topic, wire::kClientFilterExpression, {options.client_id}, wire::kClientFilterClass);
+    if (filtered == nullptr) throw ClientError("cannot create a content filter on " + topic->get_name());
+    return filtered;
   }
 
   dds::DataWriter* make_writer(dds::Topic* topic, wire::TopicKind kind, dds::DataWriterListener* listener = nullptr) {
@@ -313,9 +324,11 @@ struct Client::Impl {
     cancel_writer = make_writer(cancel_topic, wire::TopicKind::kPlanCancel);
     map_match_listener = std::make_unique<MatchListener>([this] { schedule_republish(); });
     map_writer = make_writer(map_topic, wire::TopicKind::kMapUpdate, map_match_listener.get());
-    solution_reader = make_reader<wire::PlanSolution>(solution_topic, wire::TopicKind::kPlanSolution,
+    // Only this client's solutions and statuses: the daemon's writers filter for each reader, so a
+    // client never receives (nor spends its receive thread on) the traffic of the others.
+    solution_reader = make_reader<wire::PlanSolution>(own_samples_of(solution_topic), wire::TopicKind::kPlanSolution,
                                                      [this](const wire::PlanSolution& s) { on_solution(s); });
-    status_reader = make_reader<wire::PlanStatus>(status_topic, wire::TopicKind::kPlanStatus,
+    status_reader = make_reader<wire::PlanStatus>(own_samples_of(status_topic), wire::TopicKind::kPlanStatus,
                                                  [this](const wire::PlanStatus& s) { on_status(s); });
     daemon_reader = make_reader<wire::DaemonStatus>(daemon_topic, wire::TopicKind::kDaemonStatus,
                                                    [this](const wire::DaemonStatus& s) { on_daemon_status(s); });
@@ -593,13 +606,20 @@ uint64_t Client::publish_patch(const std::string& map_id, int col, int row, cons
   return version;
 }
 
-bool Client::wait_for_map_version(const std::string& map_id, uint64_t version, double timeout_s) const {
+bool Client::wait_for_map_version(const std::string& map_id, uint64_t version, double timeout_s,
+                                  std::string* rejection) const {
   std::unique_lock lock(impl_->mutex);
   const auto until = Clock::now() + seconds(timeout_s);
   while (true) {
     for (const auto& d : impl_->live_daemons_locked()) {
       for (const auto& m : d.maps) {
         if (m.id == map_id && m.version >= version) return true;
+      }
+      for (const auto& r : d.map_rejections) {
+        if (r.map_id == map_id && r.version == version) {
+          if (rejection != nullptr) *rejection = "daemon '" + d.name + "': " + r.reason;
+          return false;
+        }
       }
     }
     if (Clock::now() >= until) return false;

@@ -123,6 +123,7 @@ DaemonInfo from_wire(const wire::DaemonStatus& s) {
   d.queued_requests = s.queued_requests();
   d.requests_total = s.requests_total();
   for (const auto& m : s.maps()) d.maps.push_back({m.map_id(), m.version(), m.width(), m.height()});
+  for (const auto& r : s.map_rejections()) d.map_rejections.push_back({r.map_id(), r.version(), r.reason()});
   d.expansions_per_s = s.expansions_per_s();
   return d;
 }

@@ -34,6 +34,9 @@ bigha_integration_test(cancel_replace)   # domain 103
 bigha_integration_test(map_stream)       # domain 104
 bigha_integration_test(late_join)        # domain 105
 bigha_integration_test(pool)             # domain 106
+# 107-109: test_security; fairness (issue 7) gets 110.
+set(BIGHA_ITEST_NEXT_DOMAIN 110)
+bigha_integration_test(fairness)         # domain 110
 
 # Fault tests (issue 6): each its own DDS domain (181-185), each under 60 s.
 add_executable(bigha_fault_client_helper fault_client_helper.cpp)

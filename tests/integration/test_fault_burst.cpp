@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <memory>
 
 #include "daemon_process.hpp"
 #include "fault_support.hpp"
@@ -17,13 +18,20 @@ TEST(FaultBurst, ThousandRequestsInOneSecond) {
   ASSERT_TRUE(wait_for_daemon(client, "burst", 30));
   client.publish_map("walled", walled_city_map(), 1);
   ASSERT_TRUE(client.wait_for_map_version("walled", 1, 20));
+  // Ten clients send 100 each: the daemon's capacity (2 slots, a queue of 8), not only its
+  // per-client rate limit, decides who is refused.
+  std::vector<std::unique_ptr<Client>> senders;
+  for (int k = 0; k < 10; ++k) {
+    senders.push_back(std::make_unique<Client>(test_client_options()));
+    ASSERT_TRUE(wait_for_daemon(*senders.back(), "burst", 30));
+  }
 
   constexpr int kBurst = 1000;
   std::vector<PlanHandle> handles;
   handles.reserve(kBurst);
   const auto t0 = Clock::now();
   for (int i = 0; i < kBurst; ++i) {
-    handles.push_back(client.plan(unreachable_request("walled", 200)));
+    handles.push_back(senders[i % senders.size()]->plan(unreachable_request("walled", 200)));
     std::this_thread::sleep_until(t0 + std::chrono::microseconds(1000 * (i + 1)));
   }
   const double send_s = std::chrono::duration<double>(Clock::now() - t0).count();

@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <memory>
 #include <mutex>
+#include <vector>
 
 #include "daemon_process.hpp"
 #include "fault_support.hpp"
@@ -14,8 +16,14 @@ using Clock = std::chrono::steady_clock;
 
 TEST(FaultSigterm, EveryRequestEndsWithinOneSecondBeforeExit) {
   DaemonProcess daemon(test_config("terminated", 2, 8));
+  // Five clients with two requests each: the daemon's per-client limits keep one client to one slot.
   Client client(test_client_options());
   ASSERT_TRUE(wait_for_daemon(client, "terminated", 30));
+  std::vector<std::unique_ptr<Client>> senders;
+  for (int k = 0; k < 5; ++k) {
+    senders.push_back(std::make_unique<Client>(test_client_options()));
+    ASSERT_TRUE(wait_for_daemon(*senders.back(), "terminated", 30));
+  }
   client.publish_map("walled", walled_city_map(), 1);
   ASSERT_TRUE(client.wait_for_map_version("walled", 1, 20));
 
@@ -24,7 +32,7 @@ TEST(FaultSigterm, EveryRequestEndsWithinOneSecondBeforeExit) {
   std::atomic<int> executing{0};
   std::vector<PlanHandle> handles;
   for (int i = 0; i < 10; ++i) {  // 2 running, 8 queued
-    handles.push_back(client.plan(unreachable_request("walled", 30000), {}, [&](const StatusUpdate& u) {
+    handles.push_back(senders[i % senders.size()]->plan(unreachable_request("walled", 30000), {}, [&](const StatusUpdate& u) {
       if (u.status == RequestStatus::kExecuting) ++executing;
       if (is_terminal(u.status)) {
         std::lock_guard lock(mutex);

@@ -84,6 +84,7 @@ TEST(MapStream, UpdatesAt25HzWhileFourClientsReplan) {
       while (Clock::now() < until) {
         PlanRequest r = city_request("stream");
         r.min_map_version = first;
+        r.options.max_expansions_per_direction = 30000;  // several plans per client in 8 s on a loaded machine
         const PlanOutcome& o = client.plan(r).wait();
         std::lock_guard lock(results_mutex);
         results.push_back({o.final_status.status, o.final_status.message, o.final_status.map_version,

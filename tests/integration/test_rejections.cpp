@@ -136,3 +136,36 @@ TEST_F(Rejections, BeyondSlotsAndQueueIsOverCapacity) {
   const PlanOutcome& good = client_->plan(city_request()).wait();
   EXPECT_EQ(good.final_status.status, RequestStatus::kSucceeded) << good.final_status.message;
 }
+
+TEST_F(Rejections, MapUpdatesTheDaemonDropsAreReportedWithTheReason) {
+  // 2100 x 2100 cells: valid, but over this daemon's limits.max_map_cells = 4194304 (2048 x 2048).
+  GridMap huge;
+  huge.width = huge.height = 2100;
+  huge.resolution_m = 0.1;
+  huge.traversability.assign(static_cast<std::size_t>(huge.width) * huge.height, 255);
+  const uint64_t v = client_->publish_map("huge", huge, 1);
+  std::string why;
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_FALSE(client_->wait_for_map_version("huge", v, 20, &why));
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 10)
+      << "the refusal should arrive with the next daemon status, not at the timeout";
+  EXPECT_NE(why.find("limits.max_map_cells"), std::string::npos) << why;
+  EXPECT_NE(why.find("rejections"), std::string::npos) << "names the daemon: " << why;
+
+  // A version that is not newer than the one the daemon holds.
+  GridMap small;
+  small.width = small.height = 50;
+  small.resolution_m = 0.1;
+  small.traversability.assign(2500, 255);
+  ASSERT_TRUE(client_->wait_for_map_version("small", client_->publish_map("small", small, 5), 20));
+  Client other(test_client_options());
+  ASSERT_TRUE(wait_for_daemon(other, "rejections", 30));
+  other.publish_map("small", small, 3);
+  why.clear();
+  EXPECT_FALSE(other.wait_for_map_version("small", 6, 3, &why));  // never applied: 5 stays
+  bool saw_stale = false;
+  for (const auto& d : other.daemons(1)) {
+    for (const auto& r : d.map_rejections) saw_stale |= r.map_id == "small" && r.version == 3;
+  }
+  EXPECT_TRUE(saw_stale);
+}

@@ -100,7 +100,9 @@ class PlanHandle {
   // Waits for the terminal status (and every solution it counts). On no answer within
   // ClientOptions::answer_timeout_s, or when the daemon falls silent while the request runs, ends as
   // kTimedOut with a message naming the daemon.
-  const PlanOutcome& wait() const;
+  const PlanOutcome& wait() const&;
+  // On a temporary handle (`client.plan(r).wait()`) a copy: the handle's outcome dies with it.
+  PlanOutcome wait() const&&;
   // As wait(), but gives up after `timeout` and returns null.
   const PlanOutcome* wait_for(std::chrono::milliseconds timeout) const;
 
@@ -123,6 +125,12 @@ struct DaemonInfo {
     uint32_t width = 0, height = 0;
   };
   std::vector<Map> maps;
+  struct MapRejection {
+    std::string map_id;
+    uint64_t version = 0;
+    std::string reason;
+  };
+  std::vector<MapRejection> map_rejections;  // the last map updates this daemon dropped, oldest first
   double expansions_per_s = 0;
   double age_s = 0;  // since its last status arrived
 };
@@ -149,8 +157,11 @@ class Client {
   // Publishes a rectangular patch over the current version of a map this Client published; its
   // upper-left cell is (col, row). Returns the new version.
   uint64_t publish_patch(const std::string& map_id, int col, int row, const GridMap& patch, bool wait_for_ack = false);
-  // Waits until a daemon reports `version` (or newer) of the map; false on timeout.
-  bool wait_for_map_version(const std::string& map_id, uint64_t version, double timeout_s) const;
+  // Waits until a daemon reports `version` (or newer) of the map; false on timeout, or at once when
+  // a daemon reports that it dropped exactly this version (too big, invalid, stale, a patch that
+  // does not fit): then `rejection`, if given, receives "daemon 'NAME': REASON".
+  bool wait_for_map_version(const std::string& map_id, uint64_t version, double timeout_s,
+                            std::string* rejection = nullptr) const;
 
   // Sends a request and returns at once. on_solution and on_status run on a DDS thread.
   // Throws ClientError when no daemon of the pool is found within discovery_timeout_s.

@@ -1,0 +1,125 @@
+// Fairness under a flooding client (issue 7): one client sends plan requests as fast as it can while
+// another replans at 10 Hz. The per-client rate limit and queue limit refuse most of the flood at
+// the boundary (REJECTED, OVER_CAPACITY, naming the limit), the scheduler gives a free slot to the
+// client running the fewest plans, and the normal client keeps its latency: none of its requests is
+// refused and its median latency stays within a small factor of its latency alone.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cstdio>
+#include <thread>
+
+#include "daemon_process.hpp"
+
+using namespace bigha;
+using namespace bigha::itest;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+struct Latencies {
+  std::vector<double> ms;
+  int not_succeeded = 0;
+  std::string last_problem;
+  double percentile(double p) const {
+    if (ms.empty()) return 0;
+    std::vector<double> s = ms;
+    std::sort(s.begin(), s.end());
+    return s[std::min(s.size() - 1, static_cast<std::size_t>(p * static_cast<double>(s.size())))];
+  }
+};
+
+PlanRequest normal_request() {
+  PlanRequest r = city_request();
+  r.options.max_expansions_per_direction = 4000;
+  return r;
+}
+
+// `n` requests at 10 Hz, each waited for; latency = request to terminal status.
+Latencies replan_at_10_hz(Client& client, int n) {
+  Latencies out;
+  const auto t0 = Clock::now();
+  for (int i = 0; i < n; ++i) {
+    std::this_thread::sleep_until(t0 + std::chrono::milliseconds(100 * i));
+    const auto sent = Clock::now();
+    PlanHandle handle = client.plan(normal_request());
+    const PlanOutcome& o = handle.wait();
+    const double ms = std::chrono::duration<double, std::milli>(Clock::now() - sent).count();
+    const StatusUpdate& f = o.final_status;
+    const bool ok = f.status == RequestStatus::kSucceeded ||
+                    (f.status == RequestStatus::kAborted && f.code == ErrorCode::kNoPathInBudget);
+    if (!ok) {
+      ++out.not_succeeded;
+      out.last_problem = std::string(to_string(f.status)) + " " + std::string(to_string(f.code)) + ": " + f.message;
+    }
+    out.ms.push_back(ms);
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST(Fairness, FloodingClientDoesNotStarveANormalOne) {
+  DaemonProcess daemon(test_config("fair", 2, 16));
+  ClientOptions normal_options = test_client_options();
+  normal_options.client_id = "normal";
+  Client normal(normal_options);
+  ASSERT_TRUE(wait_for_daemon(normal, "fair", 30));
+
+  constexpr int kRequests = 20;
+  replan_at_10_hz(normal, 3);  // warm-up: models, caches, discovery of the answer topics
+  const Latencies alone = replan_at_10_hz(normal, kRequests);
+  ASSERT_EQ(alone.not_succeeded, 0) << alone.last_problem;
+
+  ClientOptions flood_options = test_client_options();
+  flood_options.client_id = "flood";
+  Client flooder(flood_options);
+  ASSERT_TRUE(wait_for_daemon(flooder, "fair", 30));
+  std::atomic<bool> flooding{true};
+  std::atomic<int> sent{0};
+  std::vector<PlanHandle> flood_handles;
+  std::thread flood([&] {
+    PlanRequest heavy = city_request();
+    heavy.options.max_expansions_per_direction = 30000;
+    while (flooding.load()) {  // about 1,000 requests per second, far above the 50/s limit
+      flood_handles.push_back(flooder.plan(heavy));
+      ++sent;
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // the flood is in full swing
+  const Latencies flooded = replan_at_10_hz(normal, kRequests);
+  flooding.store(false);
+  flood.join();
+
+  int refused = 0, rate_named = 0, other = 0, hung = 0;
+  for (auto& h : flood_handles) {
+    const PlanOutcome* o = h.wait_for(std::chrono::seconds(30));
+    if (o == nullptr) {
+      ++hung;
+      continue;
+    }
+    const StatusUpdate& f = o->final_status;
+    if (f.status == RequestStatus::kRejected && f.code == ErrorCode::kOverCapacity) {
+      ++refused;
+      if (f.message.find("limits.max_requests_per_s_per_client") != std::string::npos) ++rate_named;
+    } else if (f.status == RequestStatus::kTimedOut) {
+      ++other;
+    }
+  }
+  std::printf("FAIRNESS normal client, latency request -> terminal: alone p50 %.1f ms p90 %.1f ms; with a flood of "
+              "%d requests (%d REJECTED OVER_CAPACITY, %d of them by the rate limit): p50 %.1f ms p90 %.1f ms, "
+              "%d of %d not served\n",
+              alone.percentile(0.5), alone.percentile(0.9), sent.load(), refused, rate_named, flooded.percentile(0.5),
+              flooded.percentile(0.9), flooded.not_succeeded, kRequests);
+  EXPECT_EQ(hung, 0);
+  EXPECT_EQ(other, 0);
+  EXPECT_EQ(flooded.not_succeeded, 0) << "the normal client was refused: " << flooded.last_problem;
+  EXPECT_GT(refused, sent.load() / 2) << "most of the flood is refused";
+  EXPECT_GT(rate_named, 0) << "the rate limit names itself";
+  // The flood may take the slots between the normal client's requests, so a normal request can wait
+  // for one flood plan to end and shares the two cores with it: allow that, not a queue's worth.
+  EXPECT_LT(flooded.percentile(0.5), 3.0 * alone.percentile(0.5) + 300.0);
+  EXPECT_EQ(daemon.terminate(), 0);
+}

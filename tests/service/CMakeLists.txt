@@ -1,0 +1,18 @@
+# Service units without DDS traffic: one test binary per file, tests/service/test_<name>.cpp ->
+# bigha_service_test_<name>, linked against the daemon's library.
+file(GLOB BIGHA_SERVICE_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+foreach(src ${BIGHA_SERVICE_UNIT_TESTS})
+  get_filename_component(name ${src} NAME_WE)
+  string(REPLACE "test_" "" short ${name})
+  add_executable(bigha_service_test_${short} ${src})
+  target_link_libraries(bigha_service_test_${short} PRIVATE bigha_service GTest::gtest_main)
+  bigha_warnings(bigha_service_test_${short})
+  gtest_discover_tests(bigha_service_test_${short} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS service)
+endforeach()
+# All of them, for builds that make only what they run (scripts/test.sh's ThreadSanitizer stage).
+add_custom_target(bigha_service_tests)
+foreach(src ${BIGHA_SERVICE_UNIT_TESTS})
+  get_filename_component(name ${src} NAME_WE)
+  string(REPLACE "test_" "" short ${name})
+  add_dependencies(bigha_service_tests bigha_service_test_${short})
+endforeach()

@@ -1,0 +1,203 @@
+// SessionPool scheduling without DDS: a plan function double that blocks until the test releases it,
+// so which job runs when is under the test's control.
+#include "session_pool.hpp"
+
+#include <gtest/gtest.h>
+
+#include <condition_variable>
+#include <deque>
+#include <mutex>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "bigha/core/map_generator.hpp"
+
+namespace {
+
+// "<prefix><n>" (spelled out: GCC 12 warns falsely on "literal" + std::string at -O3).
+std::string numbered(const char* prefix, int n) {
+  std::string s(prefix);
+  s += std::to_string(n);
+  return s;
+}
+
+using namespace bigha;
+using namespace bigha::service;
+using namespace std::chrono_literals;
+
+// Records the pool's events in order.
+class RecordingSink : public SessionSink {
+ public:
+  void on_status(const StatusEvent& e) override {
+    std::lock_guard lock(mutex_);
+    events_.push_back(e);
+    cv_.notify_all();
+  }
+  void on_solution(const std::string&, const std::string&, uint32_t, uint64_t, const PlanSolutionEvent&) override {}
+
+  // The status events of one request.
+  std::vector<StatusEvent> of(const std::string& request_id) const {
+    std::lock_guard lock(mutex_);
+    std::vector<StatusEvent> out;
+    for (const auto& e : events_) {
+      if (e.request_id == request_id) out.push_back(e);
+    }
+    return out;
+  }
+  // The request ids that reached EXECUTING, in order.
+  std::vector<std::string> executing_order() const {
+    std::lock_guard lock(mutex_);
+    std::vector<std::string> out;
+    for (const auto& e : events_) {
+      if (e.status == wire::EXECUTING) out.push_back(e.request_id);
+    }
+    return out;
+  }
+  bool wait_for_executing(std::size_t n, std::chrono::milliseconds timeout) {
+    std::unique_lock lock(mutex_);
+    return cv_.wait_for(lock, timeout, [&] {
+      std::size_t k = 0;
+      for (const auto& e : events_) k += e.status == wire::EXECUTING ? 1 : 0;
+      return k >= n;
+    });
+  }
+
+ private:
+  mutable std::mutex mutex_;
+  std::condition_variable cv_;
+  std::vector<StatusEvent> events_;
+};
+
+// Each plan call waits until release() lets one finish (or the stop flag is set).
+class Gate {
+ public:
+  PlanFunction function() {
+    return [this](const MapSnapshotPtr&, const PlanProblem&, const PlanOptions&,
+                  const std::function<void(const PlanSolutionEvent&)>&, const std::atomic<bool>* stop) {
+      std::unique_lock lock(mutex_);
+      // The pool sets `stop` without notifying this gate: poll it.
+      while (!cv_.wait_for(lock, 5ms, [&] { return releases_ > 0 || (stop && stop->load()); })) {
+      }
+      if (releases_ > 0) --releases_;
+      PlanResult r;
+      r.status = PlanStatus::kNoPathInBudget;
+      return r;
+    };
+  }
+  void release(int n = 1) {
+    {
+      std::lock_guard lock(mutex_);
+      releases_ += n;
+    }
+    cv_.notify_all();
+  }
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  int releases_ = 0;
+};
+
+MapSnapshotPtr small_map() {
+  static const MapSnapshotPtr map = MapSnapshot::build(generate_city_map(7, 400, 400, 0.1), "city", 1);
+  return map;
+}
+
+PoolJob job(const std::string& id, const std::string& client, const std::string& replaces = "") {
+  PoolJob j;
+  j.request_id = id;
+  j.client_id = client;
+  j.replaces = replaces;
+  j.request.map = small_map();
+  j.received = std::chrono::steady_clock::now();
+  return j;
+}
+
+bool rejected_over_capacity(const RecordingSink& sink, const std::string& id) {
+  for (const auto& e : sink.of(id)) {
+    if (e.status == wire::REJECTED && e.code == wire::OVER_CAPACITY) return true;
+  }
+  return false;
+}
+
+TEST(SessionPool, FreeSlotGoesToTheClientRunningFewest) {
+  RecordingSink sink;
+  Gate gate;
+  SessionPool pool(1, 16, sink, gate.function());
+  pool.submit(job("f0", "flood"));
+  ASSERT_TRUE(sink.wait_for_executing(1, 5s));
+  // The flooder queues three more, then a calm client one: the calm client's job runs next.
+  pool.submit(job("f1", "flood"));
+  pool.submit(job("f2", "flood"));
+  pool.submit(job("f3", "flood"));
+  pool.submit(job("c0", "calm"));
+  gate.release();
+  ASSERT_TRUE(sink.wait_for_executing(2, 5s));
+  EXPECT_EQ(sink.executing_order()[1], "c0") << "FIFO would run f1 first";
+  gate.release(4);
+  ASSERT_TRUE(sink.wait_for_executing(5, 5s));
+  const std::vector<std::string> expected = {"f0", "c0", "f1", "f2", "f3"};
+  EXPECT_EQ(sink.executing_order(), expected) << "one client's own jobs keep their order";
+  pool.shutdown("test over");
+}
+
+TEST(SessionPool, QueuedRequestsPerClientAreBounded) {
+  RecordingSink sink;
+  Gate gate;
+  SessionPool pool(1, 16, sink, gate.function(), /*max_queued_per_client=*/2);
+  pool.submit(job("r0", "a"));
+  ASSERT_TRUE(sink.wait_for_executing(1, 5s));
+  pool.submit(job("r1", "a"));
+  pool.submit(job("r2", "a"));
+  pool.submit(job("r3", "a"));  // a third waiting job of client a
+  EXPECT_FALSE(rejected_over_capacity(sink, "r1"));
+  EXPECT_FALSE(rejected_over_capacity(sink, "r2"));
+  ASSERT_TRUE(rejected_over_capacity(sink, "r3"));
+  EXPECT_NE(sink.of("r3").back().message.find("limits.max_queued_per_client"), std::string::npos)
+      << sink.of("r3").back().message;
+  // Another client still has room, and a replacement does not add a waiting job.
+  pool.submit(job("b0", "b"));
+  EXPECT_FALSE(rejected_over_capacity(sink, "b0"));
+  pool.submit(job("r4", "a", /*replaces=*/"r2"));
+  EXPECT_FALSE(rejected_over_capacity(sink, "r4"));
+  ASSERT_FALSE(sink.of("r2").empty());
+  EXPECT_EQ(sink.of("r2").back().status, wire::CANCELED);
+  gate.release(10);
+  pool.shutdown("test over");
+}
+
+TEST(SessionPool, OneClientCannotHoldEverySlot) {
+  RecordingSink sink;
+  Gate gate;
+  SessionPool pool(2, 16, sink, gate.function(), /*max_queued_per_client=*/4, /*max_running_per_client=*/1);
+  pool.submit(job("f0", "flood"));
+  pool.submit(job("f1", "flood"));
+  ASSERT_TRUE(sink.wait_for_executing(1, 5s));
+  EXPECT_FALSE(sink.wait_for_executing(2, 200ms)) << "f1 must wait although a slot is free";
+  pool.submit(job("c0", "calm"));
+  ASSERT_TRUE(sink.wait_for_executing(2, 5s)) << "the free slot goes to another client at once";
+  EXPECT_EQ(sink.executing_order()[1], "c0");
+  gate.release(3);
+  ASSERT_TRUE(sink.wait_for_executing(3, 5s)) << "f1 runs once f0 is done";
+  pool.shutdown("test over");
+}
+
+TEST(SessionPool, EveryRequestEndsOnceUnderShutdown) {
+  RecordingSink sink;
+  Gate gate;
+  SessionPool pool(2, 4, sink, gate.function(), 2);
+  std::vector<std::string> ids;
+  for (int i = 0; i < 12; ++i) {
+    ids.push_back(numbered("q", i));
+    pool.submit(job(ids.back(), numbered("c", i % 3)));
+  }
+  pool.shutdown("test over");
+  for (const auto& id : ids) {
+    int terminal = 0;
+    for (const auto& e : sink.of(id)) terminal += (e.status != wire::ACCEPTED && e.status != wire::EXECUTING) ? 1 : 0;
+    EXPECT_EQ(terminal, 1) << id;
+  }
+}
+
+}  // namespace
