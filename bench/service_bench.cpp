@@ -4,7 +4,12 @@
 //   3. time to publish and apply a 1000 x 1000 two-layer map;
 //   4. the daemon's resident memory after 10,000 requests.
 // usage: bigha_service_bench [--bighad PATH] [--requests N] [--domain-id N] [--rss-only]   (default domain 170)
+//        bigha_service_bench --security DIR_ROOT [--requests N] [--bighad PATH] [--domain-id N]
 //   --rss-only: only part 4, printing RSS and requests/s every 1,000 requests (the memory check)
+//   --security: only the cost of secure mode (DDS Security): a plain daemon on domain N and a secure
+//     one on N+1 (DIR_ROOT/daemon; the client uses DIR_ROOT/planner, as scripts/make_security_ca.sh
+//     makes them), N requests (default 200) to each, interleaved, request -> ACCEPTED and -> first
+//     solution, and the ratio secure / plain.
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -13,6 +18,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <mutex>
 #include <string>
@@ -56,15 +62,29 @@ long rss_kib(pid_t pid) {
   return -1;
 }
 
-pid_t start_daemon(const std::string& path, int domain, const std::string& config_path) {
+pid_t start_daemon(const std::string& path, int domain, const std::string& config_path, const std::string& security_dir = "") {
+  const std::string domain_text = std::to_string(domain);
+  std::vector<const char*> args = {path.c_str(), "--config", config_path.c_str(), "--domain-id", domain_text.c_str(),
+                                   "--log-level", "warn"};
+  if (!security_dir.empty()) {
+    args.push_back("--security");
+    args.push_back(security_dir.c_str());
+  }
+  args.push_back(nullptr);
+  const std::string log = "/tmp/bigha_service_bench_bighad" + std::string(security_dir.empty() ? "" : "_secure") + ".log";
   const pid_t pid = fork();
   if (pid == 0) {
-    std::freopen("/tmp/bigha_service_bench_bighad.log", "w", stderr);
-    execl(path.c_str(), path.c_str(), "--config", config_path.c_str(), "--domain-id", std::to_string(domain).c_str(),
-          "--log-level", "warn", static_cast<char*>(nullptr));
+    std::freopen(log.c_str(), "w", stderr);
+    execv(path.c_str(), const_cast<char* const*>(args.data()));
     _exit(127);
   }
   return pid;
+}
+
+void stop_daemon(pid_t pid) {
+  kill(pid, SIGTERM);
+  int status = 0;
+  waitpid(pid, &status, 0);
 }
 
 PlanRequest demo_request(uint64_t expansions) {
@@ -79,6 +99,99 @@ PlanRequest demo_request(uint64_t expansions) {
   return r;
 }
 
+// One request through the daemon: milliseconds to ACCEPTED, to the first solution (-1: none) and to
+// the terminal status.
+struct RequestTimes {
+  double accepted = 0, first_solution = -1, done = 0;
+};
+RequestTimes time_request(Client& client, const PlanRequest& r) {
+  std::atomic<int64_t> t_accepted{0}, t_first{0};
+  const auto t0 = Clock::now();
+  PlanHandle h = client.plan(
+      r, [&](const Solution&) {
+        int64_t zero = 0;
+        t_first.compare_exchange_strong(zero, (Clock::now() - t0).count());
+      },
+      [&](const StatusUpdate& u) {
+        if (u.status == RequestStatus::kAccepted) t_accepted = (Clock::now() - t0).count();
+      });
+  h.wait();
+  RequestTimes t;
+  t.done = ms_between(t0, Clock::now());
+  t.accepted = std::chrono::duration<double, std::milli>(Clock::duration(t_accepted.load())).count();
+  if (t_first.load() != 0) t.first_solution = std::chrono::duration<double, std::milli>(Clock::duration(t_first.load())).count();
+  return t;
+}
+
+struct LatencySeries {
+  std::vector<double> accepted, first_solution;
+  void add(const RequestTimes& t) {
+    accepted.push_back(t.accepted);
+    if (t.first_solution >= 0) first_solution.push_back(t.first_solution);
+  }
+};
+
+const char* kBenchConfig =
+    "name: \"bench\" pool: \"default\" slots: 2 queue_bound: 64\n"
+    "limits { max_map_cells: 4194304 max_maps: 8 max_path_states: 100000 max_expansions: 5000000 "
+    "max_deadline_ms: 60000 max_id_length: 128 }\n"
+    "defaults { max_expansions_per_direction: 50000 deadline_ms: 20000 }\n"
+    "builtin_maps { id: \"city\" generated: \"city\" resolution_m: 0.1 seed: 7 }\n"
+    "status_period_s: 1.0 log_level: \"warn\"\n";
+
+// The cost of secure mode: the same requests to a plain and a secure daemon, interleaved so that a
+// change of the machine's load hits both alike.
+int security_overhead(const std::string& bighad, const std::string& config_path, int domain, const std::string& root,
+                      int requests) {
+  const pid_t plain_daemon = start_daemon(bighad, domain, config_path);
+  const pid_t secure_daemon = start_daemon(bighad, domain + 1, config_path, root + "/daemon");
+  int rc = 0;
+  try {
+    ClientOptions plain_options;
+    plain_options.domain_id = domain;
+    plain_options.discovery_timeout_s = 30;
+    ClientOptions secure_options = plain_options;
+    secure_options.domain_id = domain + 1;
+    secure_options.security_dir = root + "/planner";
+    Client plain(plain_options);
+    Client secure(secure_options);
+    if (plain.daemons(30).empty()) throw ClientError("the plain bighad did not come up");
+    if (secure.daemons(30).empty()) {
+      throw ClientError("the secure bighad did not come up (see /tmp/bigha_service_bench_bighad_secure.log)");
+    }
+    const PlanRequest r = demo_request(2000);
+    for (int i = 0; i < 10; ++i) {  // warm-up: endpoints matched, keys exchanged, caches filled
+      time_request(plain, r);
+      time_request(secure, r);
+    }
+    LatencySeries p, q;
+    for (int i = 0; i < requests; ++i) {
+      p.add(time_request(plain, r));
+      q.add(time_request(secure, r));
+    }
+    std::printf("DDS Security overhead: %d requests to each daemon, interleaved (city demo, 2000 expansions per direction)\n",
+                requests);
+    std::printf("  secure: '%s' (PKI-DH, Access-Permissions, AES-GCM-GMAC; discovery, liveliness, RTPS and data encrypted)\n",
+                secure.security_subject().c_str());
+    std::printf("                             plain median / p90   secure median / p90   ratio median / p90\n");
+    auto row = [](const char* what, const std::vector<double>& a, const std::vector<double>& b) {
+      const Stats x = stats_of(a), y = stats_of(b);
+      std::printf("  %-25s %8.3f %8.3f ms     %8.3f %8.3f ms      %6.2f %6.2f\n", what, x.median, x.p90, y.median, y.p90,
+                  y.median / x.median, y.p90 / x.p90);
+    };
+    row("request -> ACCEPTED", p.accepted, q.accepted);
+    row("request -> first solution", p.first_solution, q.first_solution);
+    std::printf("  requests without a solution: plain %zu, secure %zu\n", p.accepted.size() - p.first_solution.size(),
+                q.accepted.size() - q.first_solution.size());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "service_bench: %s\n", e.what());
+    rc = 1;
+  }
+  stop_daemon(plain_daemon);
+  stop_daemon(secure_daemon);
+  return rc;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -87,6 +200,8 @@ int main(int argc, char** argv) {
   int requests_for_rss = 10000;
   int domain = 170;
   bool rss_only = false;
+  std::string security_root;
+  int requests_for_security = 200;
   for (int i = 1; i < argc; ++i) {
     const std::string flag = argv[i];
     if (flag == "--rss-only") {
@@ -95,17 +210,18 @@ int main(int argc, char** argv) {
     }
     if (i + 1 >= argc) break;
     if (flag == "--bighad") bighad = argv[++i];
-    else if (flag == "--requests") requests_for_rss = std::stoi(argv[++i]);
+    else if (flag == "--requests") requests_for_rss = requests_for_security = std::stoi(argv[++i]);
     else if (flag == "--domain-id") domain = std::stoi(argv[++i]);
+    else if (flag == "--security") security_root = std::filesystem::absolute(argv[++i]).string();
   }
   const std::string config_path = "/tmp/bigha_service_bench.pbtxt";
-  std::ofstream(config_path) << "name: \"bench\" pool: \"default\" slots: 2 queue_bound: 64\n"
-                                "limits { max_map_cells: 4194304 max_maps: 8 max_path_states: 100000 max_expansions: 5000000 "
-                                "max_deadline_ms: 60000 max_id_length: 128 }\n"
-                                "defaults { max_expansions_per_direction: 50000 deadline_ms: 20000 }\n"
-                                "builtin_maps { id: \"city\" generated: \"city\" resolution_m: 0.1 seed: 7 }\n"
-                                "status_period_s: 1.0 log_level: \"warn\"\n";
+  std::ofstream(config_path) << kBenchConfig;
   std::system("fastdds shm clean >/dev/null 2>&1");
+  if (!security_root.empty()) {
+    const int rc = security_overhead(bighad, config_path, domain, security_root, requests_for_security);
+    std::system("fastdds shm clean >/dev/null 2>&1");
+    return rc;
+  }
   const pid_t daemon = start_daemon(bighad, domain, config_path);
   int rc = 0;
   try {
@@ -122,7 +238,7 @@ int main(int argc, char** argv) {
       const MapSnapshotPtr map = MapSnapshot::build(generate_city_map(7), "city", 1);
       PlanOptions o = r.options;
       o.schedule = Schedule::kThreads;
-      std::vector<double> inproc_first, accepted, first_solution, done;
+      std::vector<double> inproc_first, done;
       for (int i = 0; i < 20; ++i) {
         const auto t0 = Clock::now();
         double first = -1;
@@ -131,23 +247,14 @@ int main(int argc, char** argv) {
         });
         inproc_first.push_back(first);
       }
+      LatencySeries series;
       for (int i = 0; i < 20; ++i) {
-        std::atomic<int64_t> t_accepted{0}, t_first{0};
-        const auto t0 = Clock::now();
-        PlanHandle h = client.plan(
-            r, [&](const Solution&) {
-              int64_t zero = 0;
-              t_first.compare_exchange_strong(zero, (Clock::now() - t0).count());
-            },
-            [&](const StatusUpdate& u) {
-              if (u.status == RequestStatus::kAccepted) t_accepted = (Clock::now() - t0).count();
-            });
-        h.wait();
-        done.push_back(ms_between(t0, Clock::now()));
-        accepted.push_back(std::chrono::duration<double, std::milli>(Clock::duration(t_accepted.load())).count());
-        first_solution.push_back(std::chrono::duration<double, std::milli>(Clock::duration(t_first.load())).count());
+        const RequestTimes t = time_request(client, r);
+        series.add(t);
+        done.push_back(t.done);
       }
-      const Stats a = stats_of(accepted), f = stats_of(first_solution), p = stats_of(inproc_first), d = stats_of(done);
+      const Stats a = stats_of(series.accepted), f = stats_of(series.first_solution), p = stats_of(inproc_first),
+                  d = stats_of(done);
       std::printf("latency (20 requests, city demo, median / p90 / max ms):\n");
       std::printf("  request -> ACCEPTED        %8.2f %8.2f %8.2f\n", a.median, a.p90, a.max);
       std::printf("  request -> first solution  %8.2f %8.2f %8.2f\n", f.median, f.p90, f.max);
@@ -241,9 +348,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "service_bench: %s\n", e.what());
     rc = 1;
   }
-  kill(daemon, SIGTERM);
-  int status = 0;
-  waitpid(daemon, &status, 0);
+  stop_daemon(daemon);
   std::system("fastdds shm clean >/dev/null 2>&1");
   return rc;
 }

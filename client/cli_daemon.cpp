@@ -25,12 +25,21 @@ constexpr int kExitNoDaemon = 4;
 
 const char* kMapPublishUsage =
     "usage: bigha map publish FILE --id ID [--resolution M_PER_CELL] [--version V] [--domain-id N]\n"
-    "                         [--pool POOL] [--timeout S]\n"
+    "                         [--pool POOL] [--timeout S] [--security DIR]\n"
     "Sends a map file (.map, .png, .pgm, .npy, .yaml) to the daemons of a pool and waits until they\n"
-    "hold it. Without --version the map gets one above the newest version any daemon reports.\n";
+    "hold it. Without --version the map gets one above the newest version any daemon reports.\n"
+    "--security DIR: secure mode (DDS Security) with this participant's files (a map publisher's).\n";
 const char* kStatusUsage =
-    "usage: bigha status [--domain-id N] [--pool POOL] [--timeout S] [--json]\n"
-    "Shows every live daemon of the pool: uptime, requests, maps and versions, expansions/s.\n";
+    "usage: bigha status [--domain-id N] [--pool POOL] [--timeout S] [--json] [--security DIR]\n"
+    "Shows every live daemon of the pool: uptime, requests, maps and versions, expansions/s.\n"
+    "--security DIR: secure mode (DDS Security) with this participant's files.\n";
+
+// In secure mode, says on stderr which certificate the client uses.
+void announce_secure_mode(const Client& client, const ClientOptions& options) {
+  if (client.security_subject().empty()) return;
+  std::fprintf(stderr, "bigha: secure mode (DDS Security) as '%s', files in %s\n", client.security_subject().c_str(),
+               options.security_dir.c_str());
+}
 
 
 double parse_seconds(const std::string& flag, const std::string& text) {
@@ -145,7 +154,9 @@ int run_plan(const std::vector<std::string>& words) {
   options.pool = pool_from_env();
   options.discovery_timeout_s = a.timeout_s;
   options.answer_timeout_s = a.timeout_s;
+  options.security_dir = a.security_dir;
   Client client(options);
+  announce_secure_mode(client, options);
 
   PlanRequest request;
   request.map_id = a.map_id;
@@ -193,7 +204,7 @@ int run_plan(const std::vector<std::string>& words) {
 
 // ---- bigha map publish ---------------------------------------------------------------------------
 int run_map_publish(const std::vector<std::string>& words) {
-  std::string file, id, pool = pool_from_env();
+  std::string file, id, pool = pool_from_env(), security_dir;
   double resolution_m = 0.1, timeout_s = 10.0;
   uint64_t version = 0;
   int domain_id = -1;
@@ -209,6 +220,7 @@ int run_map_publish(const std::vector<std::string>& words) {
     else if (w == "--domain-id") domain_id = domain_from(value());
     else if (w == "--pool") pool = value();
     else if (w == "--timeout") timeout_s = parse_seconds("--timeout", value());
+    else if (w == "--security") security_dir = value();
     else if (w == "--help" || w == "-h") throw UsageError(kMapPublishUsage);
     else if (!w.empty() && w[0] == '-') throw UsageError("unknown option '" + w + "'\n" + kMapPublishUsage);
     else if (file.empty()) file = w;
@@ -226,8 +238,10 @@ int run_map_publish(const std::vector<std::string>& words) {
   options.domain_id = domain_id;
   options.pool = pool;
   options.discovery_timeout_s = timeout_s;
+  options.security_dir = security_dir;
   try {
     Client client(options);
+  announce_secure_mode(client, options);
     const auto t0 = std::chrono::steady_clock::now();
     version = client.publish_map(id, grid, version);
     const bool applied = client.wait_for_map_version(id, version, timeout_s);
@@ -263,10 +277,12 @@ int run_status(const std::vector<std::string>& words) {
     else if (w == "--pool") options.pool = value();
     else if (w == "--timeout") timeout_s = parse_seconds("--timeout", value());
     else if (w == "--json") json = true;
+    else if (w == "--security") options.security_dir = value();
     else if (w == "--help" || w == "-h") throw UsageError(kStatusUsage);
     else throw UsageError("unknown option '" + w + "'\n" + kStatusUsage);
   }
   Client client(options);
+  announce_secure_mode(client, options);
   auto daemons = client.daemons(timeout_s);
   if (daemons.empty()) {
     std::fprintf(stderr, "bigha: no bighad answered on DDS domain %d, pool '%s' within %.1f s\n", client.domain_id(),

@@ -50,10 +50,12 @@ std::string plan_usage() {
                   [--lcr a,b,c[,...]] [--hysteresis N|inf] [--goal-samples N] [--seed N]
                   [--max-expansions N] [--max-total-expansions N] [--deadline-ms T]
                   [--png out.png] [--json]
-                  [--daemon --map-id ID [--domain-id N] [--timeout S]]
+                  [--daemon --map-id ID [--domain-id N] [--timeout S] [--security DIR]]
 States are in metres, radians and metres per second; x along map columns, y along rows, from the
 map's upper-left corner. Without --map the embedded generated map is used (no files needed) with
 its demo start and goal. --max-expansions is per direction (default 50000; 0 = unlimited).
+--security DIR plans through a daemon in secure mode (DDS Security) with the certificate, key, CAs
+and signed governance and permissions in DIR (scripts/make_security_ca.sh makes a test set).
 )";
 }
 
@@ -146,12 +148,16 @@ PlanArgs parse_plan_args(const std::vector<std::string>& args) {
       if (a.domain_id > 232) throw UsageError("--domain-id must be in 0..232");
     } else if (flag == "--timeout") {
       a.timeout_s = parse_number(flag, value());
+    } else if (flag == "--security") {
+      a.security_dir = value();
+      if (a.security_dir.empty()) throw UsageError("--security needs a folder");
     } else if (flag == "--help" || flag == "-h") {
       throw UsageError(plan_usage());
     } else {
       throw UsageError("unknown option '" + flag + "' (see bigha plan --help)");
     }
   }
+  if (!a.security_dir.empty() && !a.daemon) throw UsageError("--security applies only with --daemon (offline planning uses no DDS)");
   if (!model_given && a.map_path.empty() && a.builtin_map == "terrain") a.problem.model = "kinodynamic_car";
   return a;
 }

@@ -21,6 +21,7 @@ struct PlanArgs {
   std::string map_id;             // --map-id ID (daemon mode)
   int domain_id = 0;              // --domain-id N (default $BIGHA_DOMAIN_ID, else 0)
   double timeout_s = 10.0;        // --timeout S: how long to wait for the daemon
+  std::string security_dir;       // --security DIR: secure mode (DDS Security) with this participant's files
   PlanProblem problem;            // --model, --start, --goal, --tolerance
   PlanOptions options;            // --planner, --schedule, --max-expansions, --deadline-ms, --lcr, --hysteresis, ...
   std::string png_path;           // --png FILE

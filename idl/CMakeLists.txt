@@ -1,5 +1,5 @@
 # The wire layer: DDS types generated from bigha.idl at build time (nothing generated is committed),
-# the one participant factory (loopback-only transports) and the topic names and QoS.
+# the one participant factory (loopback-only transports, optional DDS Security) and the topic names and QoS.
 set(BIGHA_IDL_GEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated/bigha/wire)
 set(BIGHA_IDL_GENERATED
   ${BIGHA_IDL_GEN_DIR}/bigha.h
@@ -22,7 +22,9 @@ target_include_directories(bigha_idl_types SYSTEM PUBLIC ${CMAKE_CURRENT_BINARY_
 target_link_libraries(bigha_idl_types PUBLIC fastrtps fastcdr)
 set_target_properties(bigha_idl_types PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-add_library(bigha_idl STATIC participant.cpp topics.cpp)
+# OpenSSL (which Fast DDS's security plugins use too) to check a secure-mode folder with clear messages.
+find_package(OpenSSL REQUIRED)
+add_library(bigha_idl STATIC participant.cpp security_files.cpp topics.cpp)
 target_include_directories(bigha_idl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(bigha_idl PUBLIC bigha_idl_types fastrtps fastcdr)
+target_link_libraries(bigha_idl PUBLIC bigha_idl_types fastrtps fastcdr PRIVATE OpenSSL::Crypto)
 bigha_warnings(bigha_idl)

@@ -2,19 +2,92 @@
 
 #include <charconv>
 #include <cstdlib>
+#include <filesystem>
 #include <memory>
+#include <mutex>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastdds/dds/log/Log.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+
+#include "security_files.hpp"
 
 namespace bigha::wire {
 
 namespace dds = eprosima::fastdds::dds;
+namespace fs = std::filesystem;
+
+namespace {
+
+// What checked_security_dir() does not check (a subject without a grant, a grant that expired, a
+// malformed governance), Fast DDS reports only in its log. A consumer registered once, next to
+// whatever consumers the application has, keeps the errors logged while secure participants are
+// being created so that the exception can carry them.
+class SecurityErrorCapture {
+ public:
+  static SecurityErrorCapture& instance() {
+    static SecurityErrorCapture* capture = [] {
+      auto* c = new SecurityErrorCapture();  // lives as long as the process: the Log may call it at exit
+      dds::Log::RegisterConsumer(std::make_unique<Forwarder>(c));
+      return c;
+    }();
+    return *capture;
+  }
+  void arm() {
+    std::lock_guard lock(mutex_);
+    if (armed_++ == 0) errors_.clear();
+  }
+  // Disarms and returns the errors logged since arm() (of every secure creation running meanwhile).
+  std::vector<std::string> disarm(bool flush) {
+    if (flush) dds::Log::Flush();  // the Log hands entries to consumers on its own thread
+    std::lock_guard lock(mutex_);
+    --armed_;
+    return errors_;
+  }
+
+ private:
+  struct Forwarder : dds::LogConsumer {
+    explicit Forwarder(SecurityErrorCapture* c) : capture(c) {}
+    void Consume(const dds::Log::Entry& entry) override { capture->consume(entry); }
+    SecurityErrorCapture* capture;
+  };
+  void consume(const dds::Log::Entry& entry) {
+    // Fast DDS 2.9 logs some security errors with an empty message; the creation failure itself is no news.
+    if (entry.kind != dds::Log::Kind::Error || entry.message.empty() ||
+        entry.message.find("Cannot create participant due to initialization error") != std::string::npos ||
+        entry.message.find("Problem creating RTPSParticipant") != std::string::npos) {
+      return;
+    }
+    std::lock_guard lock(mutex_);
+    if (armed_ > 0 && errors_.size() < 16) errors_.push_back(entry.message);
+  }
+  std::mutex mutex_;
+  int armed_ = 0;
+  std::vector<std::string> errors_;
+};
+
+std::string file_uri(const fs::path& dir, const char* file) { return "file://" + (dir / file).string(); }
+
+void add_security_properties(dds::DomainParticipantQos& qos, const fs::path& dir) {
+  auto& p = qos.properties().properties();
+  p.emplace_back("dds.sec.auth.plugin", "builtin.PKI-DH");
+  p.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_ca", file_uri(dir, "identity_ca.pem"));
+  p.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_certificate", file_uri(dir, "cert.pem"));
+  p.emplace_back("dds.sec.auth.builtin.PKI-DH.private_key", file_uri(dir, "key.pem"));
+  p.emplace_back("dds.sec.access.plugin", "builtin.Access-Permissions");
+  p.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions_ca", file_uri(dir, "permissions_ca.pem"));
+  p.emplace_back("dds.sec.access.builtin.Access-Permissions.governance", file_uri(dir, "governance.p7s"));
+  p.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions", file_uri(dir, "permissions.p7s"));
+  p.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+}
+
+}  // namespace
 
 void ParticipantDeleter::operator()(dds::DomainParticipant* participant) const {
   if (participant == nullptr) return;
@@ -53,7 +126,24 @@ ParticipantPtr create_participant(const ParticipantConfig& config) {
   discovery.initial_announcements.count = 10;
   discovery.initial_announcements.period = eprosima::fastrtps::Duration_t(0, 50000000);
 
+  const bool secure = !config.security_dir.empty();
+  fs::path security_dir;
+  if (secure) {
+    security_dir = detail::checked_security_dir(config.security_dir);
+    add_security_properties(qos, security_dir);
+    SecurityErrorCapture::instance().arm();
+  }
   dds::DomainParticipant* participant = factory->create_participant(config.domain_id, qos);
+  if (secure) {
+    const std::vector<std::string> reasons = SecurityErrorCapture::instance().disarm(participant == nullptr);
+    if (participant == nullptr) {
+      std::string message = "cannot create a secure (DDS Security) participant on domain " + std::to_string(config.domain_id) +
+                            " with the files in " + security_dir.string() + ": ";
+      for (std::size_t i = 0; i < reasons.size(); ++i) message += (i ? "; " : "") + reasons[i];
+      if (reasons.empty()) message += detail::likely_refusal_cause(security_dir);
+      throw std::runtime_error(message);
+    }
+  }
   if (participant == nullptr) {
     throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(config.domain_id) +
                              " (is /dev/shm full or are stale segments left? try `fastdds shm clean`)");

@@ -70,6 +70,13 @@ void apply(Qos& qos, TopicKind kind) {
 // (Duration_t(seconds, nanoseconds) needs nanoseconds < 1e9: Fast DDS 2.9 loops for ever on 1e9.)
 constexpr double kRequestLivelinessLeaseS = 1.0;
 
+// A reliable reader drops the samples of a writer it has not matched yet (or, in secure mode, whose
+// keys it has not received yet); the writer resends them after its next heartbeat. Fast DDS's default
+// period of 3 s made a request or map sent right after a new endpoint matched take 3 s (measured:
+// `bigha map publish` against a secure daemon 3.0 s instead of 0.2 s). Heartbeats are only sent while
+// samples are unacknowledged, so a short period costs nothing in steady state.
+const eprosima::fastrtps::Duration_t kHeartbeatPeriod(0, 100000000);
+
 dds::DataWriterQos writer_qos(TopicKind kind) {
   dds::DataWriterQos qos = dds::DataWriterQos();
   apply(qos, kind);
@@ -78,6 +85,7 @@ dds::DataWriterQos writer_qos(TopicKind kind) {
     qos.liveliness().lease_duration = eprosima::fastrtps::Duration_t(kRequestLivelinessLeaseS);
     qos.liveliness().announcement_period = eprosima::fastrtps::Duration_t(kRequestLivelinessAssertS);
   }
+  qos.reliable_writer_qos().times.heartbeatPeriod = kHeartbeatPeriod;
   // Keep the default PREALLOCATED_WITH_REALLOC memory policy: the samples hold unbounded sequences.
   return qos;
 }

@@ -20,7 +20,7 @@ namespace {
 
 const char* kUsage =
     "usage: bighad [--config FILE] [--domain-id N] [--log-level LEVEL] [--name NAME] [--pool POOL]\n"
-    "              [--check-config] [--print-default-config]\n"
+    "              [--security DIR] [--check-config] [--print-default-config]\n"
     "\n"
     "Serves Bi-IGHA* planning requests over DDS until SIGINT or SIGTERM.\n"
     "  --config FILE          daemon configuration (protobuf text, see configs/bighad.pbtxt);\n"
@@ -28,6 +28,10 @@ const char* kUsage =
     "  --domain-id N          DDS domain 0..232 (default $BIGHA_DOMAIN_ID, else 0)\n"
     "  --log-level LEVEL      trace|debug|info|warn|error|critical|off (overrides the configuration)\n"
     "  --name NAME, --pool P  override the configuration's daemon name and pool\n"
+    "  --security DIR         secure mode (DDS Security): authenticate with DIR/cert.pem and key.pem under\n"
+    "                         DIR/identity_ca.pem, enforce DIR/governance.p7s and permissions.p7s (signed by\n"
+    "                         DIR/permissions_ca.pem), encrypt everything; only clients with certificates of\n"
+    "                         the same identity CA are served (scripts/make_security_ca.sh makes a test set)\n"
     "  --check-config         validate the configuration and exit\n"
     "  --print-default-config print the embedded configuration and exit\n"
     "Environment: BIGHA_DDS_INTERFACE=ADDR lets DDS use that interface instead of 127.0.0.1 (containers).\n";
@@ -35,7 +39,7 @@ const char* kUsage =
 struct Args {
   std::optional<std::string> config_path;
   std::optional<int> domain_id;
-  std::optional<std::string> log_level, name, pool;
+  std::optional<std::string> log_level, name, pool, security_dir;
   bool check_only = false;
 };
 
@@ -72,6 +76,9 @@ Args parse_args(int argc, char** argv) {
       a.name = value();
     } else if (w == "--pool") {
       a.pool = value();
+    } else if (w == "--security") {
+      a.security_dir = value();
+      if (a.security_dir->empty()) throw UsageError("--security needs a folder");
     } else if (w == "--check-config") {
       a.check_only = true;
     } else {
@@ -96,6 +103,11 @@ int main(int argc, char** argv) {
     validate_config(options.config, args.config_path ? *args.config_path : "<embedded default>");
     options.domain_id = args.domain_id ? *args.domain_id : bigha::wire::domain_id_from_env(0);
     if (args.config_path) options.config_dir = std::filesystem::absolute(*args.config_path).parent_path().string();
+    if (args.security_dir) {
+      std::filesystem::path dir = std::filesystem::absolute(*args.security_dir).lexically_normal();
+      if (!dir.has_filename()) dir = dir.parent_path();  // "certs/" -> ".../certs"
+      options.security_dir = dir.string();
+    }
     if (const char* iface = std::getenv("BIGHA_DDS_INTERFACE"); iface != nullptr && *iface != '\0') {
       options.udp_interface = iface;
     }

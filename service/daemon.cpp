@@ -117,6 +117,7 @@ struct Daemon::Impl : SessionSink {
   std::unique_ptr<SessionPool> pool;
 
   wire::ParticipantPtr participant;
+  std::string security_subject;  // secure mode: the subject of the daemon's certificate
   dds::Publisher* publisher = nullptr;
   dds::Subscriber* subscriber = nullptr;
   dds::DataWriter* solution_writer = nullptr;
@@ -170,19 +171,33 @@ struct Daemon::Impl : SessionSink {
     return topic;
   }
 
+  // In secure mode Fast DDS refuses the endpoints the permissions do not grant.
+  std::runtime_error refused(const char* what, dds::Topic* topic) const {
+    std::string message = std::string("cannot create a ") + what + " of " + topic->get_name();
+    if (!security_subject.empty()) {
+      message += ": the DDS Security permissions of certificate '" + security_subject + "' do not grant it (" +
+                 options.security_dir + "/permissions.p7s must hold the daemon's grant)";
+    }
+    return std::runtime_error(message);
+  }
+
   dds::DataWriter* make_writer(dds::Topic* topic, wire::TopicKind kind) {
     dds::DataWriter* w = publisher->create_datawriter(topic, wire::writer_qos(kind));
-    if (w == nullptr) throw std::runtime_error("cannot create a writer of " + topic->get_name());
+    if (w == nullptr) throw refused("writer", topic);
     return w;
+  }
+
+  void add_reader(dds::Topic* topic, wire::TopicKind kind, std::unique_ptr<dds::DataReaderListener> listener,
+                  const dds::StatusMask& mask) {
+    dds::DataReader* r = subscriber->create_datareader(topic, wire::reader_qos(kind), listener.get(), mask);
+    if (r == nullptr) throw refused("reader", topic);
+    readers.push_back(r);
+    listeners.push_back(std::move(listener));
   }
 
   template <class Sample>
   void make_reader(dds::Topic* topic, wire::TopicKind kind, std::function<void(Sample&&)> on_sample) {
-    auto listener = std::make_unique<TakeListener<Sample>>(std::move(on_sample));
-    dds::DataReader* r = subscriber->create_datareader(topic, wire::reader_qos(kind), listener.get());
-    if (r == nullptr) throw std::runtime_error("cannot create a reader of " + topic->get_name());
-    readers.push_back(r);
-    listeners.push_back(std::move(listener));
+    add_reader(topic, kind, std::make_unique<TakeListener<Sample>>(std::move(on_sample)), dds::StatusMask::all());
   }
 
   void join_domain() {
@@ -190,7 +205,13 @@ struct Daemon::Impl : SessionSink {
     pc.domain_id = options.domain_id;
     pc.name = "bighad/" + name;
     if (!options.udp_interface.empty()) pc.udp_interface = options.udp_interface;
+    pc.security_dir = options.security_dir;
     participant = wire::create_participant(pc);
+    if (!options.security_dir.empty()) {
+      security_subject = wire::security_subject(options.security_dir);
+      spdlog::info("secure mode (DDS Security: authenticated, access-controlled, encrypted) as '{}', files in {}",
+                   security_subject, options.security_dir);
+    }
 
     dds::PublisherQos pub_qos = dds::PUBLISHER_QOS_DEFAULT;
     pub_qos.partition().push_back(wire::pool_partition(options.config.pool()).c_str());
@@ -211,16 +232,11 @@ struct Daemon::Impl : SessionSink {
     status_writer = make_writer(status_topic, wire::TopicKind::kPlanStatus);
     daemon_status_writer = make_writer(daemon_topic, wire::TopicKind::kDaemonStatus);
 
-    {
-      auto listener = std::make_unique<RequestListener>(
-          [this](wire::PlanRequest&& r, const dds::InstanceHandle_t& writer) { on_request(r, writer); },
-          [this](const dds::InstanceHandle_t& writer, const char* why) { on_writer_gone(writer, why); });
-      dds::DataReader* r = subscriber->create_datareader(request_topic, wire::reader_qos(wire::TopicKind::kPlanRequest),
-                                                         listener.get(), dds::StatusMask::all());
-      if (r == nullptr) throw std::runtime_error("cannot create a reader of " + request_topic->get_name());
-      readers.push_back(r);
-      listeners.push_back(std::move(listener));
-    }
+    add_reader(request_topic, wire::TopicKind::kPlanRequest,
+               std::make_unique<RequestListener>(
+                   [this](wire::PlanRequest&& r, const dds::InstanceHandle_t& writer) { on_request(r, writer); },
+                   [this](const dds::InstanceHandle_t& writer, const char* why) { on_writer_gone(writer, why); }),
+               dds::StatusMask::all());
     make_reader<wire::PlanCancel>(cancel_topic, wire::TopicKind::kPlanCancel, [this](wire::PlanCancel&& c) {
       if (!pool->cancel(c.request_id(), c.client_id())) {
         spdlog::debug("cancel of request {}: not active here", c.request_id());

@@ -17,6 +17,7 @@ struct DaemonOptions {
   int domain_id = 0;
   std::string config_dir;     // folder of the configuration file, for relative map paths
   std::string udp_interface;  // empty: 127.0.0.1
+  std::string security_dir;   // secure mode (DDS Security) with the files in this folder; empty: off
 };
 
 class Daemon {

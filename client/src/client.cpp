@@ -220,11 +220,24 @@ struct Client::Impl {
   wire::ParticipantPtr participant;
   dds::Publisher* publisher = nullptr;
   dds::Subscriber* subscriber = nullptr;
-  dds::DataWriter* request_writer = nullptr;
+  std::string security_subject;  // secure mode: the subject of this participant's certificate
+  dds::Topic* request_topic = nullptr;
+  dds::Topic* cancel_topic = nullptr;
+  dds::Topic* map_topic = nullptr;
+  dds::Topic* solution_topic = nullptr;
+  dds::Topic* status_topic = nullptr;
+  // Every client reads daemon statuses. In secure mode the endpoints of planning and of publishing
+  // maps are made on first use: the permissions may grant a participant only one of the two (a mapper
+  // cannot plan, a planner cannot publish maps), and Fast DDS refuses (and logs) the endpoints they
+  // do not grant. Set once under endpoints_mutex and never changed until the Client goes.
+  std::mutex endpoints_mutex;
+  std::atomic<dds::DataWriter*> request_writer{nullptr};
   dds::DataWriter* cancel_writer = nullptr;
-  dds::DataWriter* map_writer = nullptr;
   dds::DataReader* solution_reader = nullptr;
   dds::DataReader* status_reader = nullptr;
+  std::string planning_refused;  // why the planning endpoints could not be made (then not tried again)
+  dds::DataWriter* map_writer = nullptr;
+  std::string maps_refused;
   dds::DataReader* daemon_reader = nullptr;
   std::vector<std::unique_ptr<dds::DataReaderListener>> reader_listeners;
   std::unique_ptr<MatchListener> map_match_listener;
@@ -264,19 +277,70 @@ struct Client::Impl {
     return topic;
   }
 
+  // Why Fast DDS refused an endpoint; in secure mode almost always the permissions.
+  std::string refusal(bool writer, dds::Topic* topic) const {
+    if (security_subject.empty()) {
+      return std::string("cannot create a DDS ") + (writer ? "writer" : "reader") + " of " + topic->get_name();
+    }
+    return std::string("this participant is not permitted to ") + (writer ? "publish " : "subscribe to ") + topic->get_name() +
+           " (DDS Security permissions of certificate '" + security_subject + "')";
+  }
+
   template <class Sample>
   dds::DataReader* make_reader(dds::Topic* topic, wire::TopicKind kind, std::function<void(const Sample&)> fn) {
     auto listener = std::make_unique<TakeListener<Sample>>(std::move(fn));
     dds::DataReader* r = subscriber->create_datareader(topic, wire::reader_qos(kind), listener.get());
-    if (r == nullptr) throw ClientError("cannot create a DDS reader of " + topic->get_name());
+    if (r == nullptr) throw ClientError(refusal(false, topic));
     reader_listeners.push_back(std::move(listener));
     return r;
   }
 
   dds::DataWriter* make_writer(dds::Topic* topic, wire::TopicKind kind, dds::DataWriterListener* listener = nullptr) {
     dds::DataWriter* w = publisher->create_datawriter(topic, wire::writer_qos(kind), listener);
-    if (w == nullptr) throw ClientError("cannot create a DDS writer of " + topic->get_name());
+    if (w == nullptr) throw ClientError(refusal(true, topic));
     return w;
+  }
+
+  // The request and cancel writers and the solution and status readers (secure mode: on the first
+  // plan() or cancel()). Throws ClientError when they cannot be made, and on every later call.
+  void ensure_planning_endpoints() {
+    std::lock_guard lock(endpoints_mutex);
+    if (request_writer.load() != nullptr) return;
+    if (!planning_refused.empty()) throw ClientError(planning_refused);
+    dds::DataWriter* requests = nullptr;
+    try {
+      // The request writer first: when the permissions do not let this participant plan, its
+      // refusal is the one to report.
+      requests = make_writer(request_topic, wire::TopicKind::kPlanRequest);
+      cancel_writer = make_writer(cancel_topic, wire::TopicKind::kPlanCancel);
+      solution_reader = make_reader<wire::PlanSolution>(solution_topic, wire::TopicKind::kPlanSolution,
+                                                       [this](const wire::PlanSolution& s) { on_solution(s); });
+      status_reader = make_reader<wire::PlanStatus>(status_topic, wire::TopicKind::kPlanStatus,
+                                                   [this](const wire::PlanStatus& s) { on_status(s); });
+    } catch (const ClientError& e) {
+      planning_refused = e.what();
+      if (requests) publisher->delete_datawriter(requests);
+      if (cancel_writer) publisher->delete_datawriter(cancel_writer);
+      if (solution_reader) subscriber->delete_datareader(solution_reader);
+      cancel_writer = nullptr;
+      solution_reader = nullptr;
+      throw;
+    }
+    request_writer = requests;  // last: once set, all four exist
+  }
+
+  // The map writer (secure mode: on the first publish_map()). Throws ClientError when it cannot be made.
+  dds::DataWriter* ensure_map_writer() {
+    std::lock_guard lock(endpoints_mutex);
+    if (map_writer != nullptr) return map_writer;
+    if (!maps_refused.empty()) throw ClientError(maps_refused);
+    try {
+      map_writer = make_writer(map_topic, wire::TopicKind::kMapUpdate, map_match_listener.get());
+    } catch (const ClientError& e) {
+      maps_refused = e.what();
+      throw;
+    }
+    return map_writer;
   }
 
   explicit Impl(ClientOptions opts) : options(std::move(opts)) {
@@ -289,8 +353,10 @@ struct Client::Impl {
     wire::ParticipantConfig pc;
     pc.domain_id = domain_id;
     pc.name = "bigha-client/" + options.client_id;
+    pc.security_dir = options.security_dir;
     try {
       participant = wire::create_participant(pc);
+      if (!options.security_dir.empty()) security_subject = wire::security_subject(options.security_dir);
     } catch (const std::exception& e) {
       throw ClientError(e.what());
     }
@@ -302,23 +368,22 @@ struct Client::Impl {
     subscriber = participant->create_subscriber(sub_qos);
     if (publisher == nullptr || subscriber == nullptr) throw ClientError("cannot create a DDS publisher or subscriber");
 
-    dds::Topic* request_topic = make_topic<wire::PlanRequestPubSubType>(wire::kPlanRequestTopic);
-    dds::Topic* cancel_topic = make_topic<wire::PlanCancelPubSubType>(wire::kPlanCancelTopic);
-    dds::Topic* map_topic = make_topic<wire::MapUpdatePubSubType>(wire::kMapUpdateTopic);
-    dds::Topic* solution_topic = make_topic<wire::PlanSolutionPubSubType>(wire::kPlanSolutionTopic);
-    dds::Topic* status_topic = make_topic<wire::PlanStatusPubSubType>(wire::kPlanStatusTopic);
+    request_topic = make_topic<wire::PlanRequestPubSubType>(wire::kPlanRequestTopic);
+    cancel_topic = make_topic<wire::PlanCancelPubSubType>(wire::kPlanCancelTopic);
+    map_topic = make_topic<wire::MapUpdatePubSubType>(wire::kMapUpdateTopic);
+    solution_topic = make_topic<wire::PlanSolutionPubSubType>(wire::kPlanSolutionTopic);
+    status_topic = make_topic<wire::PlanStatusPubSubType>(wire::kPlanStatusTopic);
     dds::Topic* daemon_topic = make_topic<wire::DaemonStatusPubSubType>(wire::kDaemonStatusTopic);
 
-    request_writer = make_writer(request_topic, wire::TopicKind::kPlanRequest);
-    cancel_writer = make_writer(cancel_topic, wire::TopicKind::kPlanCancel);
     map_match_listener = std::make_unique<MatchListener>([this] { schedule_republish(); });
-    map_writer = make_writer(map_topic, wire::TopicKind::kMapUpdate, map_match_listener.get());
-    solution_reader = make_reader<wire::PlanSolution>(solution_topic, wire::TopicKind::kPlanSolution,
-                                                     [this](const wire::PlanSolution& s) { on_solution(s); });
-    status_reader = make_reader<wire::PlanStatus>(status_topic, wire::TopicKind::kPlanStatus,
-                                                 [this](const wire::PlanStatus& s) { on_status(s); });
     daemon_reader = make_reader<wire::DaemonStatus>(daemon_topic, wire::TopicKind::kDaemonStatus,
                                                    [this](const wire::DaemonStatus& s) { on_daemon_status(s); });
+    // Without security nothing is refused: make every endpoint now, so that they have long matched
+    // the daemons when the first request or map is sent.
+    if (security_subject.empty()) {
+      ensure_planning_endpoints();
+      ensure_map_writer();
+    }
     republisher = std::thread([this] { republish_loop(); });
   }
 
@@ -331,7 +396,7 @@ struct Client::Impl {
     if (republisher.joinable()) republisher.join();
     // Let the last requests, cancels and maps reach the daemons before leaving.
     const eprosima::fastrtps::Duration_t ack_timeout(0, 500000000);
-    if (request_writer) request_writer->wait_for_acknowledgments(ack_timeout);
+    if (dds::DataWriter* w = request_writer.load()) w->wait_for_acknowledgments(ack_timeout);
     if (cancel_writer) cancel_writer->wait_for_acknowledgments(ack_timeout);
     participant.reset();
   }
@@ -418,7 +483,10 @@ struct Client::Impl {
     return "no bighad" + (wanted.empty() ? std::string() : " named '" + wanted + "'") + " answered on DDS domain " +
            std::to_string(domain_id) + ", pool '" + options.pool + "' within " +
            std::to_string(options.discovery_timeout_s) + " s; start one (`bighad --domain-id " + std::to_string(domain_id) +
-           "`) or check --domain-id / BIGHA_DOMAIN_ID";
+           "`) or check --domain-id / BIGHA_DOMAIN_ID" +
+           (security_subject.empty()
+                ? "; a daemon in secure mode (bighad --security) only talks to clients with a certificate (--security)"
+                : "; in secure mode only daemons whose certificates this identity CA signed are seen");
   }
 
   // The daemon to send a request to: the named one, or the least loaded of the pool.
@@ -481,7 +549,7 @@ struct Client::Impl {
       if (stopping) return;
       if (Clock::now() >= next_assert) {
         lock.unlock();
-        request_writer->assert_liveliness();
+        if (dds::DataWriter* w = request_writer.load()) w->assert_liveliness();
         lock.lock();
         next_assert = Clock::now() + assert_period;
       }
@@ -529,6 +597,7 @@ Client::~Client() = default;
 
 const std::string& Client::client_id() const { return impl_->options.client_id; }
 int Client::domain_id() const { return impl_->domain_id; }
+const std::string& Client::security_subject() const { return impl_->security_subject; }
 
 std::vector<DaemonInfo> Client::daemons(double timeout_s) const { return impl_->wait_daemons(timeout_s); }
 
@@ -538,17 +607,18 @@ uint64_t Client::publish_map(const std::string& map_id, const GridMap& map, uint
   } catch (const std::invalid_argument& e) {
     throw ClientError("map '" + map_id + "': " + e.what());
   }
+  dds::DataWriter* map_writer = impl_->ensure_map_writer();
   if (wait_for_ack) {
     auto live = impl_->wait_daemons(impl_->options.discovery_timeout_s, impl_->options.daemon);
     if (live.empty()) throw ClientError(impl_->no_daemon_message(impl_->options.daemon));
-    impl_->wait_for_matches(impl_->map_writer, live.size(), false);
+    impl_->wait_for_matches(map_writer, live.size(), false);
   }
   if (version == 0) version = impl_->highest_known_version(map_id) + 1;
   wire::MapUpdate sample = to_wire_full_map(map_id, version, map);
   {
     std::lock_guard lock(impl_->maps_mutex);
     if (map_id.size() > kMaxIdLength) throw ClientError("map id '" + map_id + "' is longer than " + std::to_string(kMaxIdLength) + " characters");
-    if (!write_sample(impl_->map_writer, &sample)) throw ClientError("map '" + map_id + "' could not be written to DDS");
+    if (!write_sample(map_writer, &sample)) throw ClientError("map '" + map_id + "' could not be written to DDS");
     auto& local = impl_->local_maps[map_id];
     local.grid = map;
     local.version = version;
@@ -559,6 +629,7 @@ uint64_t Client::publish_map(const std::string& map_id, const GridMap& map, uint
 }
 
 uint64_t Client::publish_patch(const std::string& map_id, int col, int row, const GridMap& patch, bool wait_for_ack) {
+  dds::DataWriter* map_writer = impl_->ensure_map_writer();
   uint64_t version = 0;
   {
     std::lock_guard lock(impl_->maps_mutex);
@@ -577,7 +648,7 @@ uint64_t Client::publish_patch(const std::string& map_id, int col, int row, cons
     const uint64_t base = it->second.version;
     version = base + 1;
     wire::MapUpdate sample = to_wire_patch(map_id, version, base, col, row, patch);
-    if (!write_sample(impl_->map_writer, &sample)) throw ClientError("map '" + map_id + "' patch could not be written to DDS");
+    if (!write_sample(map_writer, &sample)) throw ClientError("map '" + map_id + "' patch could not be written to DDS");
     for (int r = 0; r < patch.height; ++r) {
       std::copy_n(patch.traversability.begin() + static_cast<std::ptrdiff_t>(r) * patch.width, patch.width,
                   grid.traversability.begin() + static_cast<std::ptrdiff_t>(grid.index(col, row + r)));
@@ -609,6 +680,7 @@ bool Client::wait_for_map_version(const std::string& map_id, uint64_t version, d
 
 PlanHandle Client::plan(PlanRequest request, std::function<void(const Solution&)> on_solution,
                         std::function<void(const StatusUpdate&)> on_status) {
+  impl_->ensure_planning_endpoints();
   const std::string daemon = impl_->pick_daemon();
   std::size_t live = 0;
   {
@@ -616,7 +688,7 @@ PlanHandle Client::plan(PlanRequest request, std::function<void(const Solution&)
     live = impl_->live_daemons_locked().size();
     if (request.request_id.empty()) request.request_id = impl_->options.client_id + "-" + std::to_string(impl_->next_request++);
   }
-  impl_->wait_for_matches(impl_->request_writer, live, true);
+  impl_->wait_for_matches(impl_->request_writer.load(), live, true);
 
   auto state = std::make_shared<PlanHandle::State>();
   state->request_id = request.request_id;
@@ -642,7 +714,7 @@ PlanHandle Client::plan(PlanRequest request, std::function<void(const Solution&)
   }
   state->sent = Clock::now();
   wire::PlanRequest sample = to_wire_request(request, impl_->options.client_id, daemon);
-  if (!write_sample(impl_->request_writer, &sample)) {
+  if (!write_sample(impl_->request_writer.load(), &sample)) {
     std::lock_guard lock(impl_->mutex);
     impl_->requests.erase(id);
     throw ClientError("request " + id + " could not be written to DDS");
@@ -653,6 +725,7 @@ PlanHandle Client::plan(PlanRequest request, std::function<void(const Solution&)
 }
 
 void Client::cancel(const std::string& request_id) {
+  impl_->ensure_planning_endpoints();
   wire::PlanCancel sample;
   sample.request_id(request_id);
   sample.client_id(impl_->options.client_id);

@@ -66,6 +66,11 @@ expect 2 "unknown model" -- "$BIGHA" plan --model submarine
 expect 2 "unknown option" -- "$BIGHA" plan --frobnicate
 expect 2 "required with --map" -- "$BIGHA" plan --map "$DATA/maps/street/Berlin_0_1024.map"
 expect 2 "--max-expansions: '-5'" -- "$BIGHA" plan --max-expansions -5
+expect 2 "--security applies only with --daemon" -- "$BIGHA" plan --security "$TMP"
+# Secure mode with an incomplete folder fails before joining any DDS domain (builds with the client).
+if ! "$BIGHA" status --help 2>&1 | grep -q "no DDS client"; then
+  expect 4 "identity_ca.pem is missing" -- "$BIGHA" status --security "$TMP" --domain-id 232 --timeout 1
+fi
 
 echo "cli: $pass passed, $failures failed"
 [ "$failures" -eq 0 ]

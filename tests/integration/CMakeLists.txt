@@ -15,6 +15,9 @@ bigha_warnings(bigha_itest_support)
 
 set(BIGHA_ITEST_NEXT_DOMAIN 101)
 function(bigha_integration_test name)
+  if(BIGHA_ITEST_NEXT_DOMAIN GREATER 106)
+    message(FATAL_ERROR "DDS domains 107-109 belong to integration.security: give test_${name} another domain id")
+  endif()
   add_executable(bigha_itest_${name} test_${name}.cpp)
   target_link_libraries(bigha_itest_${name} PRIVATE bigha_itest_support bigha_client bigha_core GTest::gtest)
   target_compile_definitions(bigha_itest_${name} PRIVATE BIGHA_DATA_DIR="${BIGHA_DATA_DIR}")
@@ -34,6 +37,23 @@ bigha_integration_test(cancel_replace)   # domain 103
 bigha_integration_test(map_stream)       # domain 104
 bigha_integration_test(late_join)        # domain 105
 bigha_integration_test(pool)             # domain 106
+
+# Secure mode (DDS Security, issue 7): domains 107-109. A fixture makes the test PKI in the build tree
+# (scripts/make_security_ca.sh; keys never leave the build folder).
+set(BIGHA_SECURITY_TEST_DIR ${CMAKE_CURRENT_BINARY_DIR}/security)
+add_test(NAME integration.security_ca
+         COMMAND ${PROJECT_SOURCE_DIR}/scripts/make_security_ca.sh ${BIGHA_SECURITY_TEST_DIR})
+set_tests_properties(integration.security_ca PROPERTIES
+  FIXTURES_SETUP bigha_security_ca LABELS "integration;security" TIMEOUT 60)
+add_executable(bigha_itest_security test_security.cpp)
+target_link_libraries(bigha_itest_security PRIVATE bigha_itest_support bigha_client bigha_idl bigha_core GTest::gtest)
+bigha_warnings(bigha_itest_security)
+add_test(NAME integration.security COMMAND bigha_itest_security)
+set_tests_properties(integration.security PROPERTIES
+  ENVIRONMENT "BIGHA_DOMAIN_ID=107;SKIP_DEFAULT_XML_FILE=1;BIGHA_TEST_SECURITY_DIR=${BIGHA_SECURITY_TEST_DIR}"
+  FIXTURES_REQUIRED bigha_security_ca
+  LABELS "integration;security"
+  TIMEOUT 90)
 
 # Fault tests (issue 6): each its own DDS domain (181-185), each under 60 s.
 add_executable(bigha_fault_client_helper fault_client_helper.cpp)

@@ -78,19 +78,25 @@ DaemonProcess::DaemonProcess(const std::string& config_text, std::vector<std::st
   }
 }
 
-int DaemonProcess::terminate(std::chrono::milliseconds timeout) {
+int DaemonProcess::wait_exit(std::chrono::milliseconds timeout) {
   if (pid_ <= 0) return -1;
-  kill(pid_, SIGTERM);
   const auto until = std::chrono::steady_clock::now() + timeout;
   int status = 0;
-  while (std::chrono::steady_clock::now() < until) {
-    const pid_t r = waitpid(pid_, &status, WNOHANG);
-    if (r == pid_) {
+  while (true) {
+    if (waitpid(pid_, &status, WNOHANG) == pid_) {
       pid_ = -1;
       return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
     }
+    if (std::chrono::steady_clock::now() >= until) return -1;
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
+}
+
+int DaemonProcess::terminate(std::chrono::milliseconds timeout) {
+  if (pid_ <= 0) return -1;
+  kill(pid_, SIGTERM);
+  if (const int status = wait_exit(timeout); status != -1) return status;
+  int status = 0;
   kill(pid_, SIGKILL);
   waitpid(pid_, &status, 0);
   pid_ = -1;

@@ -32,6 +32,9 @@ class DaemonProcess {
 
   // Sends SIGTERM and waits; returns the exit status, or -1 if it had to be killed.
   int terminate(std::chrono::milliseconds timeout = std::chrono::seconds(10));
+  // Waits until the daemon exits by itself (a start-up failure); returns its exit status, or -1 if it
+  // still runs after `timeout`.
+  int wait_exit(std::chrono::milliseconds timeout);
   // SIGKILL (a crash): no goodbye on DDS, shared memory segments left behind.
   void kill_hard();
   bool running() const { return pid_ > 0; }

@@ -31,6 +31,12 @@ struct ClientOptions {
   std::string client_id;          // empty: "<host>-<pid>-<n>"
   double discovery_timeout_s = 10.0;  // how long plan() and publish_map() wait for a daemon
   double answer_timeout_s = 10.0;     // how long a request may wait for its first status
+  // Secure mode (DDS Security) when not empty: the folder with this participant's identity_ca.pem,
+  // permissions_ca.pem, governance.p7s, permissions.p7s, cert.pem and key.pem (relative: from the
+  // working directory; scripts/make_security_ca.sh makes a test set). Such a client sees only daemons
+  // in secure mode under the same identity CA, and may plan or publish maps only as far as its
+  // permissions grant: plan() and publish_map() throw ClientError for what they do not.
+  std::string security_dir;
 };
 
 // Lifecycle of a request; kTimedOut is the client's own verdict when no daemon answered, or when the
@@ -136,6 +142,9 @@ class Client {
 
   const std::string& client_id() const;
   int domain_id() const;
+  // Secure mode: the subject of this client's certificate (RFC 2253, e.g. "CN=planner,O=bigha test");
+  // empty otherwise.
+  const std::string& security_subject() const;
 
   // The live daemons of the pool (seen within three of their status periods), waiting up to
   // `timeout_s` for at least one. Empty if none answered.
@@ -144,7 +153,8 @@ class Client {
   // Publishes a full map as `version` (0: one above the highest version any daemon reports) and
   // returns the version. With wait_for_ack, first waits for the pool's daemons (ClientError when none
   // is found) and then until they acknowledged the map. Late-joining daemons get it too (transient
-  // local), as long as this Client lives.
+  // local), as long as this Client lives. In secure mode, ClientError when the permissions do not let
+  // this participant publish bigha/map_update (also from publish_patch).
   uint64_t publish_map(const std::string& map_id, const GridMap& map, uint64_t version = 0, bool wait_for_ack = true);
   // Publishes a rectangular patch over the current version of a map this Client published; its
   // upper-left cell is (col, row). Returns the new version.
@@ -153,7 +163,8 @@ class Client {
   bool wait_for_map_version(const std::string& map_id, uint64_t version, double timeout_s) const;
 
   // Sends a request and returns at once. on_solution and on_status run on a DDS thread.
-  // Throws ClientError when no daemon of the pool is found within discovery_timeout_s.
+  // Throws ClientError when no daemon of the pool is found within discovery_timeout_s, or in secure
+  // mode when the permissions do not let this participant plan.
   PlanHandle plan(PlanRequest request, std::function<void(const Solution&)> on_solution = {},
                   std::function<void(const StatusUpdate&)> on_status = {});
   // Asks the daemon to cancel; the handle then ends as kCanceled (unless it already ended).

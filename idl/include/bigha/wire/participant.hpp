@@ -1,7 +1,8 @@
 #pragma once
 // THE one factory of DDS participants in bigha. Every participant uses loopback-only transports:
 // no builtin transports (they multicast discovery on every interface), shared memory with a segment
-// big enough for a 1000 x 1000 two-layer map, and UDPv4 restricted to 127.0.0.1.
+// big enough for a 1000 x 1000 two-layer map, and UDPv4 restricted to 127.0.0.1. With a security
+// directory it is a DDS Security participant (secure mode): authenticated, access-controlled, encrypted.
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -21,7 +22,16 @@ struct ParticipantConfig {
   uint32_t udp_buffer_bytes = 4u * 1024u * 1024u;
   // The only interface UDP may use. Loopback unless a deployment (docker/README.md) names another.
   std::string udp_interface = "127.0.0.1";
+  // Secure mode (DDS Security) when not empty: a folder with identity_ca.pem, permissions_ca.pem,
+  // governance.p7s, permissions.p7s, cert.pem and key.pem (scripts/make_security_ca.sh makes a test
+  // set). Relative paths are taken from the working directory. Only participants authenticated by the
+  // same identity CA and allowed by the signed permissions then match; every message is encrypted.
+  std::string security_dir;
 };
+
+// The files a security directory must hold, in the order they are checked.
+inline constexpr const char* kSecurityFiles[] = {"identity_ca.pem", "permissions_ca.pem", "governance.p7s",
+                                                 "permissions.p7s", "cert.pem", "key.pem"};
 
 // Deletes the participant and everything it created.
 struct ParticipantDeleter {
@@ -29,8 +39,15 @@ struct ParticipantDeleter {
 };
 using ParticipantPtr = std::unique_ptr<eprosima::fastdds::dds::DomainParticipant, ParticipantDeleter>;
 
-// Throws std::runtime_error with a message naming the domain id when Fast DDS refuses.
+// Throws std::runtime_error with a message naming the domain id when Fast DDS refuses. In secure mode
+// it first checks that the six files are readable (the message names the first that is not), and when
+// Fast DDS refuses the identity or the permissions, the message carries its reasons (a certificate not
+// signed by the identity CA, expired, a bad signature on the governance or permissions, no grant...).
 ParticipantPtr create_participant(const ParticipantConfig& config);
+
+// The subject of the certificate (cert.pem) of a security directory in RFC 2253 form, as the
+// permissions' grants name it (e.g. "CN=daemon,O=bigha test"). Throws std::runtime_error.
+std::string security_subject(const std::string& security_dir);
 
 // The domain id from the environment variable BIGHA_DOMAIN_ID, else `fallback`. Throws
 // std::invalid_argument when the variable is set but not an integer in 0..232.
