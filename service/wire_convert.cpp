@@ -52,6 +52,7 @@ wire::PlanSolution to_wire_solution(const std::string& daemon, const std::string
   s.expansions_backward(e.expansions_backward);
   s.elapsed_ms(e.elapsed_ms);
   s.map_version(map_version);
+  s.path_states_planned(static_cast<uint32_t>(std::min<std::size_t>(n, UINT32_MAX)));
   return s;
 }
 

@@ -84,6 +84,7 @@ Solution from_wire(const wire::PlanSolution& s) {
   out.expansions_backward = s.expansions_backward();
   out.elapsed_ms = s.elapsed_ms();
   out.map_version = s.map_version();
+  out.path_states_planned = s.path_states_planned();
   return out;
 }
 

@@ -62,6 +62,7 @@ TEST(PlanLifecycle, RequestOnShippedMapSucceedsWithValidPaths) {
     previous_cost = s.cost;
     ASSERT_GE(s.path.size(), 2u);
     ASSERT_EQ(s.times_s.size(), s.path.size());
+    EXPECT_EQ(s.path_states_planned, s.path.size()) << "below limits.max_path_states nothing is thinned";
     EXPECT_NEAR(s.path.front()[0], request.problem.start[0], 1e-6);
     EXPECT_NEAR(s.path.front()[1], request.problem.start[1], 1e-6);
     const auto& end = s.path.back();

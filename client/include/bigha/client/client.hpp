@@ -74,6 +74,9 @@ struct Solution {
   uint64_t expansions_forward = 0, expansions_backward = 0;
   double elapsed_ms = 0;
   uint64_t map_version = 0;
+  // The planned path's states: more than path.size() when the daemon thinned the path to its
+  // limits.max_path_states (evenly, keeping the first and last state).
+  uint32_t path_states_planned = 0;
 };
 
 struct StatusUpdate {

@@ -1,0 +1,40 @@
+// The daemon's conversion of solutions to the wire: paths beyond limits.max_path_states are thinned
+// evenly, keeping the first and the last state, and the sample says how many states were planned.
+#include "wire_convert.hpp"
+
+#include <gtest/gtest.h>
+
+namespace {
+
+using namespace bigha;
+
+PlanSolutionEvent path_of(std::size_t n) {
+  PlanSolutionEvent e;
+  e.cost = 12.5;
+  for (std::size_t i = 0; i < n; ++i) {
+    e.path.push_back({static_cast<double>(i), 0.0, 0.0});
+    e.times_s.push_back(0.05 * static_cast<double>(i));
+  }
+  return e;
+}
+
+TEST(WireConvert, LongPathsAreThinnedAndSaySo) {
+  const wire::PlanSolution s = service::to_wire_solution("d", "r", "c", 0, 3, path_of(101), 11);
+  ASSERT_EQ(s.path().size(), 11u);
+  EXPECT_EQ(s.path_states_planned(), 101u);
+  EXPECT_EQ(s.path().front().state()[0], 0.0);
+  EXPECT_EQ(s.path().back().state()[0], 100.0);
+  EXPECT_EQ(s.path()[5].state()[0], 50.0) << "evenly thinned";
+  EXPECT_DOUBLE_EQ(s.path()[5].time_s(), 2.5);
+  EXPECT_EQ(s.client_id(), "c");
+  EXPECT_EQ(s.map_version(), 3u);
+}
+
+TEST(WireConvert, ShortPathsAreSentWhole) {
+  const wire::PlanSolution s = service::to_wire_solution("d", "r", "c", 0, 3, path_of(7), 11);
+  ASSERT_EQ(s.path().size(), 7u);
+  EXPECT_EQ(s.path_states_planned(), 7u);
+  for (std::size_t i = 0; i < 7; ++i) EXPECT_EQ(s.path()[i].state()[0], static_cast<double>(i));
+}
+
+}  // namespace
