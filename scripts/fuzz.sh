@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets of fuzz/ (clang, -fsanitize=fuzzer,address,undefined) in build/fuzz and
-# runs each for SECONDS (default 60) over a copy of its seed corpus fuzz/corpus/<target>/, one target
-# at a time. Prints executions per second per target (libFuzzer's final stats) and exits non-zero if
-# any target crashed, hung (-timeout=10), ran out of memory (-rss_limit_mb=2048) or broke a contract;
-# the crashing inputs are kept in build/fuzz/artifacts/ (reproduce: build/fuzz/fuzz/<target> <file>).
+# runs each for SECONDS (default 60) over a copy of its seed corpus fuzz/corpus/<target>/,
+# BIGHA_FUZZ_JOBS targets at a time (default 1). Prints executions per second per target (libFuzzer's
+# final stats) and exits non-zero if any target crashed, hung (-timeout=10), ran out of memory
+# (-rss_limit_mb=2048) or broke a contract; the crashing inputs are kept in build/fuzz/artifacts/
+# (reproduce: build/fuzz/fuzz/<target> <file>).
 #   scripts/fuzz.sh [seconds_per_target]      BIGHA_FUZZ_TARGETS="fuzz_png fuzz_npy" to run a subset
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -37,27 +38,45 @@ mkdir -p "$WORK/tmp" "$ARTIFACTS"
 export TMPDIR=$WORK/tmp  # the loaders' scratch files (fuzz_support.hpp)
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:new_delete_type_mismatch=0}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
-failed=()
-summary=()
-for t in $TARGETS; do
-  bin=$BUILD/fuzz/$t
-  [ -x "$bin" ] || { echo "fuzz: $bin was not built"; failed+=("$t"); continue; }
+# One target: its log, summary line and exit status go to $WORK/<target>.{log,summary,rc}.
+run_target() {
+  local t=$1 bin=$BUILD/fuzz/$1 rc=0
+  if [ ! -x "$bin" ]; then
+    echo "fuzz: $bin was not built"
+    echo 1 > "$WORK/$t.rc"
+    printf '%-16s not built\n' "$t" > "$WORK/$t.summary"
+    return
+  fi
   cp -r "fuzz/corpus/$t" "$WORK/$t.corpus"
   echo "== $t: ${SECONDS_PER_TARGET} s over $(ls "$WORK/$t.corpus" | wc -l) seeds"
-  rc=0
   "$bin" "$WORK/$t.corpus" -max_total_time="$SECONDS_PER_TARGET" -timeout=10 -rss_limit_mb=2048 \
     -print_final_stats=1 -artifact_prefix="$ARTIFACTS/$t-" > "$WORK/$t.log" 2>&1 || rc=$?
+  local runs rate rss
   runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$WORK/$t.log")
   rate=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$WORK/$t.log")
   rss=$(sed -n 's/^stat::peak_rss_mb: *//p' "$WORK/$t.log")
   if [ "$rc" -ne 0 ]; then
-    failed+=("$t")
     echo "fuzz: $t FAILED (exit $rc); the end of its log ($WORK/$t.log):"
     tail -40 "$WORK/$t.log"
     ls "$ARTIFACTS"/"$t"-* 2>/dev/null || true
   fi
-  summary+=("$(printf '%-16s %10s exec/s %10s runs %6s MB peak RSS  %s' "$t" "${rate:-?}" "${runs:-?}" "${rss:-?}" \
-    "$([ "$rc" -eq 0 ] && echo ok || echo FAILED)")")
+  printf '%-16s %10s exec/s %10s runs %6s MB peak RSS  %s\n' "$t" "${rate:-?}" "${runs:-?}" "${rss:-?}" \
+    "$([ "$rc" -eq 0 ] && echo ok || echo FAILED)" > "$WORK/$t.summary"
+  echo "$rc" > "$WORK/$t.rc"
+}
+
+# BIGHA_FUZZ_JOBS targets at a time (default 1: exec/s figures are per core).
+PARALLEL=${BIGHA_FUZZ_JOBS:-1}
+for t in $TARGETS; do
+  while [ "$(jobs -rp | wc -l)" -ge "$PARALLEL" ]; do wait -n || true; done
+  run_target "$t" &
+done
+wait
+failed=()
+summary=()
+for t in $TARGETS; do
+  summary+=("$(cat "$WORK/$t.summary")")
+  [ "$(cat "$WORK/$t.rc" 2>/dev/null || echo 1)" -eq 0 ] || failed+=("$t")
 done
 echo "== fuzz summary (${SECONDS_PER_TARGET} s per target)"
 printf '%s\n' "${summary[@]}"
