@@ -1,4 +1,4 @@
-# Google Benchmark binaries (bench/bigha_bench) and the experiment runner.
+# Google Benchmark binaries (bench/bigha_bench), the experiment runner and the closed-loop simulator.
 add_executable(bigha_bench bigha_bench.cpp)
 target_link_libraries(bigha_bench PRIVATE bigha_core benchmark::benchmark)
 target_compile_definitions(bigha_bench PRIVATE BIGHA_DATA_DIR="${BIGHA_DATA_DIR}")
@@ -8,3 +8,7 @@ target_link_libraries(bigha-bi-compare PRIVATE bigha_core)
 bigha_warnings(bigha-bi-compare)
 add_subdirectory(sst)
 add_subdirectory(experiments)
+# The closed-loop driving study needs the client library and a daemon to start.
+if(TARGET bigha_client AND TARGET bighad AND TARGET bigha_child_daemon)
+  add_subdirectory(closed_loop)
+endif()

@@ -24,25 +24,32 @@ struct SampledProblem {
 // standard libraries, and problem sets must be reproducible everywhere).
 inline double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
 
+using StateFilter = std::function<bool(const std::vector<double>&)>;
+
+// One state of `model` drawn uniformly over the map (heading uniform; the kinodynamic car's speed
+// 2..5 m/s forward), drawn again until the footprint (`fast`'s) is free and `accept` (optional)
+// takes it. Loops forever on a map without such a state.
+inline std::vector<double> sample_free_state(std::mt19937_64& rng, const FastCollisionChecker& fast,
+                                             const std::string& model, const StateFilter& accept = {}) {
+  const GridMap& g = fast.map().grid;
+  const int dim = model_state_dim(model);
+  while (true) {
+    std::vector<double> s(static_cast<std::size_t>(dim), 0.0);
+    s[0] = g.origin_x_m + uniform01(rng) * g.width_m();
+    s[1] = g.origin_y_m + uniform01(rng) * g.height_m();
+    if (dim >= 3) s[2] = -kPi + uniform01(rng) * kTwoPi;
+    if (model == "kinodynamic_car") s[3] = 2.0 + uniform01(rng) * 3.0;  // 2..5 m/s forward
+    const bool free = dim == 2 ? g.is_free_point(s[0], s[1]) : fast.is_free(s[0], s[1], s[2]);
+    if (free && (!accept || accept(s))) return s;
+  }
+}
+
 inline std::vector<SampledProblem> sample_problems(const MapSnapshotPtr& map, const std::string& model, int count,
                                                    uint64_t seed, double min_distance_m = 20.0,
-                                                   Footprint footprint = {},
-                                                   const std::function<bool(const std::vector<double>&)>& accept = {}) {
+                                                   Footprint footprint = {}, const StateFilter& accept = {}) {
   std::mt19937_64 rng(seed);
   const FastCollisionChecker fast(map, footprint);
-  const GridMap& g = map->grid;
-  const int dim = model_state_dim(model);
-  auto draw = [&]() {
-    while (true) {
-      std::vector<double> s(static_cast<std::size_t>(dim), 0.0);
-      s[0] = g.origin_x_m + uniform01(rng) * g.width_m();
-      s[1] = g.origin_y_m + uniform01(rng) * g.height_m();
-      if (dim >= 3) s[2] = -kPi + uniform01(rng) * kTwoPi;
-      if (model == "kinodynamic_car") s[3] = 2.0 + uniform01(rng) * 3.0;  // 2..5 m/s forward
-      const bool free = dim == 2 ? g.is_free_point(s[0], s[1]) : fast.is_free(s[0], s[1], s[2]);
-      if (free && (!accept || accept(s))) return s;
-    }
-  };
+  auto draw = [&]() { return sample_free_state(rng, fast, model, accept); };
   std::vector<SampledProblem> out;
   for (int i = 0; i < count; ++i) {
     SampledProblem p{i, draw(), {}};

@@ -7,10 +7,14 @@ protobuf_generate(TARGET bigha_experiments_proto LANGUAGE cpp APPEND_PATH
 target_include_directories(bigha_experiments_proto SYSTEM PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(bigha_experiments_proto PUBLIC protobuf::libprotobuf)
 
+# JSON lines, progress / durations and the machine's description; also used by bench/closed_loop.
+add_library(bigha_bench_support STATIC json_line.cpp machine_info.cpp progress.cpp)
+bigha_warnings(bigha_bench_support)
+
 add_executable(bigha-experiments
-  main.cpp study_loader.cpp study_data.cpp problem_file.cpp json_line.cpp results_file.cpp
-  machine_info.cpp progress.cpp run_one.cpp run_command.cpp sample_command.cpp)
-target_link_libraries(bigha-experiments PRIVATE bigha_core bigha_experiments_proto Threads::Threads)
+  main.cpp study_loader.cpp study_data.cpp problem_file.cpp results_file.cpp
+  run_one.cpp run_command.cpp sample_command.cpp)
+target_link_libraries(bigha-experiments PRIVATE bigha_core bigha_experiments_proto bigha_bench_support Threads::Threads)
 target_compile_definitions(bigha-experiments PRIVATE
   BIGHA_DEFAULT_DATA_DIR="${BIGHA_DATA_DIR}" BIGHA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 if(TARGET bigha_sst)

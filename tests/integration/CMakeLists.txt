@@ -7,7 +7,7 @@ add_library(bigha_fault_support STATIC fault_support.cpp)
 target_link_libraries(bigha_fault_support PUBLIC bigha_client bigha_core)
 bigha_warnings(bigha_fault_support)
 add_library(bigha_itest_support STATIC daemon_process.cpp itest_main.cpp)
-target_link_libraries(bigha_itest_support PUBLIC bigha_client bigha_core bigha_fault_support GTest::gtest)
+target_link_libraries(bigha_itest_support PUBLIC bigha_client bigha_core bigha_fault_support bigha_child_daemon GTest::gtest)
 target_compile_definitions(bigha_itest_support PRIVATE BIGHA_BIGHAD_PATH="$<TARGET_FILE:bighad>"
                                                        BIGHA_DATA_DIR="${BIGHA_DATA_DIR}")
 add_dependencies(bigha_itest_support bighad)

@@ -1,14 +1,8 @@
 #include "daemon_process.hpp"
 
-#include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
+#include <cstdio>
 #include <cstdlib>
-#include <fstream>
 #include <sstream>
-#include <stdexcept>
-#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -49,75 +43,27 @@ std::string test_config(const std::string& name, int slots, int queue_bound, boo
   return c.str();
 }
 
-DaemonProcess::DaemonProcess(const std::string& config_text, std::vector<std::string> extra_args) {
-  char tmpl[] = "/tmp/bigha_itest_XXXXXX";
-  if (mkdtemp(tmpl) == nullptr) throw std::runtime_error("mkdtemp failed");
-  dir_ = tmpl;
-  {
-    std::ofstream(dir_ + "/bighad.pbtxt") << config_text;
-  }
+namespace {
+
+std::string bighad_binary() {
   const char* override_path = std::getenv("BIGHA_TEST_BIGHAD");
-  const std::string binary = override_path && *override_path ? override_path : BIGHA_BIGHAD_PATH;
-  std::vector<std::string> args = {binary, "--config", dir_ + "/bighad.pbtxt", "--domain-id", std::to_string(test_domain_id())};
-  args.insert(args.end(), extra_args.begin(), extra_args.end());
-  const std::string log_path = dir_ + "/bighad.log";
-  pid_ = fork();
-  if (pid_ < 0) throw std::runtime_error("fork failed");
-  if (pid_ == 0) {
-    FILE* log = std::fopen(log_path.c_str(), "w");
-    if (log != nullptr) {
-      dup2(fileno(log), STDOUT_FILENO);
-      dup2(fileno(log), STDERR_FILENO);
-    }
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    execv(argv[0], argv.data());
-    std::perror("execv bighad");
-    _exit(127);
-  }
+  return override_path && *override_path ? override_path : BIGHA_BIGHAD_PATH;
 }
+
+}  // namespace
+
+DaemonProcess::DaemonProcess(const std::string& config_text, std::vector<std::string> extra_args)
+    : child_(bighad_binary(), config_text, test_domain_id(), "bigha_itest", extra_args) {}
 
 int DaemonProcess::terminate(std::chrono::milliseconds timeout) {
-  if (pid_ <= 0) return -1;
-  kill(pid_, SIGTERM);
-  const auto until = std::chrono::steady_clock::now() + timeout;
-  int status = 0;
-  while (std::chrono::steady_clock::now() < until) {
-    const pid_t r = waitpid(pid_, &status, WNOHANG);
-    if (r == pid_) {
-      pid_ = -1;
-      return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  kill(pid_, SIGKILL);
-  waitpid(pid_, &status, 0);
-  pid_ = -1;
-  return -1;
-}
-
-void DaemonProcess::kill_hard() {
-  if (pid_ <= 0) return;
-  kill(pid_, SIGKILL);
-  int status = 0;
-  waitpid(pid_, &status, 0);
-  pid_ = -1;
+  if (!running()) return -1;
+  return child_.terminate(timeout);
 }
 
 DaemonProcess::~DaemonProcess() {
   terminate();
   if (::testing::Test::HasFailure()) std::fprintf(stderr, "---- bighad log ----\n%s---- end of log ----\n", log().c_str());
-  std::remove((dir_ + "/bighad.pbtxt").c_str());
-  std::remove((dir_ + "/bighad.log").c_str());
-  rmdir(dir_.c_str());
-}
-
-std::string DaemonProcess::log() const {
-  std::ifstream in(dir_ + "/bighad.log");
-  std::ostringstream out;
-  out << in.rdbuf();
-  return out.str();
+  child_.remove_files();
 }
 
 ClientOptions test_client_options(const std::string& daemon, const std::string& pool) {

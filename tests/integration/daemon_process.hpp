@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "bigha/client/client.hpp"
+#include "child_daemon.hpp"
 
 namespace bigha::itest {
 
@@ -24,23 +25,24 @@ std::string test_config(const std::string& name, int slots, int queue_bound, boo
 
 class DaemonProcess {
  public:
-  // Writes the configuration to a temporary file and starts bighad on the test's domain.
+  // Writes the configuration to a temporary file and starts bighad ($BIGHA_TEST_BIGHAD, else the
+  // built one) on the test's domain.
   explicit DaemonProcess(const std::string& config_text, std::vector<std::string> extra_args = {});
-  ~DaemonProcess();
+  ~DaemonProcess();  // terminates it; prints its log if the test failed
   DaemonProcess(const DaemonProcess&) = delete;
   DaemonProcess& operator=(const DaemonProcess&) = delete;
 
-  // Sends SIGTERM and waits; returns the exit status, or -1 if it had to be killed.
+  // Sends SIGTERM and waits; returns the exit status, or -1 if it had to be killed or had already
+  // ended.
   int terminate(std::chrono::milliseconds timeout = std::chrono::seconds(10));
   // SIGKILL (a crash): no goodbye on DDS, shared memory segments left behind.
-  void kill_hard();
-  bool running() const { return pid_ > 0; }
-  pid_t pid() const { return pid_; }
-  std::string log() const;
+  void kill_hard() { child_.kill_hard(); }
+  bool running() const { return child_.pid() > 0; }
+  pid_t pid() const { return child_.pid(); }
+  std::string log() const { return child_.log(); }
 
  private:
-  pid_t pid_ = -1;
-  std::string dir_;
+  support::ChildDaemon child_;
 };
 
 // Client options for tests: this test's domain, short time-outs.

@@ -4,9 +4,7 @@
 //
 // Ground truth comes from a monitor participant of its own that reads every bigha/plan_status and
 // bigha/plan_solution sample of the pool, independently of the client library's bookkeeping.
-#include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
+#include <sys/types.h>
 
 #include <algorithm>
 #include <atomic>
@@ -44,6 +42,7 @@
 #include "bigha/wire/bighaPubSubTypes.h"
 #include "bigha/wire/participant.hpp"
 #include "bigha/wire/topics.hpp"
+#include "child_daemon.hpp"
 
 #ifndef BIGHA_BIGHAD_PATH
 #define BIGHA_BIGHAD_PATH "bighad"
@@ -104,90 +103,16 @@ long rss_kib(pid_t pid) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// The daemon under test, as a child process with its log in a temporary folder.
-class Daemon {
- public:
-  Daemon(const Options& o, int domain) {
-    char tmpl[] = "/tmp/bigha_soak_XXXXXX";
-    if (mkdtemp(tmpl) == nullptr) throw std::runtime_error("mkdtemp failed");
-    dir_ = tmpl;
-    std::ofstream(dir_ + "/bighad.pbtxt")
-        << "name: \"soak\" pool: \"default\" slots: " << o.slots << " queue_bound: " << o.queue_bound << "\n"
-        << "limits { max_map_cells: 4194304 max_maps: 8 max_path_states: 20000 max_expansions: 1000000 "
-           "max_deadline_ms: 10000 max_id_length: 128 }\n"
-        << "defaults { max_expansions_per_direction: 20000 deadline_ms: 500 }\n"
-        << "status_period_s: 0.5 log_level: \"info\"\n";
-    const std::string log = dir_ + "/bighad.log";
-    const std::string config = dir_ + "/bighad.pbtxt";
-    const std::string domain_text = std::to_string(domain);
-    pid_ = fork();
-    if (pid_ < 0) throw std::runtime_error("fork failed");
-    if (pid_ == 0) {
-      FILE* f = std::fopen(log.c_str(), "w");
-      if (f != nullptr) {
-        dup2(fileno(f), STDOUT_FILENO);
-        dup2(fileno(f), STDERR_FILENO);
-      }
-      execl(o.bighad.c_str(), o.bighad.c_str(), "--config", config.c_str(), "--domain-id", domain_text.c_str(),
-            static_cast<char*>(nullptr));
-      std::perror("execl bighad");
-      _exit(127);
-    }
-  }
-  ~Daemon() {
-    if (pid_ > 0) {
-      kill(pid_, SIGKILL);
-      waitpid(pid_, nullptr, 0);
-    }
-  }
-  pid_t pid() const { return pid_; }
-  // True while running; once it exited, records how.
-  bool alive() {
-    if (pid_ <= 0) return false;
-    int status = 0;
-    if (waitpid(pid_, &status, WNOHANG) == pid_) {
-      exit_status_ = status;
-      pid_ = -1;
-      return false;
-    }
-    return true;
-  }
-  // SIGTERM, then waits up to `timeout`; returns the exit code (128 + signal when killed by one).
-  int terminate(std::chrono::milliseconds timeout) {
-    if (pid_ > 0) {
-      kill(pid_, SIGTERM);
-      const auto until = Clock::now() + timeout;
-      while (Clock::now() < until && alive()) std::this_thread::sleep_for(std::chrono::milliseconds(10));
-      if (pid_ > 0) {
-        kill(pid_, SIGKILL);
-        int status = 0;
-        waitpid(pid_, &status, 0);
-        exit_status_ = status;
-        pid_ = -1;
-        return -1;
-      }
-    }
-    if (!exit_status_) return -1;
-    return WIFEXITED(*exit_status_) ? WEXITSTATUS(*exit_status_) : 128 + WTERMSIG(*exit_status_);
-  }
-  std::string log() const {
-    std::ifstream in(dir_ + "/bighad.log");
-    std::ostringstream out;
-    out << in.rdbuf();
-    return out.str();
-  }
-  const std::string& dir() const { return dir_; }
-  void remove_files() {
-    std::remove((dir_ + "/bighad.pbtxt").c_str());
-    std::remove((dir_ + "/bighad.log").c_str());
-    rmdir(dir_.c_str());
-  }
-
- private:
-  pid_t pid_ = -1;
-  std::optional<int> exit_status_;
-  std::string dir_;
-};
+// The daemon under test: a child process (tests/support/child_daemon.hpp) on this configuration.
+std::string daemon_config(const Options& o) {
+  std::ostringstream c;
+  c << "name: \"soak\" pool: \"default\" slots: " << o.slots << " queue_bound: " << o.queue_bound << "\n"
+    << "limits { max_map_cells: 4194304 max_maps: 8 max_path_states: 20000 max_expansions: 1000000 "
+       "max_deadline_ms: 10000 max_id_length: 128 }\n"
+    << "defaults { max_expansions_per_direction: 20000 deadline_ms: 500 }\n"
+    << "status_period_s: 0.5 log_level: \"info\"\n";
+  return c.str();
+}
 
 // ---------------------------------------------------------------------------------------------
 // The map: the generated city plus one moving obstacle (a 1 m block) that slides along a street.
@@ -796,7 +721,7 @@ int run(const Options& o) {
   Tracker tracker;
   VersionStore versions(map);
   PathChecker checker(versions);
-  Daemon daemon(o, domain);
+  support::ChildDaemon daemon(o.bighad, daemon_config(o), domain, "bigha_soak");
   std::printf("soak: bighad pid %d on DDS domain %d, %d clients, %.0f s, %zu start/goal poses, %zu invalid kinds\n",
               daemon.pid(), domain, o.clients, o.duration_s, poses.size(), invalid.size());
   Monitor monitor(domain, tracker, checker);
