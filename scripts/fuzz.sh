@@ -75,7 +75,7 @@ wait
 failed=()
 summary=()
 for t in $TARGETS; do
-  summary+=("$(cat "$WORK/$t.summary")")
+  summary+=("$(cat "$WORK/$t.summary" 2>/dev/null || printf '%-16s no result' "$t")")
   [ "$(cat "$WORK/$t.rc" 2>/dev/null || echo 1)" -eq 0 ] || failed+=("$t")
 done
 echo "== fuzz summary (${SECONDS_PER_TARGET} s per target)"
