@@ -46,6 +46,9 @@ endfunction()
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(fcl 0.7 REQUIRED)
 find_package(PNG REQUIRED)
+find_package(yaml-cpp REQUIRED)  # target yaml-cpp (0.7: not namespaced); map.yaml as map_server reads it
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)  # PkgConfig::CAIRO: PNG pictures and their text
 find_package(Threads REQUIRED)
 find_package(GTest REQUIRED)
 

@@ -81,13 +81,13 @@ void bi_search(benchmark::State& state, const M& model, uint64_t budget, BiSched
 }
 
 KinematicCar berlin_car() {
-  return KinematicCar(berlin(), Footprint{}, {94.5, 19.5, 2.828}, {38.7, 81.6, 0.632}, GoalTolerance{});
+  return KinematicCar(berlin(), Footprint{}, {94.5, 82.9, -2.828}, {38.7, 20.8, -0.632}, GoalTolerance{});
 }
 KinodynamicCar race_car() {
-  return KinodynamicCar(race2(), Footprint{}, {5.6, 8.9, 1.584, 4.94}, {21.1, 46.1, 0.608, 4.52}, GoalTolerance{});
+  return KinodynamicCar(race2(), Footprint{}, {5.6, 42.3, -1.584, 4.94}, {21.1, 5.1, -0.608, 4.52}, GoalTolerance{});
 }
 Hovercraft berlin_hovercraft() {
-  return Hovercraft(berlin(), Footprint{}, {94.5, 19.5, 2.828, 0, 0, 0}, {38.7, 81.6, 0.632, 0, 0, 0}, GoalTolerance{});
+  return Hovercraft(berlin(), Footprint{}, {94.5, 82.9, -2.828, 0, 0, 0}, {38.7, 20.8, -0.632, 0, 0, 0}, GoalTolerance{});
 }
 
 void BM_Expand_KinematicCar_Berlin(benchmark::State& s) { expand_forward(s, berlin_car(), 20000); }

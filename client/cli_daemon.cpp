@@ -24,10 +24,12 @@ constexpr int kExitNoPath = 3;
 constexpr int kExitNoDaemon = 4;
 
 const char* kMapPublishUsage =
-    "usage: bigha map publish FILE --id ID [--resolution M_PER_CELL] [--version V] [--domain-id N]\n"
-    "                         [--pool POOL] [--timeout S] [--security DIR]\n"
+    "usage: bigha map publish FILE --id ID [--resolution M_PER_CELL] [--allow-unknown] [--version V]\n"
+    "                         [--domain-id N] [--pool POOL] [--timeout S] [--security DIR]\n"
     "Sends a map file (.map, .png, .pgm, .npy, .yaml) to the daemons of a pool and waits until they\n"
     "hold it. Without --version the map gets one above the newest version any daemon reports.\n"
+    "--allow-unknown: plans on this map may cross its unknown cells (a map.yaml's pixels between the\n"
+    "thresholds); by default they are obstacles.\n"
     "--security DIR: secure mode (DDS Security) with this participant's files (a map publisher's).\n";
 const char* kStatusUsage =
     "usage: bigha status [--domain-id N] [--pool POOL] [--timeout S] [--json] [--security DIR]\n"
@@ -118,7 +120,11 @@ void print_status(const StatusUpdate& u, bool json) {
 
 // The map the daemon plans on, when this machine can have it too (for the demo defaults and --png).
 MapSnapshotPtr local_copy_of_map(const PlanArgs& a) {
-  if (!a.map_path.empty()) return MapSnapshot::build(load_map(a.map_path, a.resolution_m), a.map_id);
+  if (!a.map_path.empty()) {
+    GridMap grid = load_map(a.map_path, a.resolution_m);
+    grid.allow_unknown = a.allow_unknown;
+    return MapSnapshot::build(std::move(grid), a.map_id);
+  }
   // The daemon's embedded configuration generates these with seed 7, as `bigha plan` does offline.
   if (a.map_id == "city") return MapSnapshot::build(generate_city_map(7), a.map_id);
   if (a.map_id == "terrain") return MapSnapshot::build(generate_terrain_map(7), a.map_id);
@@ -206,6 +212,7 @@ int run_plan(const std::vector<std::string>& words) {
 int run_map_publish(const std::vector<std::string>& words) {
   std::string file, id, pool = pool_from_env(), security_dir;
   double resolution_m = 0.1, timeout_s = 10.0;
+  bool allow_unknown = false;
   uint64_t version = 0;
   int domain_id = -1;
   for (std::size_t i = 0; i < words.size(); ++i) {
@@ -217,6 +224,7 @@ int run_map_publish(const std::vector<std::string>& words) {
     if (w == "--id") id = value();
     else if (w == "--resolution") resolution_m = parse_seconds("--resolution", value());
     else if (w == "--version") version = parse_unsigned("--version", value());
+    else if (w == "--allow-unknown") allow_unknown = true;
     else if (w == "--domain-id") domain_id = domain_from(value());
     else if (w == "--pool") pool = value();
     else if (w == "--timeout") timeout_s = parse_seconds("--timeout", value());
@@ -230,6 +238,7 @@ int run_map_publish(const std::vector<std::string>& words) {
   GridMap grid;
   try {
     grid = load_map(file, resolution_m);
+    grid.allow_unknown = allow_unknown;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bigha: %s\n", e.what());
     return kExitRefused;

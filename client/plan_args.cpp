@@ -41,7 +41,7 @@ uint64_t parse_count(const std::string& flag, const std::string& text) {
 }  // namespace
 
 std::string plan_usage() {
-  return R"(usage: bigha plan [--map FILE [--resolution M_PER_CELL] | --builtin city|terrain]
+  return R"(usage: bigha plan [--map FILE [--resolution M_PER_CELL] [--allow-unknown] | --builtin city|terrain]
                   [--model point2d|kinematic_car|kinodynamic_car|hovercraft]
                   [--start x,y,theta[,...]] [--goal x,y,theta[,...]]
                   [--tolerance ALONG_M,CROSS_M,HEADING_RAD[,SPEED_MPS]] [--footprint LENGTH_M,WIDTH_M]
@@ -51,8 +51,10 @@ std::string plan_usage() {
                   [--max-expansions N] [--max-total-expansions N] [--deadline-ms T]
                   [--png out.png] [--json]
                   [--daemon --map-id ID [--domain-id N] [--timeout S] [--security DIR]]
-States are in metres, radians and metres per second; x along map columns, y along rows, from the
-map's upper-left corner. Without --map the embedded generated map is used (no files needed) with
+States are in metres, radians and metres per second in REP 103: x east (right on the map's picture),
+y north (up), theta counter-clockwise from +x. The map's origin is its lower-left corner: map.yaml's
+`origin`, (0, 0) for .map, .png, .pgm and .npy files. Unknown cells of a map.yaml are obstacles unless
+--allow-unknown. Without --map the embedded generated map is used (no files needed) with
 its demo start and goal. --max-expansions is per direction (default 50000; 0 = unlimited).
 --security DIR plans through a daemon in secure mode (DDS Security) with the certificate, key, CAs
 and signed governance and permissions in DIR (scripts/make_security_ca.sh makes a test set).
@@ -76,6 +78,8 @@ PlanArgs parse_plan_args(const std::vector<std::string>& args) {
     } else if (flag == "--resolution") {
       a.resolution_m = parse_number(flag, value());
       if (a.resolution_m <= 0) throw UsageError("--resolution must be a positive number of metres per cell");
+    } else if (flag == "--allow-unknown") {
+      a.allow_unknown = true;
     } else if (flag == "--builtin") {
       a.builtin_map = value();
       if (a.builtin_map != "city" && a.builtin_map != "terrain") throw UsageError("--builtin takes city or terrain");

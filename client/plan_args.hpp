@@ -16,6 +16,7 @@ struct UsageError : std::runtime_error {
 struct PlanArgs {
   std::string map_path;           // --map FILE (empty: the embedded generated map)
   double resolution_m = 0.1;      // --resolution M_PER_CELL, for formats without one
+  bool allow_unknown = false;     // --allow-unknown: paths may cross the map's unknown cells
   std::string builtin_map = "city";  // which generated map when no --map: city | terrain
   bool daemon = false;            // --daemon: plan through bighad instead of in-process
   std::string map_id;             // --map-id ID (daemon mode)

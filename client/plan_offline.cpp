@@ -63,6 +63,7 @@ int run_offline_plan(PlanArgs a) {
   if (!a.map_path.empty()) {
     try {
       grid = load_map(a.map_path, a.resolution_m);
+      grid.allow_unknown = a.allow_unknown;
     } catch (const std::exception& e) {
       std::fprintf(stderr, "bigha: %s\n", e.what());
       return 1;

@@ -2,5 +2,5 @@
 file(GLOB BIGHA_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(bigha_core STATIC ${BIGHA_CORE_SOURCES})
 target_include_directories(bigha_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(bigha_core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE fcl PNG::PNG)
+target_link_libraries(bigha_core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE fcl PNG::PNG yaml-cpp PkgConfig::CAIRO)
 bigha_warnings(bigha_core)

@@ -18,6 +18,7 @@ FROM debian:12
 # Runtime libraries only: the same packages the set-up script installs, minus compilers and headers.
 RUN apt-get update -qq && apt-get install -y --no-install-recommends \
       libfastrtps2.9 libfastcdr1 fastdds-tools libfcl0.7 libspdlog1.10 libfmt9 libprotobuf32 libpng16-16 \
+      libyaml-cpp0.7 libcairo2 fonts-dejavu-core \
  && rm -rf /var/lib/apt/lists/*
 COPY --from=build /src/bigha/build/release/service/bighad /usr/local/bin/bighad
 COPY --from=build /src/bigha/build/release/client/bigha /usr/local/bin/bigha

@@ -43,12 +43,12 @@ if [ -d "$DATA/maps" ]; then
   "$BIGHA" map publish "$DATA/maps/street/Berlin_0_1024.map" --id berlin --resolution 0.1
   # --map gives the client its own copy of the map, to draw the PNG.
   "$BIGHA" plan --daemon --map-id berlin --map "$DATA/maps/street/Berlin_0_1024.map" \
-    --start 94.5,19.5,2.828 --goal 38.7,81.6,0.632 --png "$OUT/berlin.png"
+    --start 94.5,82.9,-2.828 --goal 38.7,20.8,-0.632 --png "$OUT/berlin.png"
   echo
   echo "== publish the race-2 off-road map with elevation (IGHAStar repository, BSD-3) and plan a kinodynamic car"
   "$BIGHA" map publish "$DATA/maps/offroad/race-2.npy" --id race-2 --resolution 0.1
   "$BIGHA" plan --daemon --map-id race-2 --map "$DATA/maps/offroad/race-2.npy" --model kinodynamic_car \
-    --start 5.6,8.9,1.584,4.94 --goal 21.1,46.1,0.608,4.52 --png "$OUT/race-2.png"
+    --start 5.6,42.3,-1.584,4.94 --goal 21.1,5.1,-0.608,4.52 --png "$OUT/race-2.png"
 else
   echo "(no $DATA/maps: skipping the real maps)"
 fi

@@ -89,7 +89,8 @@ std::string MapStore::apply_to(GridMap& grid, uint64_t& version, bool& have_grid
     why << u.grid.width << " x " << u.grid.height << " cells is empty or exceeds limits.max_map_cells = " << max_map_cells_;
     return why.str();
   }
-  if (u.grid.traversability.size() != cells || (!u.grid.elevation_m.empty() && u.grid.elevation_m.size() != cells)) {
+  if (u.grid.traversability.size() != cells || (!u.grid.elevation_m.empty() && u.grid.elevation_m.size() != cells) ||
+      (!u.grid.unknown.empty() && u.grid.unknown.size() != cells)) {
     why << "layer sizes do not match " << u.grid.width << " x " << u.grid.height;
     return why.str();
   }
@@ -125,14 +126,7 @@ std::string MapStore::apply_to(GridMap& grid, uint64_t& version, bool& have_grid
       return why.str();
     }
   }
-  for (int r = 0; r < u.grid.height; ++r) {
-    const std::size_t src = static_cast<std::size_t>(r) * u.grid.width;
-    const std::size_t dst = grid.index(u.patch_col, u.patch_row + r);
-    std::copy_n(u.grid.traversability.begin() + src, u.grid.width, grid.traversability.begin() + dst);
-    if (!u.grid.elevation_m.empty()) {
-      std::copy_n(u.grid.elevation_m.begin() + src, u.grid.width, grid.elevation_m.begin() + dst);
-    }
-  }
+  write_patch(grid, u.patch_col, u.patch_row, u.grid);
   version = u.version;
   return {};
 }

@@ -17,6 +17,8 @@ MapUpdateData to_map_update(wire::MapUpdate&& s) {
   u.grid.origin_y_m = s.origin_y_m();
   u.grid.traversability = std::move(s.traversability());
   u.grid.elevation_m = std::move(s.elevation_m());
+  u.grid.unknown = std::move(s.unknown());
+  u.grid.allow_unknown = s.allow_unknown();
   u.patch_col = static_cast<int>(std::min<uint32_t>(s.patch_col(), 1u << 30));
   u.patch_row = static_cast<int>(std::min<uint32_t>(s.patch_row(), 1u << 30));
   return u;

@@ -1,6 +1,6 @@
 # bigha-closed-loop: the closed-loop driving study (docs/CLOSED_LOOP.md). The full study is run by
 # hand; CTest runs its unit tests and a smoke mission (one short mission per planner, under 15 s).
-add_library(bigha_closed_loop_sim STATIC drive.cpp mission.cpp report.cpp vehicle.cpp window.cpp)
+add_library(bigha_closed_loop_sim STATIC drive.cpp mission.cpp mission_file.cpp report.cpp vehicle.cpp window.cpp)
 target_include_directories(bigha_closed_loop_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(bigha_closed_loop_sim PUBLIC bigha_client bigha_core PRIVATE bigha_bench_support)
 bigha_warnings(bigha_closed_loop_sim)
@@ -9,13 +9,16 @@ add_executable(bigha-closed-loop main.cpp)
 target_link_libraries(bigha-closed-loop PRIVATE bigha_closed_loop_sim bigha_client bigha_idl bigha_core
                                                 bigha_child_daemon bigha_bench_support Threads::Threads)
 target_compile_definitions(bigha-closed-loop PRIVATE BIGHA_BIGHAD_PATH="$<TARGET_FILE:bighad>"
-                                                     BIGHA_DEFAULT_DATA_DIR="${BIGHA_DATA_DIR}")
+                                                     BIGHA_DEFAULT_DATA_DIR="${BIGHA_DATA_DIR}"
+                                                     BIGHA_MISSIONS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/missions")
 add_dependencies(bigha-closed-loop bighad)
 bigha_warnings(bigha-closed-loop)
 
 include(GoogleTest)
 add_executable(bigha_test_closed_loop test_closed_loop.cpp)
 target_link_libraries(bigha_test_closed_loop PRIVATE bigha_closed_loop_sim bigha_core GTest::gtest_main)
+target_compile_definitions(bigha_test_closed_loop PRIVATE BIGHA_MISSIONS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/missions"
+                                                          BIGHA_DATA_DIR="${BIGHA_DATA_DIR}")
 bigha_warnings(bigha_test_closed_loop)
 gtest_discover_tests(bigha_test_closed_loop DISCOVERY_TIMEOUT 60 PROPERTIES LABELS closed_loop)
 

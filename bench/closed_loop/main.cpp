@@ -31,6 +31,9 @@
 #ifndef BIGHA_DEFAULT_DATA_DIR
 #define BIGHA_DEFAULT_DATA_DIR "../shared/data"
 #endif
+#ifndef BIGHA_MISSIONS_DIR
+#define BIGHA_MISSIONS_DIR "bench/closed_loop/missions"
+#endif
 
 namespace {
 
@@ -42,14 +45,18 @@ constexpr int kExitOk = 0, kExitMissionFailed = 1, kExitUsage = 2, kExitDaemon =
 const char* kMapCredit = "map: race-2, IGHAStar repository (BSD 3-Clause), from BeamNG terrain";
 
 const char* kUsage =
-    "usage: bigha-closed-loop [--missions N] [--waypoints N] [--min-leg-m M] [--max-leg-m M] [--seed N]\n"
+    "usage: bigha-closed-loop [--missions N] [--missions-file FILE | --sample [--waypoints N] [--min-leg-m M]\n"
+    "                         [--max-leg-m M] [--seed N]]\n"
     "                         [--budgets A,B,..] [--planners igha,bi]\n"
     "                         [--window-m M] [--max-mission-s S] [--bridges interpolate|drivable] [--out DIR]\n"
     "                         [--domain-id N] [--daemon-running]\n"
     "                         [--bighad PATH] [--data-dir DIR] [--map FILE] [--smoke] [--require-success] [--trace]\n"
     "Drives a simulated kinodynamic car on race-2 through waypoint missions, replanning through bighad\n"
     "every 40 ms of simulated time (docs/CLOSED_LOOP.md).\n"
-    "  --missions N       missions per configuration (default 15)\n"
+    "  --missions N       missions per configuration (default 15; the first N of a missions file)\n"
+    "  --missions-file F  the missions to drive (default: the study's stored missions, missions/race-2_study.csv,\n"
+    "                     or race-2_smoke.csv with --smoke; x y theta v in REP 103)\n"
+    "  --sample           draw new missions instead (sample_missions), with:\n"
     "  --waypoints N      waypoints per mission (default 3), legs --min-leg-m..--max-leg-m apart (15..40)\n"
     "  --seed N           mission seed (default 1); every configuration drives the same missions\n"
     "  --budgets LIST     expansions per plan, both directions together (default 5000,2500,1250)\n"
@@ -82,6 +89,9 @@ struct Args {
   std::string bighad = BIGHA_BIGHAD_PATH;
   std::string data_dir = BIGHA_DEFAULT_DATA_DIR;
   std::string map_path;
+  std::string missions_file;  // empty: the stored missions of the study (or of --smoke)
+  bool sample = false;
+  bool missions_given = false;
   bool require_success = false;
   bool trace = false;
 };
@@ -128,6 +138,7 @@ Args parse_args(int argc, char** argv) {
   a.sim.tolerance = GoalTolerance{2.0, 2.0, kPi, 20.0};  // 2 m box, any heading, any speed of the model's range
   a.spec.tolerance = a.sim.tolerance;
   bool smoke = false;
+  std::string sampling_flag;  // the last flag that only sampling uses
   for (int i = 1; i < argc; ++i) {
     const std::string f = argv[i];
     auto value = [&]() -> std::string {
@@ -139,13 +150,22 @@ Args parse_args(int argc, char** argv) {
       std::exit(kExitOk);
     } else if (f == "--missions") {
       a.spec.missions = static_cast<int>(parse_count(f, value(), 1));
+      a.missions_given = true;
+    } else if (f == "--missions-file") {
+      a.missions_file = value();
+    } else if (f == "--sample") {
+      a.sample = true;
     } else if (f == "--waypoints") {
+      sampling_flag = f;
       a.spec.waypoints = static_cast<int>(parse_count(f, value(), 1));
     } else if (f == "--min-leg-m") {
+      sampling_flag = f;
       a.spec.min_leg_m = parse_positive(f, value());
     } else if (f == "--max-leg-m") {
+      sampling_flag = f;
       a.spec.max_leg_m = parse_positive(f, value());
     } else if (f == "--seed") {
+      sampling_flag = f;
       a.spec.seed = parse_count(f, value(), 0);
     } else if (f == "--budgets") {
       a.budgets.clear();
@@ -193,6 +213,11 @@ Args parse_args(int argc, char** argv) {
     } else {
       throw UsageError("unknown argument '" + f + "'");
     }
+  }
+  if (!sampling_flag.empty() && !a.sample) throw UsageError(sampling_flag + " draws missions: give --sample too");
+  if (a.sample && !a.missions_file.empty()) throw UsageError("--sample and --missions-file exclude each other");
+  if (a.missions_file.empty()) {
+    a.missions_file = std::string(BIGHA_MISSIONS_DIR) + (smoke ? "/race-2_smoke.csv" : "/race-2_study.csv");
   }
   if (smoke) {
     a.spec.missions = 1;
@@ -253,11 +278,30 @@ int run(const Args& a) {
   const KinodynamicCar car(full, a.sim.footprint, dummy, dummy, a.sim.tolerance);
   World world{full, &car};
 
-  std::fprintf(stderr, "closed-loop: sampling %d missions of %d waypoints (seed %llu)...\n", a.spec.missions,
-               a.spec.waypoints, static_cast<unsigned long long>(a.spec.seed));
-  MissionSpec spec = a.spec;
-  spec.footprint = a.sim.footprint;
-  const std::vector<Mission> missions = sample_missions(full, car, spec);
+  std::vector<Mission> missions;
+  if (a.sample) {
+    std::fprintf(stderr, "closed-loop: sampling %d missions of %d waypoints (seed %llu)...\n", a.spec.missions,
+                 a.spec.waypoints, static_cast<unsigned long long>(a.spec.seed));
+    MissionSpec spec = a.spec;
+    spec.footprint = a.sim.footprint;
+    missions = sample_missions(full, car, spec);
+  } else {
+    try {
+      missions = read_missions_file(a.missions_file);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "bigha-closed-loop: %s\n", e.what());
+      return kExitUsage;
+    }
+    if (a.missions_given || a.spec.missions < static_cast<int>(missions.size())) {
+      if (a.spec.missions > static_cast<int>(missions.size())) {
+        std::fprintf(stderr, "bigha-closed-loop: --missions %d: %s holds %zu\n", a.spec.missions, a.missions_file.c_str(),
+                     missions.size());
+        return kExitUsage;
+      }
+      missions.resize(static_cast<std::size_t>(a.spec.missions));
+    }
+    std::fprintf(stderr, "closed-loop: %zu missions from %s\n", missions.size(), a.missions_file.c_str());
+  }
 
   std::vector<PlannerConfig> configs;
   for (PlannerKind p : a.planners)

@@ -12,6 +12,7 @@
 // A waypoint is stored as the goal state the planners get: its heading is the bearing of its leg
 // (or the nearest one standing_state accepts), its speed the nominal goal speed.
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "bigha/core/map_snapshot.hpp"
@@ -42,5 +43,11 @@ struct MissionSpec {
 // `car` is the model on `map`. Throws std::runtime_error when a mission cannot be completed after
 // many draws (a map without enough free, plannable room).
 std::vector<Mission> sample_missions(const MapSnapshotPtr& map, const KinodynamicCar& car, const MissionSpec& spec);
+
+// Missions stored as CSV (missions/*.csv): comment lines (#), the header `index,start,waypoints`, then
+// per mission its index, the start state and the waypoint states separated by ';', every state
+// "x y theta v" (REP 103 on the map: metres, radians counter-clockwise, m/s). Throws
+// std::runtime_error naming the file and line on malformed input.
+std::vector<Mission> read_missions_file(const std::string& path);
 
 }  // namespace bigha::closed_loop

@@ -45,19 +45,6 @@ std::vector<std::string> cells(const ConfigSummary& s) {
           fixed(100.0 * s.bridge_time_share, 1) + "%"};
 }
 
-void draw_region(RgbImage& img, const CarState& w, const GoalTolerance& tol, Rgb colour) {
-  const MapToPixel& m = img.map_to_pixel();
-  const double c = std::cos(w[2]), s = std::sin(w[2]);
-  const double u[4] = {tol.along_track_m, tol.along_track_m, -tol.along_track_m, -tol.along_track_m};
-  const double v[4] = {tol.cross_track_m, -tol.cross_track_m, -tol.cross_track_m, tol.cross_track_m};
-  for (int i = 0; i < 4; ++i) {
-    const int j = (i + 1) % 4;
-    img.draw_line(static_cast<int>(m.x_px(w[0] + c * u[i] - s * v[i])), static_cast<int>(m.y_px(w[1] + s * u[i] + c * v[i])),
-                  static_cast<int>(m.x_px(w[0] + c * u[j] - s * v[j])), static_cast<int>(m.y_px(w[1] + s * u[j] + c * v[j])),
-                  colour, 2);
-  }
-}
-
 }  // namespace
 
 ConfigSummary summarise(const PlannerConfig& config, const std::vector<MissionResult>& results) {
@@ -176,15 +163,14 @@ void write_mission_png(const std::string& path, const GridMap& map, const Missio
   const MapToPixel& m = img.map_to_pixel();
   for (std::size_t i = 0; i < mission.waypoints.size(); ++i) {
     const CarState& w = mission.waypoints[i];
-    draw_region(img, w, options.tolerance, kWaypointColour);
-    img.draw_text(static_cast<int>(m.x_px(w[0] + options.tolerance.along_track_m)) + 4,
-                  static_cast<int>(m.y_px(w[1])) - 7, std::to_string(i + 1), kWaypointColour, 2);
+    draw_goal_region(img, w[0], w[1], w[2], options.tolerance, kWaypointColour);
+    img.draw_text(m.x_px(w[0] + options.tolerance.along_track_m) + 4, m.y_px(w[1]) - 9, std::to_string(i + 1),
+                  kWaypointColour, 18.0);
   }
   for (std::size_t i = 1; i < r.trajectory.size(); ++i) {
     const CarState& a = r.trajectory[i - 1];
     const CarState& b = r.trajectory[i];
-    img.draw_line(static_cast<int>(std::lround(m.x_px(a[0]))), static_cast<int>(std::lround(m.y_px(a[1]))),
-                  static_cast<int>(std::lround(m.x_px(b[0]))), static_cast<int>(std::lround(m.y_px(b[1]))), kDriven, 3);
+    img.draw_line(m.x_px(a[0]), m.y_px(a[1]), m.x_px(b[0]), m.y_px(b[1]), kDriven, 3.0);
   }
   draw_footprint(img, mission.start[0], mission.start[1], mission.start[2], options.footprint, kStartColour);
   const bool ok = r.end == MissionEnd::kSuccess;

@@ -5,8 +5,12 @@
 #include <cmath>
 #include <vector>
 
+#include <filesystem>
+
 #include "bigha/core/angles.hpp"
+#include "bigha/core/map_io.hpp"
 #include "bigha/core/map_snapshot.hpp"
+#include "mission.hpp"
 #include "vehicle.hpp"
 #include "window.hpp"
 
@@ -179,6 +183,31 @@ TEST(ClosedLoopWindow, GoalsOutsideTheWindowAreProjectedTowardsTheWaypoint) {
   EXPECT_NEAR(g->state[1], 20.0, 1e-9);
   EXPECT_NEAR(g->state[2], 0.0, 1e-9);
   EXPECT_TRUE(car.is_valid({g->state[0], g->state[1], g->state[2], g->state[3]}));
+}
+
+// The stored missions (converted once to REP 103) stand on race-2 as loaded now: every start and
+// waypoint is a valid state of the car on the full map, and each waypoint is one leg of 12 to 40 m.
+TEST(ClosedLoopMissions, StoredMissionsStandOnRace2) {
+  const std::string race2 = std::string(BIGHA_DATA_DIR) + "/maps/offroad/race-2.npy";
+  if (!std::filesystem::exists(race2)) GTEST_SKIP() << race2 << " not found";
+  const MapSnapshotPtr map = MapSnapshot::build(load_map(race2, 0.1), "race-2");
+  const KinodynamicCar car = car_on(map);
+  for (const char* file : {"race-2_study.csv", "race-2_smoke.csv"}) {
+    SCOPED_TRACE(file);
+    const std::vector<Mission> missions = read_missions_file(std::string(BIGHA_MISSIONS_DIR) + "/" + file);
+    EXPECT_EQ(missions.size(), std::string(file) == "race-2_study.csv" ? 15u : 1u);
+    for (const Mission& m : missions) {
+      EXPECT_TRUE(car.is_valid(m.start)) << "mission " << m.index << " start";
+      CarState prev = m.start;
+      for (const CarState& w : m.waypoints) {
+        EXPECT_TRUE(car.is_valid(w)) << "mission " << m.index;
+        const double leg = std::hypot(w[0] - prev[0], w[1] - prev[1]);
+        EXPECT_GE(leg, 12.0 - 1e-9);
+        EXPECT_LE(leg, 40.0 + 1e-9);
+        prev = w;
+      }
+    }
+  }
 }
 
 }  // namespace

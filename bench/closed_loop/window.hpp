@@ -3,7 +3,7 @@
 //
 // Window: an axis-aligned square of side_m around the vehicle, cut from the full map on its cell
 // grid (so the window's cells are exactly the full map's), with origin_x_m / origin_y_m set to its
-// upper-left corner in the full map's frame. Cells beyond the full map are obstacles (the full map
+// lower-left (south-west) corner in the full map's frame. Cells beyond the full map are obstacles (the full map
 // counts outside as obstacle too) and take the elevation of the nearest map cell.
 //
 // Goal: the current waypoint when it lies inside the window shrunk by a margin; otherwise a point on

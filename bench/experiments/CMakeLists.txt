@@ -8,11 +8,11 @@ target_include_directories(bigha_experiments_proto SYSTEM PUBLIC ${CMAKE_CURRENT
 target_link_libraries(bigha_experiments_proto PUBLIC protobuf::libprotobuf)
 
 # JSON lines, progress / durations and the machine's description; also used by bench/closed_loop.
-add_library(bigha_bench_support STATIC json_line.cpp machine_info.cpp progress.cpp)
+add_library(bigha_bench_support STATIC json_line.cpp machine_info.cpp progress.cpp problem_file.cpp)
 bigha_warnings(bigha_bench_support)
 
 add_executable(bigha-experiments
-  main.cpp study_loader.cpp study_data.cpp problem_file.cpp results_file.cpp
+  main.cpp study_loader.cpp study_data.cpp results_file.cpp
   run_one.cpp run_command.cpp sample_command.cpp)
 target_link_libraries(bigha-experiments PRIVATE bigha_core bigha_experiments_proto bigha_bench_support Threads::Threads)
 target_compile_definitions(bigha-experiments PRIVATE

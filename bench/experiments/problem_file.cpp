@@ -18,6 +18,19 @@ std::vector<std::string> split(const std::string& s, char sep) {
   return out;
 }
 
+std::string format_state(const std::vector<double>& s) {
+  std::string out;
+  char buf[40];
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    std::snprintf(buf, sizeof buf, "%.17g", s[i]);
+    if (i) out += ' ';
+    out += buf;
+  }
+  return out;
+}
+
+}  // namespace
+
 std::vector<double> parse_state(const std::string& s, const std::string& where) {
   std::vector<double> out;
   std::istringstream in(s);
@@ -36,19 +49,6 @@ std::vector<double> parse_state(const std::string& s, const std::string& where) 
   if (out.empty()) throw std::runtime_error(where + ": empty state");
   return out;
 }
-
-std::string format_state(const std::vector<double>& s) {
-  std::string out;
-  char buf[40];
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    std::snprintf(buf, sizeof buf, "%.17g", s[i]);
-    if (i) out += ' ';
-    out += buf;
-  }
-  return out;
-}
-
-}  // namespace
 
 std::vector<ProblemRow> read_problem_file(const std::string& path) {
   std::ifstream in(path);

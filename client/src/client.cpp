@@ -658,18 +658,14 @@ uint64_t Client::publish_patch(const std::string& map_id, int col, int row, cons
     if (!patch.elevation_m.empty() && (!grid.has_elevation() || patch.elevation_m.size() != patch.traversability.size())) {
       throw ClientError("map '" + map_id + "': the patch carries elevation the map does not have, or of the wrong size");
     }
+    if (patch.has_unknown() && patch.unknown.size() != patch.traversability.size()) {
+      throw ClientError("map '" + map_id + "': the patch's unknown-cell layer has the wrong size");
+    }
     const uint64_t base = it->second.version;
     version = base + 1;
     wire::MapUpdate sample = to_wire_patch(map_id, version, base, col, row, patch);
     if (!write_sample(map_writer, &sample)) throw ClientError("map '" + map_id + "' patch could not be written to DDS");
-    for (int r = 0; r < patch.height; ++r) {
-      std::copy_n(patch.traversability.begin() + static_cast<std::ptrdiff_t>(r) * patch.width, patch.width,
-                  grid.traversability.begin() + static_cast<std::ptrdiff_t>(grid.index(col, row + r)));
-      if (!patch.elevation_m.empty()) {
-        std::copy_n(patch.elevation_m.begin() + static_cast<std::ptrdiff_t>(r) * patch.width, patch.width,
-                    grid.elevation_m.begin() + static_cast<std::ptrdiff_t>(grid.index(col, row + r)));
-      }
-    }
+    write_patch(grid, col, row, patch);
     it->second.version = version;
     it->second.last_was_patch = true;
   }

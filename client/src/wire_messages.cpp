@@ -48,6 +48,8 @@ wire::MapUpdate to_wire_full_map(const std::string& map_id, uint64_t version, co
   u.height(static_cast<uint32_t>(m.height));
   u.traversability(m.traversability);
   u.elevation_m(m.elevation_m);
+  u.unknown(m.unknown);
+  u.allow_unknown(m.allow_unknown);
   return u;
 }
 

@@ -53,6 +53,10 @@ void GridMap::validate() const {
     throw std::invalid_argument("traversability layer holds " + std::to_string(traversability.size()) +
                                 " cells, expected " + std::to_string(cells));
   }
+  if (!unknown.empty() && unknown.size() != cells) {
+    throw std::invalid_argument("unknown-cell layer holds " + std::to_string(unknown.size()) + " cells, expected " +
+                                std::to_string(cells) + " (or none)");
+  }
   if (!elevation_m.empty()) {
     if (elevation_m.size() != cells) {
       throw std::invalid_argument("elevation layer holds " + std::to_string(elevation_m.size()) +
@@ -63,6 +67,28 @@ void GridMap::validate() const {
         throw std::invalid_argument("elevation at cell (" + std::to_string(i % width) + ", " +
                                     std::to_string(i / width) + ") is not finite");
       }
+    }
+  }
+}
+
+void apply_unknown_policy(GridMap& map) {
+  const uint8_t value = map.allow_unknown ? kUnknownDrivableTraversability : 0;
+  for (std::size_t i = 0; i < map.unknown.size() && i < map.traversability.size(); ++i) {
+    if (map.unknown[i] != 0) map.traversability[i] = value;
+  }
+}
+
+void write_patch(GridMap& map, int col, int row, const GridMap& patch) {
+  if (patch.has_unknown() && !map.has_unknown()) map.unknown.assign(map.traversability.size(), 0);
+  for (int r = 0; r < patch.height; ++r) {
+    const auto src = static_cast<std::ptrdiff_t>(patch.index(0, r));
+    const auto dst = static_cast<std::ptrdiff_t>(map.index(col, row + r));
+    std::copy_n(patch.traversability.begin() + src, patch.width, map.traversability.begin() + dst);
+    if (patch.has_elevation()) std::copy_n(patch.elevation_m.begin() + src, patch.width, map.elevation_m.begin() + dst);
+    if (patch.has_unknown()) {
+      std::copy_n(patch.unknown.begin() + src, patch.width, map.unknown.begin() + dst);
+    } else if (map.has_unknown()) {
+      std::fill_n(map.unknown.begin() + dst, patch.width, uint8_t{0});
     }
   }
 }

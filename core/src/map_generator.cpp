@@ -195,13 +195,13 @@ CityLayout city_layout(uint64_t seed, int width, int height, double resolution_m
   const int gap_begin = (gap_street.begin + gap_street.end - gap) / 2;
   city.gap_rows = {gap_begin, gap_begin + gap};
 
-  // North-west corner to south-east corner: both corners are street crossings.
+  // South-west corner (the first street row, at small y) to north-east corner: both are street crossings.
   const CellSpan& west = city.street_cols.front();
   const CellSpan& east = city.street_cols.back();
-  const CellSpan& north = city.street_rows.front();
-  const CellSpan& south = city.street_rows.back();
-  city.demo.start = {span_centre_m(west, resolution_m), span_centre_m(north, resolution_m), 0.0};
-  city.demo.goal = {span_centre_m(east, resolution_m), span_centre_m(south, resolution_m), 0.0};
+  const CellSpan& south = city.street_rows.front();
+  const CellSpan& north = city.street_rows.back();
+  city.demo.start = {span_centre_m(west, resolution_m), span_centre_m(south, resolution_m), 0.0};
+  city.demo.goal = {span_centre_m(east, resolution_m), span_centre_m(north, resolution_m), 0.0};
   return city;
 }
 

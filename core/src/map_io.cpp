@@ -101,8 +101,10 @@ GridMap make_grid(int width, int height, double resolution_m) {
 
 GridMap grid_from_grey(const GreyImage& image, double resolution_m, int free_threshold) {
   GridMap map = make_grid(image.width, image.height, resolution_m);
-  for (std::size_t i = 0; i < image.pixels.size(); ++i) {
-    map.traversability[i] = image.pixels[i] >= free_threshold ? 255 : 0;
+  for (int image_row = 0; image_row < image.height; ++image_row) {
+    const uint8_t* in = image.pixels.data() + static_cast<std::size_t>(image_row) * image.width;
+    uint8_t* out = map.traversability.data() + map.index(0, map.row_of_image_row(image_row));
+    for (int col = 0; col < image.width; ++col) out[col] = in[col] >= free_threshold ? 255 : 0;
   }
   return map;
 }

@@ -1,12 +1,14 @@
 #pragma once
 // Helpers shared by the map loaders (map_io.cpp and map_io_<format>.cpp). Internal to bigha_core:
 // not installed, not part of the public API (bigha/core/map_io.hpp).
+#include <algorithm>
 #include <charconv>
 #include <cstddef>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <system_error>
+#include <vector>
 
 #include "bigha/core/map_io.hpp"
 
@@ -60,8 +62,19 @@ class LineReader {
 
 // An all-obstacle map of the given size.
 GridMap make_grid(int width, int height, double resolution_m);
-// A cell is free (255) where the grey value is >= free_threshold, else obstacle (0).
+// A cell is free (255) where the grey value is >= free_threshold, else obstacle (0); image rows are
+// flipped into grid rows (the image's top row is the grid's northern row).
 GridMap grid_from_grey(const GreyImage& image, double resolution_m, int free_threshold);
+
+// Layers read in file order (top row first) into grid order (southern row first), in place.
+template <typename T>
+void flip_rows_to_grid_order(std::vector<T>& cells, int width, int height) {
+  const std::size_t w = static_cast<std::size_t>(width);
+  for (int top = 0, bottom = height - 1; top < bottom; ++top, --bottom) {
+    std::swap_ranges(cells.begin() + static_cast<std::ptrdiff_t>(top * w), cells.begin() + static_cast<std::ptrdiff_t>((top + 1) * w),
+                     cells.begin() + static_cast<std::ptrdiff_t>(bottom * w));
+  }
+}
 
 // Image decoding (map_io_png.cpp), also used by the ROS loader for its PGM or PNG image.
 bool has_png_signature(std::string_view data);

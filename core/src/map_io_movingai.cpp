@@ -99,6 +99,7 @@ GridMap load_movingai_map(const std::string& path, double resolution_m) {
   }
   map.width = static_cast<int>(width);
   map.height = static_cast<int>(height);
+  flip_rows_to_grid_order(map.traversability, map.width, map.height);  // the file's first row is the north
   while (lines.next(line)) {
     if (!trim(line).empty()) {
       fail(path, "line " + std::to_string(lines.number()) + ": unexpected text after the " +

@@ -320,6 +320,9 @@ GridMap load_npy_map(const std::string& traversability_npy, const std::string& e
       map.elevation_m[i] = e;
     }
   }
+  // Array row 0 is the image's top row, the north (the IGHA* authors' convention for these maps).
+  flip_rows_to_grid_order(map.traversability, map.width, map.height);
+  if (map.has_elevation()) flip_rows_to_grid_order(map.elevation_m, map.width, map.height);
   return map;
 }
 

@@ -86,6 +86,7 @@ bool decode_png(PngDecodeContext* ctx) {
     png_error(png, "file is truncated (too short for the image size in its header)");
   }
   if (color_type == PNG_COLOR_TYPE_PALETTE) png_set_palette_to_rgb(png);
+  if (png_get_valid(png, info, PNG_INFO_tRNS)) png_set_tRNS_to_alpha(png);  // transparency as an alpha channel
   if (color_type == PNG_COLOR_TYPE_GRAY && bit_depth < 8) png_set_expand_gray_1_2_4_to_8(png);
   if (bit_depth == 16) png_set_strip_16(png);
   png_set_interlace_handling(png);
@@ -133,13 +134,16 @@ GreyImage decode_png_grey(const std::string& path, const std::string& data) {
   const std::size_t count = static_cast<std::size_t>(image.width) * image.height;
   image.pixels.resize(count);
   const int ch = ctx.channels;
+  const bool has_alpha = ch == 2 || ch == 4;
+  if (has_alpha) image.alpha.resize(count);
   for (std::size_t i = 0; i < count; ++i) {
     const unsigned char* p = pixels.get() + i * ch;
     if (ch <= 2) {
-      image.pixels[i] = p[0];  // grey (alpha ignored)
+      image.pixels[i] = p[0];
     } else {
       image.pixels[i] = static_cast<uint8_t>((299u * p[0] + 587u * p[1] + 114u * p[2] + 500u) / 1000u);
     }
+    if (has_alpha) image.alpha[i] = p[ch - 1];
   }
   return image;
 }

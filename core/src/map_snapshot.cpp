@@ -23,6 +23,7 @@ ObstacleMask ObstacleMask::compute(const GridMap& map) {
 
 std::shared_ptr<const MapSnapshot> MapSnapshot::build(GridMap grid, std::string id, uint64_t version) {
   grid.validate();
+  apply_unknown_policy(grid);
   auto snapshot = std::make_shared<MapSnapshot>();
   snapshot->id = std::move(id);
   snapshot->version = version;

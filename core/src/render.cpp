@@ -1,8 +1,11 @@
+// Plan pictures: trees, path, near-meet, footprints and goal region over render_map, and the legend
+// panel with its scale bar.
 #include "bigha/core/render.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <vector>
 
 namespace bigha {
@@ -18,53 +21,101 @@ constexpr Rgb kStart{0, 160, 60};
 constexpr Rgb kGoal{200, 20, 20};
 constexpr Rgb kText{20, 20, 20};
 
+// The corners of a box of half-sizes (half_u along theta, half_v across) centred at (x, y), in
+// picture coordinates.
+std::vector<double> box_px(const MapToPixel& m, double x, double y, double theta, double half_u, double half_v) {
+  const double c = std::cos(theta), s = std::sin(theta);
+  const double u[4] = {half_u, half_u, -half_u, -half_u}, v[4] = {half_v, -half_v, -half_v, half_v};
+  std::vector<double> xy;
+  for (int i = 0; i < 4; ++i) {
+    xy.push_back(m.x_px(x + c * u[i] - s * v[i]));
+    xy.push_back(m.y_px(y + s * u[i] + c * v[i]));
+  }
+  return xy;
+}
+
+std::string scale_text(double metres) {
+  char text[32];
+  if (metres >= 1000) {
+    std::snprintf(text, sizeof text, "%g km", metres / 1000);
+  } else if (metres >= 1) {
+    std::snprintf(text, sizeof text, "%g m", metres);
+  } else {
+    std::snprintf(text, sizeof text, "%g cm", metres * 100);
+  }
+  return text;
+}
+
 }  // namespace
 
-void draw_footprint(RgbImage& img, double x_m, double y_m, double theta_rad, const Footprint& f, Rgb colour,
-                    int thickness_px) {
-  const MapToPixel& m = img.map_to_pixel();
-  const double c = std::cos(theta_rad), sn = std::sin(theta_rad);
-  const double hl = 0.5 * f.length_m, hw = 0.5 * f.width_m;
-  const double u[4] = {hl, hl, -hl, -hl}, v[4] = {hw, -hw, -hw, hw};
-  for (int i = 0; i < 4; ++i) {
-    const int j = (i + 1) % 4;
-    const double x0 = x_m + c * u[i] - sn * v[i], y0 = y_m + sn * u[i] + c * v[i];
-    const double x1 = x_m + c * u[j] - sn * v[j], y1 = y_m + sn * u[j] + c * v[j];
-    img.draw_line(static_cast<int>(m.x_px(x0)), static_cast<int>(m.y_px(y0)), static_cast<int>(m.x_px(x1)),
-                  static_cast<int>(m.y_px(y1)), colour, thickness_px);
+double scale_bar_length_m(double px_per_m, double max_px) {
+  if (!(px_per_m > 0) || !(max_px > 0)) return 0;
+  const double max_m = max_px / px_per_m;
+  double unit = std::pow(10.0, std::floor(std::log10(max_m)));
+  for (const double k : {5.0, 2.0, 1.0}) {
+    if (k * unit <= max_m * (1 + 1e-12)) return k * unit;
   }
+  return unit;
+}
+
+void draw_footprint(RgbImage& img, double x_m, double y_m, double theta_rad, const Footprint& f, Rgb colour,
+                    double width_px) {
+  const MapToPixel& m = img.map_to_pixel();
+  img.draw_polygon(box_px(m, x_m, y_m, theta_rad, 0.5 * f.length_m, 0.5 * f.width_m), colour, width_px);
   // Heading tick from the centre to the front.
-  img.draw_line(static_cast<int>(m.x_px(x_m)), static_cast<int>(m.y_px(y_m)), static_cast<int>(m.x_px(x_m + c * hl)),
-                static_cast<int>(m.y_px(y_m + sn * hl)), colour, thickness_px);
+  const double hl = 0.5 * f.length_m;
+  img.draw_line(m.x_px(x_m), m.y_px(y_m), m.x_px(x_m + std::cos(theta_rad) * hl), m.y_px(y_m + std::sin(theta_rad) * hl),
+                colour, width_px);
+}
+
+void draw_goal_region(RgbImage& img, double x_m, double y_m, double theta_rad, const GoalTolerance& tolerance,
+                      Rgb colour) {
+  img.draw_polygon(box_px(img.map_to_pixel(), x_m, y_m, theta_rad, tolerance.along_track_m, tolerance.cross_track_m),
+                   colour, 1.5, 0.18, true);
 }
 
 RgbImage add_legend_panel(const RgbImage& img, const std::string& title, const std::vector<std::string>& lines,
                           const std::vector<LegendItem>& items) {
-  const int scale = img.width() >= 800 ? 2 : 1;
-  const int line_h = RgbImage::text_height("A", scale) + 4 * scale;
-  const int pad = 4 * scale;
+  const double size = img.width() >= 800 ? 16.0 : 11.0;
+  const double line_h = RgbImage::measure_text("Ag", size).height_px + 0.3 * size;
+  const double pad = 0.35 * size;
+  const double swatch_w = 1.2 * size, swatch_h = 0.7 * size;
   // Items flow in columns of equal width, as many per row as fit.
-  int item_w = 1;
-  for (const LegendItem& it : items) item_w = std::max(item_w, 14 * scale + RgbImage::text_width(it.label, scale) + 3 * pad);
-  const int per_row = std::max(1, (img.width() - 2 * pad) / item_w);
+  double item_w = 1;
+  for (const LegendItem& it : items) {
+    item_w = std::max(item_w, swatch_w + 0.5 * size + RgbImage::measure_text(it.label, size).width_px + 2 * pad);
+  }
+  const int per_row = std::max(1, static_cast<int>((img.width() - 2 * pad) / item_w));
   const int item_rows = (static_cast<int>(items.size()) + per_row - 1) / per_row;
-  const int panel_h = (1 + static_cast<int>(lines.size()) + item_rows) * line_h + 2 * pad;
+  const int rows = 2 + static_cast<int>(lines.size()) + item_rows;  // title, lines, scale bar, items
+  const int panel_h = static_cast<int>(std::ceil(rows * line_h + 2 * pad));
   RgbImage out(img.width(), img.height() + panel_h, {255, 255, 255});
-  for (int y = 0; y < img.height(); ++y)
-    for (int x = 0; x < img.width(); ++x) out.set(x, y, img.get(x, y));
+  out.paste(img, 0, 0);
   out.set_map_to_pixel(img.map_to_pixel());
-  int y = img.height() + pad;
-  out.draw_text(pad, y, title, kText, scale);
+  double y = img.height() + pad;
+  out.draw_text(pad, y, title, kText, size);
   y += line_h;
   for (const std::string& line : lines) {
-    out.draw_text(pad, y, line, kText, scale);
+    out.draw_text(pad, y, line, kText, size);
     y += line_h;
   }
+  // Scale bar at the picture's scale: a bar with end ticks, its length, and the frame in words.
+  const double px_per_m = img.map_to_pixel().px_per_m;
+  const double bar_m = scale_bar_length_m(px_per_m, std::min(0.3 * img.width(), 12.0 * size));
+  const double bar_px = bar_m * px_per_m, bar_y = y + 0.5 * line_h;
+  if (bar_px >= 1) {
+    out.draw_line(pad, bar_y, pad + bar_px, bar_y, kText, 2.0);
+    out.draw_line(pad, bar_y - 0.3 * size, pad, bar_y + 0.3 * size, kText, 2.0);
+    out.draw_line(pad + bar_px, bar_y - 0.3 * size, pad + bar_px, bar_y + 0.3 * size, kText, 2.0);
+    out.draw_text(pad + bar_px + 0.5 * size, y, scale_text(bar_m) + "    north up: x east, y north, headings counter-clockwise",
+                  kText, size);
+  }
+  y += line_h;
   for (std::size_t i = 0; i < items.size(); ++i) {
-    const int x = pad + static_cast<int>(i % per_row) * item_w;
-    const int yy = y + static_cast<int>(i / per_row) * line_h;
-    out.fill_rect(x, yy, 10 * scale, 7 * scale, items[i].colour);
-    out.draw_text(x + 14 * scale, yy, items[i].label, kText, scale);
+    const double x = pad + static_cast<double>(i % per_row) * item_w;
+    const double yy = y + static_cast<double>(i / per_row) * line_h;
+    out.fill_rect(x, yy + 0.25 * size, swatch_w, swatch_h, items[i].colour);
+    out.draw_text(x + swatch_w + 0.5 * size, yy, items[i].label, kText, size);
   }
   return out;
 }
@@ -73,23 +124,28 @@ RgbImage render_plan(const MapSnapshot& map, const PlanProblem& problem, const P
                      const std::string& title, int max_side_px) {
   RgbImage img = render_map(map.grid, max_side_px);
   const MapToPixel& m = img.map_to_pixel();
-  auto px = [&](double x) { return static_cast<int>(std::lround(m.x_px(x))); };
-  auto py = [&](double y) { return static_cast<int>(std::lround(m.y_px(y))); };
 
-  // Frozen / unexpanded first, expanded on top.
-  for (int pass = 0; pass < 2; ++pass) {
-    for (const TreeVertex& v : result.tree) {
-      if (v.expanded != (pass == 1)) continue;
-      const bool fwd = v.direction == 0;
-      const Rgb colour = fwd ? (v.expanded ? kForwardExpanded : kForwardFrozen)
-                             : (v.expanded ? kBackwardExpanded : kBackwardFrozen);
-      img.draw_line(px(v.parent_x), py(v.parent_y), px(v.x), py(v.y), colour, 1);
+  // Frozen / unexpanded first, expanded on top; one stroke per kind of edge.
+  std::vector<double> edges[4];  // forward frozen, backward frozen, forward expanded, backward expanded
+  for (const TreeVertex& v : result.tree) {
+    std::vector<double>& e = edges[(v.expanded ? 2 : 0) + (v.direction == 0 ? 0 : 1)];
+    e.insert(e.end(), {m.x_px(v.parent_x), m.y_px(v.parent_y), m.x_px(v.x), m.y_px(v.y)});
+  }
+  const Rgb edge_colours[4] = {kForwardFrozen, kBackwardFrozen, kForwardExpanded, kBackwardExpanded};
+  for (int k = 0; k < 4; ++k) img.draw_segments(edges[k], edge_colours[k], 1.0);
+  const bool has_heading = problem.goal.size() >= 3;
+  if (problem.goal.size() >= 2) {
+    if (has_heading) {
+      draw_goal_region(img, problem.goal[0], problem.goal[1], problem.goal[2], problem.tolerance, kGoal);
+    } else {  // point2d: a disc of radius along_track_m
+      img.fill_circle(m.x_px(problem.goal[0]), m.y_px(problem.goal[1]), m.length_px(problem.tolerance.along_track_m), kGoal,
+                      0.18);
     }
   }
   if (result.best) {
     const auto& path = result.best->path;
     for (std::size_t i = 1; i < path.size(); ++i) {
-      img.draw_line(px(path[i - 1][0]), py(path[i - 1][1]), px(path[i][0]), py(path[i][1]), kPath, 3);
+      img.draw_line(m.x_px(path[i - 1][0]), m.y_px(path[i - 1][1]), m.x_px(path[i][0]), m.y_px(path[i][1]), kPath, 3.0);
     }
   }
   for (const auto& s : result.near_meet) {
@@ -121,7 +177,10 @@ RgbImage render_plan(const MapSnapshot& map, const PlanProblem& problem, const P
   }
   if (result.best) items.push_back({kPath, "best path"});
   if (!result.near_meet.empty()) items.push_back({kNearMeet, "near-meet"});
-  items.insert(items.end(), {{kStart, "start"}, {kGoal, "goal"}});
+  items.insert(items.end(), {{kStart, "start"}, {kGoal, "goal and goal region"}, {kMapObstacleColour, "obstacle"}});
+  if (map.grid.has_unknown()) {
+    items.push_back({kMapUnknownColour, map.grid.allow_unknown ? "unknown (allowed)" : "unknown (treated as obstacle)"});
+  }
   return add_legend_panel(img, title, {stats}, items);
 }
 

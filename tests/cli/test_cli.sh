@@ -33,7 +33,7 @@ if "$BIGHA" plan --builtin terrain --max-expansions 3000 >"$TMP/out" 2>&1 && gre
   pass=$((pass + 1)); else echo "FAIL: builtin terrain"; cat "$TMP/out"; failures=$((failures + 1)); fi
 
 # JSON: every line parses; solutions then exactly one done event.
-"$BIGHA" plan --map "$DATA/maps/street/Berlin_0_1024.map" --start 94.5,19.5,2.828 --goal 38.7,81.6,0.632 \
+"$BIGHA" plan --map "$DATA/maps/street/Berlin_0_1024.map" --start 94.5,82.9,-2.828 --goal 38.7,20.8,-0.632 \
   --max-expansions 4000 --json >"$TMP/json" 2>"$TMP/err"
 if python3 - "$TMP/json" <<'PY'
 import json, sys
@@ -59,9 +59,9 @@ expect 1 "fake.png" -- "$BIGHA" plan --map "$TMP/fake.png" --start 1,1,0 --goal 
 expect 2 "not a finite number" -- "$BIGHA" plan --start nan,1,0
 expect 2 "not a finite number" -- "$BIGHA" plan --goal 1,inf,0
 expect 2 "not a number" -- "$BIGHA" plan --start 1,abc,0
-expect 1 "outside the map" -- "$BIGHA" plan --map "$DATA/maps/street/Berlin_0_1024.map" --start 500,19.5,0 --goal 38.7,81.6,0.632
-expect 1 "in collision" -- "$BIGHA" plan --map "$DATA/maps/street/Berlin_0_1024.map" --start 0.5,0.5,0 --goal 38.7,81.6,0.632
-expect 1 "needs 3 values" -- "$BIGHA" plan --map "$DATA/maps/street/Berlin_0_1024.map" --start 94.5,19.5 --goal 38.7,81.6,0.632
+expect 1 "outside the map" -- "$BIGHA" plan --map "$DATA/maps/street/Berlin_0_1024.map" --start 500,82.9,0 --goal 38.7,20.8,-0.632
+expect 1 "in collision" -- "$BIGHA" plan --map "$DATA/maps/street/Berlin_0_1024.map" --start 0.5,101.9,0 --goal 38.7,20.8,-0.632
+expect 1 "needs 3 values" -- "$BIGHA" plan --map "$DATA/maps/street/Berlin_0_1024.map" --start 94.5,82.9 --goal 38.7,20.8,-0.632
 expect 2 "unknown model" -- "$BIGHA" plan --model submarine
 expect 2 "unknown option" -- "$BIGHA" plan --frobnicate
 expect 2 "required with --map" -- "$BIGHA" plan --map "$DATA/maps/street/Berlin_0_1024.map"

@@ -16,7 +16,7 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
-// The upper-left corner of a size x size window of obstacle cells (inside a building), so patches
+// The lower-left (south-west) cell of a size x size window of obstacle cells (inside a building), so patches
 // there change versions without changing which paths exist.
 std::pair<int, int> solid_window(const GridMap& g, int size) {
   for (int r = 0; r + size <= g.height; r += 2) {

@@ -21,8 +21,8 @@ PlanRequest berlin_request() {
   PlanRequest r;
   r.map_id = "berlin";
   r.problem.model = "kinematic_car";
-  r.problem.start = {94.5, 19.5, 2.828};
-  r.problem.goal = {38.7, 81.6, 0.632};
+  r.problem.start = {94.5, 82.9, -2.828};
+  r.problem.goal = {38.7, 20.8, -0.632};
   r.options.max_expansions_per_direction = 500000;
   r.options.deadline_ms = 30000;
   return r;
@@ -63,8 +63,10 @@ TEST(PlanLifecycle, RequestOnShippedMapSucceedsWithValidPaths) {
     ASSERT_GE(s.path.size(), 2u);
     ASSERT_EQ(s.times_s.size(), s.path.size());
     EXPECT_EQ(s.path_states_planned, s.path.size()) << "below limits.max_path_states nothing is thinned";
-    EXPECT_NEAR(s.path.front()[0], request.problem.start[0], 1e-6);
-    EXPECT_NEAR(s.path.front()[1], request.problem.start[1], 1e-6);
+    // The search stores vertex states in single precision: a start such as y = 82.9 comes back as the
+    // nearest float (82.9000015), 1.5e-6 m off (the image-frame 19.5 was a float exactly).
+    EXPECT_NEAR(s.path.front()[0], request.problem.start[0], 1e-4);
+    EXPECT_NEAR(s.path.front()[1], request.problem.start[1], 1e-4);
     const auto& end = s.path.back();
     const double dx = end[0] - request.problem.goal[0], dy = end[1] - request.problem.goal[1];
     const double heading = request.problem.goal[2];

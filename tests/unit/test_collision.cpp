@@ -161,7 +161,7 @@ TEST_F(BerlinCollision, PosesNearObstacleBoundariesNeverFalseFree) {
 TEST_F(BerlinCollision, PublishedStartsAndGoalsAreFree) {
   const FastCollisionChecker fast(map_, Footprint{});
   const ExactCollisionChecker exact(map_, Footprint{});
-  for (const Pose& p : {Pose{94.5, 19.5, 2.828}, Pose{38.7, 81.6, 0.632}, Pose{17.6, 72.0, 0.940}, Pose{40.3, 16.9, 1.091}}) {
+  for (const Pose& p : {Pose{94.5, 82.9, -2.828}, Pose{38.7, 20.8, -0.632}, Pose{17.6, 30.4, -0.940}, Pose{40.3, 85.5, -1.091}}) {
     EXPECT_TRUE(exact.is_free(p.x, p.y, p.theta)) << p.x << ", " << p.y;
     EXPECT_TRUE(fast.is_free(p.x, p.y, p.theta)) << p.x << ", " << p.y;
   }

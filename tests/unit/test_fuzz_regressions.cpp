@@ -100,14 +100,14 @@ TEST_F(FuzzRegressionTest, MovingAiHugeHeaderOverShortFileAllocatesLittle) {
   EXPECT_LT(largest, std::size_t{1} << 20);
 }
 
-// The fix keeps complete maps exact: every cell in place, the frame unchanged.
+// The fix keeps complete maps exact: every cell in place (the file's last row is grid row 0, the south).
 TEST_F(FuzzRegressionTest, MovingAiRowByRowFillKeepsCells) {
   const std::string path = write("ok.map", "type octile\nwidth 3\nheight 2\nmap\n.@T\nGS.\n");
   const GridMap map = load_movingai_map(path, 0.5);
   ASSERT_EQ(map.width, 3);
   ASSERT_EQ(map.height, 2);
   EXPECT_EQ(map.resolution_m, 0.5);
-  EXPECT_EQ(map.traversability, (std::vector<uint8_t>{255, 0, 0, 255, 255, 255}));
+  EXPECT_EQ(map.traversability, (std::vector<uint8_t>{255, 255, 255, 255, 0, 0}));
   EXPECT_NO_THROW(map.validate());
 }
 
@@ -160,13 +160,13 @@ TEST_F(FuzzRegressionTest, LoadersRefuseResolutionsGridMapRefuses) {
   EXPECT_THAT(load_error([&] { load_movingai_map(map, 1e7); }, &largest), HasSubstr("resolution must be"));
   write("map.pgm", std::string("P5\n2 1\n255\n") + '\xff' + '\x00');
   const std::string yaml_tiny = write("tiny.yaml",
-      "image: map.pgm\nresolution: 1e-300\norigin: [0, 0, 0]\noccupied_thresh: 0.65\nfree_thresh: 0.2\n");
+      "image: map.pgm\nresolution: 1e-300\norigin: [0, 0, 0]\noccupied_thresh: 0.65\nfree_thresh: 0.2\nnegate: 0\n");
   EXPECT_THAT(load_error([&] { load_ros_map(yaml_tiny); }, &largest), AllOf(HasSubstr(yaml_tiny), HasSubstr("resolution")));
   const std::string yaml_far = write("far.yaml",
-      "image: map.pgm\nresolution: 1e308\norigin: [-1.7e308, 0, 0]\noccupied_thresh: 0.65\nfree_thresh: 0.2\n");
+      "image: map.pgm\nresolution: 1e308\norigin: [-1.7e308, 0, 0]\noccupied_thresh: 0.65\nfree_thresh: 0.2\nnegate: 0\n");
   EXPECT_THAT(load_error([&] { load_ros_map(yaml_far); }, &largest), AllOf(HasSubstr(yaml_far), HasSubstr("resolution")));
   const std::string yaml_ok = write("ok.yaml",
-      "image: map.pgm\nresolution: 0.05\norigin: [-3, 1e6, 0]\noccupied_thresh: 0.65\nfree_thresh: 0.2\n");
+      "image: map.pgm\nresolution: 0.05\norigin: [-3, 1e6, 0]\noccupied_thresh: 0.65\nfree_thresh: 0.2\nnegate: 0\n");
   EXPECT_NO_THROW(load_ros_map(yaml_ok));
 }
 

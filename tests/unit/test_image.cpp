@@ -1,4 +1,4 @@
-// RgbImage drawing, PNG writing (read back with the map loader) and map rendering.
+// RgbImage drawing with cairo, PNG writing (read back with the map loader) and map pictures north up.
 #include "bigha/core/image.hpp"
 
 #include <gtest/gtest.h>
@@ -12,6 +12,8 @@
 #include <string>
 
 #include "bigha/core/map_io.hpp"
+#include "bigha/core/render.hpp"
+#include "map_test_files.hpp"
 
 namespace bigha {
 namespace {
@@ -26,18 +28,7 @@ int count_colour(const RgbImage& image, Rgb colour) {
   return n;
 }
 
-class ImageFileTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    std::random_device rd;
-    dir_ = fs::temp_directory_path() /
-           ("bigha_image_" + std::to_string(std::chrono::steady_clock::now().time_since_epoch().count()) + "_" +
-            std::to_string(rd()));
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path dir_;
-};
+using ImageFileTest = test::MapFileTest;  // a test with its own temporary folder
 
 TEST_F(ImageFileTest, PngRoundtripThroughTheMapLoader) {
   RgbImage image(7, 5, {255, 255, 255});
@@ -59,14 +50,16 @@ TEST_F(ImageFileTest, PngRoundtripThroughTheMapLoader) {
   EXPECT_EQ(grey.at(5, 1), 100);
   EXPECT_EQ(grey.at(2, 2), 255);
 
+  // As a map the picture's top row is the northern row: picture (x, y) is grid cell (x, 4 - y).
   const GridMap map = load_png_map(path, 0.1, 128);
   ASSERT_EQ(map.width, 7);
   ASSERT_EQ(map.height, 5);
-  EXPECT_EQ(map.traversability[map.index(0, 0)], 0);
-  EXPECT_EQ(map.traversability[map.index(6, 4)], 0);
+  EXPECT_EQ(map.traversability[map.index(0, 4)], 0);
+  EXPECT_EQ(map.traversability[map.index(6, 0)], 0);
   EXPECT_EQ(map.traversability[map.index(3, 2)], 255);  // 150 >= 128
-  EXPECT_EQ(map.traversability[map.index(5, 1)], 0);
-  EXPECT_EQ(map.traversability[map.index(4, 3)], 255);
+  EXPECT_EQ(map.traversability[map.index(5, 3)], 0);
+  EXPECT_EQ(map.traversability[map.index(4, 1)], 255);
+  EXPECT_EQ(map.traversability[map.index(0, 0)], 255);
 }
 
 TEST_F(ImageFileTest, WritePngFailureNamesThePath) {
@@ -92,73 +85,89 @@ TEST(Image, SetGetClipAndBlend) {
   EXPECT_NEAR(white.get(0, 0).r, 128, 1);
   white.blend(0, 0, {0, 0, 0}, 2.0);  // clamped to 1
   EXPECT_EQ(white.get(0, 0), (Rgb{0, 0, 0}));
-  EXPECT_EQ(image.data().size(), 3u * 2u * 3u);
+  // A copy owns its pixels: drawing on it leaves the original alone.
+  RgbImage copy = image;
+  copy.fill_rect(0, 0, 3, 2, {200, 0, 0});
+  EXPECT_EQ(count_colour(copy, {200, 0, 0}), 6);
+  EXPECT_EQ(count_colour(image, {10, 20, 30}), 6);
 }
 
-TEST(Image, LinesRectsAndCircles) {
+TEST(Image, CairoLinesRectsAndCircles) {
   const Rgb ink{200, 0, 0};
-  RgbImage image(50, 40);
-  image.draw_line(2, 3, 30, 17, ink);
-  EXPECT_EQ(image.get(2, 3), ink);
-  EXPECT_EQ(image.get(30, 17), ink);
-  EXPECT_EQ(count_colour(image, ink), 29);  // one pixel per step along the major axis
-
   RgbImage rect(10, 10);
-  rect.fill_rect(7, 7, 10, 10, ink);  // clipped to 3 x 3
+  rect.fill_rect(7, 7, 10, 10, ink);  // pixel-aligned, clipped to 3 x 3
   EXPECT_EQ(count_colour(rect, ink), 9);
 
   RgbImage disc(100, 100);
   disc.fill_circle(50.0, 50.0, 20.0, ink);
   const double area = std::numbers::pi * 20.0 * 20.0;
-  EXPECT_NEAR(count_colour(disc, ink), area, 0.03 * area);
+  int inked = 0;  // pixels at least half covered (anti-aliased edges are mixed)
+  for (int y = 0; y < 100; ++y)
+    for (int x = 0; x < 100; ++x) inked += disc.get(x, y).g < 128;
+  EXPECT_NEAR(inked, area, 0.03 * area);
   EXPECT_EQ(disc.get(50, 50), ink);
-  EXPECT_NE(disc.get(50, 75), ink);
-  RgbImage dot(5, 5);
-  dot.fill_circle(2.5, 2.5, 0.1, ink);  // tiny: still marks its pixel
-  EXPECT_EQ(count_colour(dot, ink), 1);
+  EXPECT_EQ(disc.get(50, 75), (Rgb{255, 255, 255}));
 
+  // A 3 px line along pixel row 10 (centre y = 10.5): rows 9 to 11 inked, rows 7 and 13 untouched.
   RgbImage thick(20, 20);
-  thick.draw_line(2, 10, 17, 10, ink, 3);
-  EXPECT_EQ(count_colour(thick, ink), (16 + 2) * 3);  // a 3 x 3 brush at each of 16 points
+  thick.draw_line(2, 10.5, 17, 10.5, ink, 3.0);
+  for (int y : {9, 10, 11}) EXPECT_EQ(thick.get(10, y), ink) << y;
+  for (int y : {7, 13}) EXPECT_EQ(thick.get(10, y), (Rgb{255, 255, 255})) << y;
+
+  RgbImage dashed(40, 40);
+  dashed.draw_polygon({5, 5, 35, 5, 35, 35, 5, 35}, ink, 2.0, 0.5, true);
+  const Rgb inside = dashed.get(20, 20);
+  EXPECT_NEAR(inside.r, (255 + 200) / 2, 2);  // half ink over white
+  EXPECT_NEAR(inside.g, 128, 2);
+  EXPECT_EQ(dashed.get(5, 20), ink);  // the outline, on the left edge (dashes start at a corner)
 }
 
-TEST(Image, TextPutsPixelsInsideItsBox) {
+TEST(Image, TextIsDejaVuWithDistinctGlyphs) {
   const Rgb ink{0, 0, 255};
   RgbImage image(200, 40);
-  image.draw_text(3, 4, "Bi-IGHA* 42", ink, 1);
-  const int inked = count_colour(image, ink);
-  EXPECT_GT(inked, 40);
-  const int w = RgbImage::text_width("Bi-IGHA* 42"), h = RgbImage::text_height("Bi-IGHA* 42");
-  EXPECT_EQ(w, 11 * 6 - 1);
-  EXPECT_EQ(h, 7);
+  image.draw_text(3, 4, "Bi-IGHA* 42", ink, 12.0);
+  const TextSize size = RgbImage::measure_text("Bi-IGHA* 42", 12.0);
+  EXPECT_GT(size.width_px, 50);
+  EXPECT_LT(size.width_px, 100);
+  EXPECT_GT(size.height_px, 12);
+  EXPECT_LT(size.height_px, 18);
+  EXPECT_NEAR(RgbImage::measure_text("Bi-IGHA* 42", 24.0).width_px, 2 * size.width_px, 2.0);
+  int inked = 0;
   for (int y = 0; y < image.height(); ++y) {
     for (int x = 0; x < image.width(); ++x) {
-      if (image.get(x, y) == ink) {
-        EXPECT_TRUE(x >= 3 && x < 3 + w && y >= 4 && y < 4 + h) << x << ", " << y;
-      }
+      if (image.get(x, y) == Rgb{255, 255, 255}) continue;
+      ++inked;
+      EXPECT_TRUE(x >= 2 && x <= 4 + size.width_px && y >= 3 && y <= 5 + size.height_px) << x << ", " << y;
     }
   }
-  RgbImage big(200, 40);
-  big.draw_text(0, 0, "Bi-IGHA* 42", ink, 2);
-  EXPECT_EQ(count_colour(big, ink), 4 * inked);  // scale 2: each font pixel is 2 x 2
+  EXPECT_GT(inked, 60);
 
-  RgbImage blank(40, 10);
+  RgbImage blank(40, 20);
   blank.draw_text(0, 0, "   ", ink);
-  EXPECT_EQ(count_colour(blank, ink), 0);
-  // Different glyphs differ, and every printable character has ink except the space.
-  auto glyph_pixels = [&](char c) {
-    RgbImage g(6, 8);
-    g.draw_text(0, 0, std::string(1, c), ink);
-    return g.data();
+  EXPECT_EQ(count_colour(blank, {255, 255, 255}), 40 * 20);
+  // Glyphs a 5 x 7 font confused ('g' read as '9') differ, as do O/0 and l/1.
+  auto glyph = [&](const char* c) {
+    RgbImage g(16, 20);
+    g.draw_text(1, 1, c, ink, 14.0);
+    std::vector<Rgb> pixels;
+    for (int y = 0; y < 20; ++y)
+      for (int x = 0; x < 16; ++x) pixels.push_back(g.get(x, y));
+    return pixels;
   };
-  EXPECT_NE(glyph_pixels('O'), glyph_pixels('0'));
-  EXPECT_NE(glyph_pixels('l'), glyph_pixels('1'));
-  for (char c = 33; c < 127; ++c) EXPECT_NE(glyph_pixels(c), glyph_pixels(' ')) << "'" << c << "'";
-  EXPECT_EQ(glyph_pixels('\x01'), glyph_pixels('?'));
-  EXPECT_EQ(RgbImage::text_height("a\nb"), 9 + 7);
+  EXPECT_NE(glyph("g"), glyph("9"));
+  EXPECT_NE(glyph("O"), glyph("0"));
+  EXPECT_NE(glyph("l"), glyph("1"));
 }
 
-TEST(RenderMap, ColoursAndScale) {
+TEST(Image, ScaleBarLengths) {
+  EXPECT_DOUBLE_EQ(scale_bar_length_m(50, 200), 2.0);    // at most 4 m: 2 m
+  EXPECT_DOUBLE_EQ(scale_bar_length_m(50, 350), 5.0);    // at most 7 m: 5 m
+  EXPECT_DOUBLE_EQ(scale_bar_length_m(10, 100), 10.0);   // exactly 10 m
+  EXPECT_DOUBLE_EQ(scale_bar_length_m(1000, 150), 0.1);  // 15 cm: 10 cm
+  EXPECT_DOUBLE_EQ(scale_bar_length_m(0, 100), 0.0);
+}
+
+TEST(RenderMap, NorthUpColoursAndScale) {
   GridMap map;
   map.width = 100;
   map.height = 50;
@@ -167,18 +176,24 @@ TEST(RenderMap, ColoursAndScale) {
   map.traversability.assign(100 * 50, 255);
   map.traversability[map.index(10, 20)] = 0;
   map.traversability[map.index(30, 20)] = 100;
+  map.unknown.assign(100 * 50, 0);
+  map.unknown[map.index(50, 40)] = 1;
   const RgbImage image = render_map(map, 1024);
   EXPECT_EQ(image.width(), 1000);  // 10 pixels per cell
   EXPECT_EQ(image.height(), 500);
   const MapToPixel& m = image.map_to_pixel();
   EXPECT_DOUBLE_EQ(m.px_per_m, 50.0);
-  EXPECT_DOUBLE_EQ(m.x_px(map.x_of(10)), 105.0);  // centre of cell 10
-  EXPECT_DOUBLE_EQ(m.y_px(map.y_of(20)), 205.0);
-  const Rgb obstacle = image.get(105, 205), free = image.get(505, 305), costly = image.get(305, 205);
-  EXPECT_LT(obstacle.r, 80);
+  EXPECT_DOUBLE_EQ(m.x_px(map.x_of(10)), 105.0);  // centre of column 10
+  // North up: grid row 20 (from the south) is picture rows 290..299 of 500 (from the top).
+  EXPECT_DOUBLE_EQ(m.y_px(map.y_of(20)), 295.0);
+  EXPECT_DOUBLE_EQ(m.y_px(map.origin_y_m + map.height_m()), 0.0);
+  const Rgb obstacle = image.get(105, 295), free = image.get(505, 205), costly = image.get(305, 295);
+  EXPECT_EQ(obstacle, kMapObstacleColour);
+  EXPECT_EQ(image.get(105, 205), free);  // grid row 20 counted from the top would be here
   EXPECT_GT(free.r, 200);
   EXPECT_GT(costly.r, obstacle.r);
   EXPECT_LT(costly.r, free.r);
+  EXPECT_EQ(image.get(505, 95), kMapUnknownColour);  // grid row 40: picture rows 90..99
 
   // Shrinking keeps a lone obstacle cell visible.
   GridMap big;
@@ -189,8 +204,27 @@ TEST(RenderMap, ColoursAndScale) {
   const RgbImage small = render_map(big, 512);
   EXPECT_EQ(small.width(), 512);
   EXPECT_EQ(small.height(), 256);
-  EXPECT_LT(small.get(1001 / 4, 501 / 4).r, 80);
-  EXPECT_EQ(count_colour(small, small.get(1001 / 4, 501 / 4)), 1);
+  EXPECT_EQ(small.get(1001 / 4, (1023 - 501) / 4), kMapObstacleColour);
+  EXPECT_EQ(count_colour(small, kMapObstacleColour), 1);
+}
+
+TEST(RenderMap, MarksTheWorldOrigin) {
+  // Origin (-2, -1): the world's (0, 0) lies inside, at picture (20, 40) of an 80 x 60 map at 1 px per
+  // 0.1 m cell (enlarged 12x by render_map): the marker's dot is drawn there, in black.
+  GridMap map;
+  map.width = 80;
+  map.height = 60;
+  map.resolution_m = 0.1;
+  map.origin_x_m = -2.0;
+  map.origin_y_m = -1.0;
+  map.traversability.assign(80 * 60, 255);
+  const RgbImage image = render_map(map, 960);
+  const MapToPixel& m = image.map_to_pixel();
+  EXPECT_DOUBLE_EQ(m.x_px(0.0), 240.0);
+  EXPECT_DOUBLE_EQ(m.y_px(0.0), 600.0);
+  EXPECT_EQ(image.get(240, 600), (Rgb{0, 0, 0}));
+  EXPECT_NE(image.get(240, 600 - 20), image.get(400, 300));  // the y arrow runs up from it
+  EXPECT_NE(image.get(240 + 20, 600), image.get(400, 300));  // the x arrow to the right
 }
 
 TEST(RenderMap, ElevationTintsAndShades) {
@@ -203,11 +237,19 @@ TEST(RenderMap, ElevationTintsAndShades) {
     for (int c = 0; c < 64; ++c) map.elevation_m[map.index(c, r)] = static_cast<float>(std::sin(c * 0.2) * 0.5);
   }
   const RgbImage image = render_map(map, 64);
-  // Light comes from the upper left (west and north).
+  // Light comes from the north-west.
   const Rgb a = image.get(5, 30);   // rising to the east: faces west, towards the light
   const Rgb b = image.get(20, 30);  // falling to the east: faces away
   EXPECT_GT(a.g, b.g + 20);
   EXPECT_FALSE(a.r == a.g && a.g == a.b);  // tinted, not grey
+
+  for (int r = 0; r < 64; ++r) {
+    for (int c = 0; c < 64; ++c) map.elevation_m[map.index(c, r)] = static_cast<float>(std::sin(r * 0.2) * 0.5);
+  }
+  const RgbImage ns = render_map(map, 64);
+  // Grid rows 0..7 rise to the north (face south, away from the light): picture rows 56..63.
+  // Grid rows 10..20 fall to the north (face the light): picture rows 43..53.
+  EXPECT_GT(ns.get(30, 48).g, ns.get(30, 60).g + 20);
 }
 
 }  // namespace

@@ -17,148 +17,22 @@
 #include <string>
 #include <vector>
 
+#include "map_test_files.hpp"
+
 namespace bigha {
 namespace {
 
-namespace fs = std::filesystem;
+using namespace bigha::test;
 using ::testing::AllOf;
 using ::testing::HasSubstr;
-
-std::string data_path(const std::string& relative) { return std::string(BIGHA_DATA_DIR) + "/maps/" + relative; }
-
-std::string read_bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
 
 double blocked_fraction(const GridMap& map) {
   return static_cast<double>(std::count(map.traversability.begin(), map.traversability.end(), 0)) /
          static_cast<double>(map.traversability.size());
 }
 
-// The message of the MapLoadError that f throws, or a note that it threw nothing.
-std::string load_error(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const MapLoadError& e) {
-    return e.what();
-  }
-  return "<no MapLoadError thrown>";
-}
+using MapIoTest = test::MapFileTest;
 
-// Bytes from integers, so that no string literal is cut short at a NUL.
-std::string B(std::initializer_list<int> values) {
-  std::string out;
-  for (int v : values) out += static_cast<char>(v);
-  return out;
-}
-
-// --- Writers for files the tests need -------------------------------------------------------------
-
-// A minimal PNG encoder (stored zlib blocks, filter 0), independent of the code under test.
-class PngBuilder {
- public:
-  static std::string encode(uint32_t width, uint32_t height, int bit_depth, int colour_type, const std::string& raw_rows,
-                            const std::string& palette = "") {
-    std::string png("\x89PNG\r\n\x1a\n", 8);
-    std::string ihdr = be32(width) + be32(height);
-    ihdr += static_cast<char>(bit_depth);
-    ihdr += static_cast<char>(colour_type);
-    ihdr += std::string(3, '\0');
-    png += chunk("IHDR", ihdr);
-    if (!palette.empty()) png += chunk("PLTE", palette);
-    png += chunk("IDAT", zlib_stored(raw_rows));
-    png += chunk("IEND", "");
-    return png;
-  }
-  // Rows of samples with a filter-type-0 byte in front of each.
-  static std::string rows(const std::vector<std::string>& lines) {
-    std::string out;
-    for (const auto& l : lines) out += '\0' + l;
-    return out;
-  }
-
- private:
-  static std::string be32(uint32_t v) {
-    return {static_cast<char>(v >> 24), static_cast<char>(v >> 16), static_cast<char>(v >> 8), static_cast<char>(v)};
-  }
-  static uint32_t crc32(const std::string& bytes) {
-    uint32_t crc = 0xffffffffu;
-    for (unsigned char b : bytes) {
-      crc ^= b;
-      for (int k = 0; k < 8; ++k) crc = (crc >> 1) ^ (0xedb88320u & (0u - (crc & 1u)));
-    }
-    return crc ^ 0xffffffffu;
-  }
-  static std::string chunk(const std::string& type, const std::string& data) {
-    return be32(static_cast<uint32_t>(data.size())) + type + data + be32(crc32(type + data));
-  }
-  static std::string zlib_stored(const std::string& data) {
-    std::string out("\x78\x01", 2);
-    std::size_t pos = 0;
-    do {
-      const std::size_t n = std::min<std::size_t>(65535, data.size() - pos);
-      const bool last = pos + n == data.size();
-      out += static_cast<char>(last ? 1 : 0);
-      out += static_cast<char>(n & 0xff);
-      out += static_cast<char>(n >> 8);
-      out += static_cast<char>(~n & 0xff);
-      out += static_cast<char>((~n >> 8) & 0xff);
-      out += data.substr(pos, n);
-      pos += n;
-    } while (pos < data.size());
-    uint32_t a = 1, b = 0;
-    for (unsigned char c : data) {
-      a = (a + c) % 65521;
-      b = (b + a) % 65521;
-    }
-    return out + be32((b << 16) | a);
-  }
-};
-
-// An .npy file: magic, version, header padded to a multiple of 64 bytes, then the raw data.
-std::string npy_bytes(const std::string& descr, bool fortran, const std::string& shape, const std::string& data,
-                      int major_version = 1) {
-  std::string dict = "{'descr': '" + descr + "', 'fortran_order': " + (fortran ? "True" : "False") +
-                     ", 'shape': " + shape + ", }";
-  const std::size_t prefix = major_version == 1 ? 10 : 12;
-  while ((prefix + dict.size() + 1) % 64 != 0) dict += ' ';
-  dict += '\n';
-  std::string out("\x93NUMPY", 6);
-  out += static_cast<char>(major_version);
-  out += '\0';
-  const std::size_t n = dict.size();
-  out += static_cast<char>(n & 0xff);
-  out += static_cast<char>((n >> 8) & 0xff);
-  if (major_version != 1) out += std::string(2, '\0');
-  return out + dict + data;
-}
-
-template <typename T>
-std::string raw(const std::vector<T>& values) {
-  return std::string(reinterpret_cast<const char*>(values.data()), values.size() * sizeof(T));
-}
-
-class MapIoTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    std::random_device rd;
-    dir_ = fs::temp_directory_path() /
-           ("bigha_map_io_" + std::to_string(std::chrono::steady_clock::now().time_since_epoch().count()) + "_" +
-            std::to_string(rd()));
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  std::string write(const std::string& name, const std::string& bytes) {
-    const std::string path = (dir_ / name).string();
-    std::ofstream out(path, std::ios::binary);
-    out << bytes;
-    return path;
-  }
-
-  fs::path dir_;
-};
 
 // --- Moving AI: real maps -------------------------------------------------------------------------
 
@@ -218,7 +92,7 @@ TEST(MovingAiReal, TreeCellsAreBlocked) {
       for (int col = 0; col < static_cast<int>(line.size()); ++col) {
         if (line[col] != 'T') continue;
         ++trees;
-        EXPECT_EQ(map.traversability[map.index(col, row)], 0) << "T at col " << col << ", row " << row;
+        EXPECT_EQ(map.traversability[map.index(col, map.row_of_image_row(row))], 0) << "T at col " << col << ", line row " << row;
       }
     }
     EXPECT_GT(trees, 0);
@@ -242,7 +116,8 @@ TEST_F(MapIoTest, MovingAiCellsAndCrlf) {
     const GridMap map = load_movingai_map(write("small.map", text), 0.5);
     ASSERT_EQ(map.width, 4);
     ASSERT_EQ(map.height, 3);
-    const std::vector<uint8_t> expected = {255, 255, 0, 255, 0, 0, 0, 255, 255, 255, 255, 255};
+    // Grid rows from the south: the file's last line first.
+    const std::vector<uint8_t> expected = {255, 255, 255, 255, 0, 0, 0, 255, 255, 255, 0, 255};
     EXPECT_EQ(map.traversability, expected);
     EXPECT_DOUBLE_EQ(map.resolution_m, 0.5);
   }
@@ -250,7 +125,7 @@ TEST_F(MapIoTest, MovingAiCellsAndCrlf) {
 
 TEST_F(MapIoTest, MovingAiLastRowWithoutNewline) {
   const GridMap map = load_movingai_map(write("nonl.map", "type octile\nheight 2\nwidth 2\nmap\n..\n.@"));
-  EXPECT_EQ(map.traversability[3], 0);
+  EXPECT_EQ(map.traversability[1], 0);  // the last line is the southern row, grid row 0
 }
 
 TEST_F(MapIoTest, MovingAiMissingFile) {
@@ -408,7 +283,7 @@ TEST_F(MapIoTest, NpyUint8AndFloatAndVersion2) {
   const GridMap map = load_npy_map(u8);
   EXPECT_EQ(map.width, 3);
   EXPECT_EQ(map.height, 2);
-  EXPECT_EQ(map.traversability, (std::vector<uint8_t>{0, 7, 255, 1, 0, 200}));  // values kept
+  EXPECT_EQ(map.traversability, (std::vector<uint8_t>{1, 0, 200, 0, 7, 255}));  // values kept, array row 0 north
 
   const std::string f4 = write("f4.npy", npy_bytes("<f4", false, "(1, 4)", raw<float>({0.0f, 0.4f, 0.6f, 1.0f})));
   EXPECT_EQ(load_npy_map(f4).traversability, (std::vector<uint8_t>{0, 0, 255, 255}));
@@ -425,7 +300,8 @@ TEST_F(MapIoTest, NpyUint8AndFloatAndVersion2) {
   const std::string elev = write("e.npy", npy_bytes("<f4", false, "(2, 3)", raw<float>({1, 2, 3, 4, 5, 6.5f})));
   const GridMap with_elevation = load_npy_map(u8, elev, 0.2);
   ASSERT_TRUE(with_elevation.has_elevation());
-  EXPECT_FLOAT_EQ(with_elevation.elevation_m[5], 6.5f);
+  EXPECT_FLOAT_EQ(with_elevation.elevation_m[2], 6.5f);  // flipped like traversability
+  EXPECT_FLOAT_EQ(with_elevation.elevation_m[3], 1.0f);
   EXPECT_DOUBLE_EQ(with_elevation.resolution_m, 0.2);
 }
 
@@ -481,100 +357,6 @@ TEST_F(MapIoTest, NpyNonFiniteElevation) {
   const std::string elev = write("e.npy", npy_bytes("<f4", false, "(2, 2)", raw<float>({1, 2, NAN, 4})));
   EXPECT_THAT(load_error([&] { load_npy_map(trav, elev); }),
               AllOf(HasSubstr(elev), HasSubstr("row 1, column 0"), HasSubstr("not finite")));
-}
-
-// --- ROS map_server -------------------------------------------------------------------------------
-
-std::string pgm(int width, int height, const std::string& pixels) {
-  return "P5\n# written by a test\n" + std::to_string(width) + " " + std::to_string(height) + "\n# max\n255\n" + pixels;
-}
-
-constexpr const char* kGoodYaml =
-    "image: room.pgm\n"
-    "resolution: 0.05  # metres per pixel\n"
-    "origin: [-1.5, 2.0, 0.0]\n"
-    "negate: 0\n"
-    "occupied_thresh: 0.65\n"
-    "free_thresh: 0.196\n";
-
-TEST_F(MapIoTest, RosYamlPgmRoundtrip) {
-  // Grey 0 is occupied (p = 1), 254 free (p = 0.004), 200 unknown (p = 0.216), 100 occupied (p = 0.61 < 0.65:
-  // unknown as well), 30 occupied (p = 0.88).
-  write("room.pgm", pgm(5, 2, B({0, 254, 200, 100, 30, 254, 254, 254, 254, 0})));
-  const std::string yaml = write("room.yaml", kGoodYaml);
-  const GridMap map = load_ros_map(yaml);
-  EXPECT_EQ(map.width, 5);
-  EXPECT_EQ(map.height, 2);
-  EXPECT_DOUBLE_EQ(map.resolution_m, 0.05);
-  EXPECT_DOUBLE_EQ(map.origin_x_m, -1.5);
-  EXPECT_DOUBLE_EQ(map.origin_y_m, 2.0);
-  EXPECT_EQ(map.traversability, (std::vector<uint8_t>{0, 255, 0, 0, 0, 255, 255, 255, 255, 0}));
-  EXPECT_EQ(load_map(yaml).traversability, map.traversability);
-
-  // negate: p = v / 255, so dark is free.
-  std::string negated(kGoodYaml);
-  negated.replace(negated.find("negate: 0"), 9, "negate: 1");
-  EXPECT_EQ(load_ros_map(write("neg.yaml", negated)).traversability,
-            (std::vector<uint8_t>{255, 0, 0, 0, 255, 0, 0, 0, 0, 255}));
-
-  // scale: unknown becomes an intermediate traversability, lower for darker pixels.
-  const GridMap scaled = load_ros_map(write("scale.yaml", std::string(kGoodYaml) + "mode: scale\n"));
-  EXPECT_GT(scaled.traversability[2], scaled.traversability[3]);
-  EXPECT_GT(scaled.traversability[3], 0);
-  EXPECT_LT(scaled.traversability[2], 255);
-}
-
-TEST_F(MapIoTest, RosYamlWithPngImage) {
-  write("room.png", PngBuilder::encode(2, 1, 8, 0, PngBuilder::rows({B({0xff, 0x00})})));
-  std::string text(kGoodYaml);
-  text.replace(text.find("room.pgm"), 8, "\"room.png\"");
-  EXPECT_EQ(load_ros_map(write("png.yaml", text)).traversability, (std::vector<uint8_t>{255, 0}));
-}
-
-TEST_F(MapIoTest, RosYamlImageThatIsNoFile) {
-  // An image path naming an endless device or a directory ends in a clear error, not a hang or an
-  // allocation without bound.
-  std::string text(kGoodYaml);
-  text.replace(text.find("room.pgm"), 8, "/dev/zero");
-  const std::string zero = write("zero.yaml", text);
-  EXPECT_THAT(load_error([&] { load_ros_map(zero); }), AllOf(HasSubstr("/dev/zero"), HasSubstr("MiB")));
-  text = kGoodYaml;
-  text.replace(text.find("room.pgm"), 8, "/tmp");
-  const std::string dir = write("dir.yaml", text);
-  EXPECT_THAT(load_error([&] { load_ros_map(dir); }), AllOf(HasSubstr("/tmp"), HasSubstr("directory")));
-}
-
-TEST_F(MapIoTest, RosYamlMissingKey) {
-  write("room.pgm", pgm(1, 1, "\xfe"));
-  std::string text(kGoodYaml);
-  text.erase(text.find("resolution"), text.find('\n', text.find("resolution")) - text.find("resolution") + 1);
-  const std::string yaml = write("nokey.yaml", text);
-  EXPECT_THAT(load_error([&] { load_ros_map(yaml); }), AllOf(HasSubstr(yaml), HasSubstr("missing key 'resolution'")));
-}
-
-TEST_F(MapIoTest, RosYamlYawRejected) {
-  write("room.pgm", pgm(1, 1, "\xfe"));
-  std::string text(kGoodYaml);
-  text.replace(text.find("[-1.5, 2.0, 0.0]"), 16, "[-1.5, 2.0, 0.3]");
-  const std::string yaml = write("yaw.yaml", text);
-  EXPECT_THAT(load_error([&] { load_ros_map(yaml); }), AllOf(HasSubstr(yaml), HasSubstr("origin"), HasSubstr("yaw")));
-}
-
-TEST_F(MapIoTest, RosYamlBadNumberAndMissingImage) {
-  std::string text(kGoodYaml);
-  text.replace(text.find("0.05"), 4, "fine");
-  const std::string bad = write("bad.yaml", text);
-  EXPECT_THAT(load_error([&] { load_ros_map(bad); }),
-              AllOf(HasSubstr(bad), HasSubstr("line 2"), HasSubstr("'resolution'"), HasSubstr("not a finite number")));
-
-  const std::string no_image = write("noimage.yaml", kGoodYaml);  // room.pgm is not written
-  EXPECT_THAT(load_error([&] { load_ros_map(no_image); }),
-              AllOf(HasSubstr(no_image), HasSubstr("key 'image'"), HasSubstr("room.pgm"), HasSubstr("cannot open")));
-
-  write("room.pgm", "P2\n1 1\n255\n0\n");
-  EXPECT_THAT(load_error([&] { load_ros_map(no_image); }), HasSubstr("P2"));
-  write("room.pgm", pgm(3, 3, "\xfe\xfe"));
-  EXPECT_THAT(load_error([&] { load_ros_map(no_image); }), HasSubstr("truncated"));
 }
 
 // --- Dispatch -------------------------------------------------------------------------------------

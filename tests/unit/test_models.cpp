@@ -415,9 +415,10 @@ TEST(Point2D, NoCornerCutting) {
   const auto map = make_map(30, 30, 1.0, {{10, 11, 11, 12}, {11, 10, 12, 11}});
   Point2D m(map, Footprint{}, {10.5, 10.5}, {20.5, 20.5}, tolerance());
   Point2D::State out{};
-  EXPECT_EQ(m.propagate({10.5, 10.5}, 3, Direction::kForward, out), kInf);  // SE
-  EXPECT_EQ(m.propagate({10.5, 10.5}, 1, Direction::kForward, out), kInf);  // NE grazes the corner of (11, 10)
-  EXPECT_TRUE(std::isfinite(m.propagate({10.5, 10.5}, 7, Direction::kForward, out)));  // NW is open
+  EXPECT_EQ(m.propagate({10.5, 10.5}, 1, Direction::kForward, out), kInf);  // NE (+x, +y): the shared corner
+  EXPECT_EQ(m.propagate({10.5, 10.5}, 3, Direction::kForward, out), kInf);  // SE grazes the corner of (11, 10)
+  EXPECT_EQ(m.propagate({10.5, 10.5}, 7, Direction::kForward, out), kInf);  // NW grazes the corner of (10, 11)
+  EXPECT_TRUE(std::isfinite(m.propagate({10.5, 10.5}, 5, Direction::kForward, out)));  // SW (-x, -y) is open
 }
 
 // The lattice's costs are exact: a Dijkstra over propagate from the start reaches every free lattice
@@ -468,7 +469,7 @@ TEST(Point2D, HeuristicAgainstLatticeDijkstra) {
   const Point2D free(make_map(40, 40, 0.25, {}), Footprint{}, {5.5, 5.5}, {35.5, 35.5}, tolerance(0.0));
   Point2D::State s = free.start(), out{};
   double cost = 0;
-  for (int control : {3, 3, 3, 3, 3, 3, 3, 2, 2, 2, 2}) {  // SE x 7, E x 4
+  for (int control : {1, 1, 1, 1, 1, 1, 1, 2, 2, 2, 2}) {  // NE (+x, +y) x 7, E x 4
     cost += free.propagate(s, control, Direction::kForward, out);
     s = out;
   }

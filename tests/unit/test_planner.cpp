@@ -27,11 +27,11 @@ PlanProblem berlin_case(int i) {
   PlanProblem p;
   p.model = "kinematic_car";
   if (i == 0) {
-    p.start = {94.5, 19.5, 2.828};
-    p.goal = {38.7, 81.6, 0.632};
+    p.start = {94.5, 82.9, -2.828};
+    p.goal = {38.7, 20.8, -0.632};
   } else {
-    p.start = {17.6, 72.0, 0.940};
-    p.goal = {40.3, 16.9, 1.091};
+    p.start = {17.6, 30.4, -0.940};
+    p.goal = {40.3, 85.5, -1.091};
   }
   return p;
 }
@@ -98,8 +98,8 @@ TEST(Planner, BerlinKinematicCarSolutionsAreValid) {
 TEST(Planner, Race2KinodynamicCarSolutionsAreValid) {
   PlanProblem p;
   p.model = "kinodynamic_car";
-  p.start = {5.6, 8.9, 1.584, 4.94};
-  p.goal = {21.1, 46.1, 0.608, 4.52};
+  p.start = {5.6, 42.3, -1.584, 4.94};
+  p.goal = {21.1, 5.1, -0.608, 4.52};
   PlanOptions o;
   o.max_expansions_per_direction = 10000;
   const Collected c = solve(race2(), p, o);

@@ -168,7 +168,8 @@ class Client {
   // this participant publish bigha/map_update (also from publish_patch).
   uint64_t publish_map(const std::string& map_id, const GridMap& map, uint64_t version = 0, bool wait_for_ack = true);
   // Publishes a rectangular patch over the current version of a map this Client published; its
-  // upper-left cell is (col, row). Returns the new version.
+  // lower-left (south-west) cell is (col, row), rows counting from the south (grid_map.hpp). Its
+  // cells are known unless its unknown layer says otherwise. Returns the new version.
   uint64_t publish_patch(const std::string& map_id, int col, int row, const GridMap& patch, bool wait_for_ack = false);
   // Waits until a daemon reports `version` (or newer) of the map; false on timeout, or at once when
   // a daemon reports that it dropped exactly this version (too big, invalid, stale, a patch that

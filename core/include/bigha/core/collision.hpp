@@ -2,8 +2,8 @@
 // Footprint collision checks of a rectangular vehicle on a MapSnapshot.
 //
 // The state (x, y, theta) is the centre of the footprint; theta is the heading of its long axis
-// (radians, counter-clockwise from +x in the map frame as drawn with y growing downwards, i.e. the
-// same formula x += cos(theta), y += sin(theta) used by every model).
+// (radians, counter-clockwise from +x in the REP 103 world frame: x east, y north; the same formula
+// x += cos(theta), y += sin(theta) used by every model).
 #include <array>
 #include <memory>
 

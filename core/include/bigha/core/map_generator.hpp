@@ -6,8 +6,8 @@
 // library's distributions, whose results differ between implementations.
 //
 // Lengths are metres; the layout is designed in metres and rasterised at resolution_m, so a different
-// resolution gives the same city at a different pixel size. Frame as in grid_map.hpp (origin 0, 0 at
-// the upper-left corner, x along columns, y along rows, i.e. down the picture).
+// resolution gives the same city at a different pixel size. Frame as in grid_map.hpp: REP 103, origin
+// (0, 0) at the lower-left (south-west) corner, x east along columns, y north along grid rows.
 #include <cstdint>
 #include <vector>
 
@@ -41,12 +41,13 @@ struct CellRect {
 // (or none: a square). A wall (kCityWallThickness thick) runs the full height of the map down the
 // middle of the central, extra-wide vertical street, splitting the map into a west and an east half.
 // Its only opening is the gap rows [gap_rows), kCityGapWidth wide, centred on a horizontal street, so
-// a car must thread it to cross. The demo starts in the north-west corner and ends in the south-east.
+// a car must thread it to cross. The demo starts in the south-west corner (small x and y) and ends in
+// the north-east.
 struct CityLayout {
   int width = 0, height = 0;         // cells
   double resolution_m = 0.1;
   std::vector<CellSpan> street_cols;  // vertical streets (column spans), west to east
-  std::vector<CellSpan> street_rows;  // horizontal streets (row spans), north to south
+  std::vector<CellSpan> street_rows;  // horizontal streets (row spans), south to north
   std::vector<CellRect> buildings;
   CellSpan wall_cols;                 // columns of the wall
   CellSpan gap_rows;                  // rows of the wall's single opening
@@ -74,7 +75,7 @@ inline constexpr double kTerrainMinSide = 20.0;     // metres
 
 // Throws std::invalid_argument like the city generator, with kTerrainMinSide as the least side.
 GridMap generate_terrain_map(uint64_t seed, int width = 400, int height = 400, double resolution_m = 0.1);
-// Start near the north-west corner heading south-east, goal near the south-east corner, both at 3 m/s.
+// Start near the south-west corner heading north-east, goal near the north-east corner, both at 3 m/s.
 // Depends only on the map's size, not the seed.
 DemoProblem terrain_demo_problem(int width = 400, int height = 400, double resolution_m = 0.1);
 

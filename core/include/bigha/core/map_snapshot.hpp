@@ -49,12 +49,12 @@ class ObstacleMask {
 struct MapSnapshot {
   std::string id;            // the map's name (a map id on the wire, or the file name)
   uint64_t version = 0;      // increases with every update of the same id
-  GridMap grid;
+  GridMap grid;              // unknown cells already resolved by the map's allow_unknown (apply_unknown_policy)
   DistanceField clearance;   // distance from each cell centre to the nearest obstacle, metres
   ObstacleMask obstacles;    // the traversability layer's obstacles as bits, for the exact footprint test
 
-  // Validates the grid (std::invalid_argument on bad input) and precomputes the distance field and
-  // the obstacle mask.
+  // Validates the grid (std::invalid_argument on bad input), applies its unknown-cell policy and
+  // precomputes the distance field and the obstacle mask.
   static std::shared_ptr<const MapSnapshot> build(GridMap grid, std::string id = "map", uint64_t version = 0);
 };
 

@@ -1,8 +1,8 @@
 #pragma once
 // Point2D: a point robot on an 8-connected lattice (R2: x, y in metres, map frame).
 //
-// Controls 0..7 are the moves N, NE, E, SE, S, SW, W, NW of `step_m` per axis (north is -y, the top
-// of the picture): straight moves have length step, diagonal ones step * sqrt(2), and the cost is the
+// Controls 0..7 are the moves N, NE, E, SE, S, SW, W, NW of `step_m` per axis (north is +y, the top
+// of the picture, REP 103): straight moves have length step, diagonal ones step * sqrt(2), and the cost is the
 // length. Every state a search reaches is its root plus an integer combination of (step, 0) and
 // (0, step); with a step and root coordinates that are exact binary fractions (e.g. step 1.0 or 0.5
 // and roots on multiples of 0.5) every such state is represented exactly, so the model matches a
@@ -87,7 +87,7 @@ class Point2D {
       throw std::invalid_argument("point2d: goal radius (tolerance.along_track_m) must be finite and >= 0");
     }
     static constexpr int kDx[8] = {0, 1, 1, 1, 0, -1, -1, -1};
-    static constexpr int kDy[8] = {-1, -1, 0, 1, 1, 1, 0, -1};
+    static constexpr int kDy[8] = {1, 1, 0, -1, -1, -1, 0, 1};
     for (int u = 0; u < 8; ++u) {
       dx_[u] = kDx[u] * params_.step_m;
       dy_[u] = kDy[u] * params_.step_m;
