@@ -50,6 +50,30 @@ for e in sol:
 PY
 then pass=$((pass + 1)); else echo "FAIL: --json output"; cat "$TMP/json"; failures=$((failures + 1)); fi
 
+# A map.yaml in block style (ROS map_server semantics): 80 x 60 px at 0.1 m, origin (-2, -1); an
+# obstacle in the image's top-left corner (x -2..1, y 3..5) and a band of unknown grey (205) over
+# x 4..5. A start in the obstacle is refused, one below it plans; the unknown band is an obstacle
+# unless --allow-unknown.
+python3 - "$TMP" <<'PY'
+import sys
+w, h = 80, 60
+px = bytearray([254] * (w * h))
+for r in range(h):
+    for c in range(w):
+        if r < 20 and c < 30: px[r * w + c] = 0
+        elif 60 <= c < 70: px[r * w + c] = 205
+open(sys.argv[1] + "/room.pgm", "wb").write(b"P5\n%d %d\n255\n" % (w, h) + bytes(px))
+open(sys.argv[1] + "/room.yaml", "w").write("image: room.pgm\nresolution: 0.1\norigin:\n  - -2.0\n  - -1.0\n  - 0.0\n"
+                                             "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n")
+PY
+expect 1 "in collision" -- "$BIGHA" plan --map "$TMP/room.yaml" --start -0.5,4.0,0 --goal 1.5,1.0,0
+if "$BIGHA" plan --map "$TMP/room.yaml" --start -0.5,1.0,0 --goal 2.0,1.0,0 --tolerance 0.5,0.5,0.3 >"$TMP/out" 2>&1; then
+  pass=$((pass + 1)); else echo "FAIL: map.yaml plan below the obstacle"; cat "$TMP/out"; failures=$((failures + 1)); fi
+expect 1 "in collision" -- "$BIGHA" plan --map "$TMP/room.yaml" --start 4.5,1.0,1.5708 --goal 4.5,3.5,1.5708
+if "$BIGHA" plan --map "$TMP/room.yaml" --allow-unknown --start 4.5,1.0,1.5708 --goal 4.5,3.5,1.5708 \
+     --tolerance 0.5,0.5,0.3 >"$TMP/out" 2>&1; then
+  pass=$((pass + 1)); else echo "FAIL: --allow-unknown plan in the unknown band"; cat "$TMP/out"; failures=$((failures + 1)); fi
+
 # Bad input: one line, non-zero status.
 printf 'type octile\nheight 2\nwidth 3\nmap\n...\n.\n' >"$TMP/broken.map"
 expect 1 "broken.map.*row" -- "$BIGHA" plan --map "$TMP/broken.map" --start 0.1,0.1,0 --goal 0.2,0.1,0

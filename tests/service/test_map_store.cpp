@@ -108,4 +108,40 @@ TEST(MapStore, BadPatchInABatchDropsOnlyItself) {
   EXPECT_TRUE(m->grid.is_free_cell(30, 30));
 }
 
+// A patch's unknown layer replaces the map's over its cells; a patch without one makes them known.
+TEST(MapStore, PatchesCarryUnknownCellsAndTheMapsPolicyStays) {
+  MapStore store(8, 4'000'000);
+  Installed installed(store);
+  GridMap base = flat(20, false);
+  base.unknown.assign(base.traversability.size(), 0);
+  base.unknown[base.index(5, 5)] = 1;
+  store.submit(full("m", 1, base));
+  ASSERT_TRUE(installed.wait_for("m", 60s));
+  EXPECT_FALSE(store.get("m")->grid.is_free_cell(5, 5)) << "unknown, not allowed";
+  MapUpdateData patch;
+  patch.map_id = "m";
+  patch.version = 2;
+  patch.is_patch = true;
+  patch.grid = flat(2, false);
+  patch.grid.unknown = {0, 1, 0, 0};  // its south-east cell, (11, 10) in the map, becomes unknown
+  patch.patch_col = 10;
+  patch.patch_row = 10;
+  store.submit(patch);
+  MapUpdateData known = patch;
+  known.version = 3;
+  known.grid.unknown.clear();  // (4, 4)..(5, 5) now known and free
+  known.patch_col = 4;
+  known.patch_row = 4;
+  store.submit(known);
+  store.submit(full("sentinel", 1, flat(10, false)));
+  ASSERT_TRUE(installed.wait_for("sentinel", 60s));
+  const MapSnapshotPtr m = store.get("m");
+  ASSERT_EQ(m->version, 3u);
+  EXPECT_TRUE(m->grid.is_free_cell(5, 5));
+  EXPECT_FALSE(m->grid.is_unknown_cell(5, 5));
+  EXPECT_TRUE(m->grid.is_unknown_cell(11, 10));
+  EXPECT_FALSE(m->grid.is_free_cell(11, 10));
+  EXPECT_TRUE(m->grid.is_free_cell(10, 10));
+}
+
 }  // namespace

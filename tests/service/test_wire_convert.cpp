@@ -1,5 +1,6 @@
-// The daemon's conversion of solutions to the wire: paths beyond limits.max_path_states are thinned
-// evenly, keeping the first and the last state, and the sample says how many states were planned.
+// The daemon's conversions at the wire: paths beyond limits.max_path_states are thinned evenly,
+// keeping the first and the last state, and the sample says how many states were planned; a map
+// update keeps its origin, its cell order (from the southern row) and its unknown cells and policy.
 #include "wire_convert.hpp"
 
 #include <gtest/gtest.h>
@@ -35,6 +36,29 @@ TEST(WireConvert, ShortPathsAreSentWhole) {
   ASSERT_EQ(s.path().size(), 7u);
   EXPECT_EQ(s.path_states_planned(), 7u);
   for (std::size_t i = 0; i < 7; ++i) EXPECT_EQ(s.path()[i].state()[0], static_cast<double>(i));
+}
+
+TEST(WireConvert, MapUpdatesKeepOriginCellOrderAndUnknownCells) {
+  wire::MapUpdate m;
+  m.map_id("room");
+  m.version(4);
+  m.kind(wire::MAP_FULL);
+  m.resolution_m(0.05);
+  m.origin_x_m(-2.0);
+  m.origin_y_m(-1.0);
+  m.width(3);
+  m.height(2);
+  m.traversability({255, 0, 255, 255, 255, 0});  // row 0 (south) first
+  m.unknown({0, 0, 0, 1, 0, 0});
+  m.allow_unknown(true);
+  const service::MapUpdateData u = service::to_map_update(std::move(m));
+  EXPECT_DOUBLE_EQ(u.grid.origin_x_m, -2.0);
+  EXPECT_DOUBLE_EQ(u.grid.origin_y_m, -1.0);
+  EXPECT_FALSE(u.grid.is_free_point(-2.0 + 0.06, -1.0 + 0.01));  // southern row, column 1
+  EXPECT_TRUE(u.grid.is_unknown_cell(0, 1));
+  EXPECT_TRUE(u.grid.allow_unknown);
+  const MapSnapshotPtr snapshot = MapSnapshot::build(u.grid);
+  EXPECT_TRUE(snapshot->grid.is_free_cell(0, 1)) << "allowed unknown cells are drivable";
 }
 
 }  // namespace
