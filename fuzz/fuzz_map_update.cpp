@@ -107,6 +107,18 @@ wire::MapUpdate fuzzed_update(FuzzedDataProvider& in) {
       m.elevation_m(std::move(e));
     }
   }
+  // Unknown cells (drawn last, so older seeds keep their meaning): none, one per cell, or any length.
+  switch (in.ConsumeIntegralInRange<int>(0, 2)) {
+    case 0: break;
+    case 1: {
+      std::vector<uint8_t> unknown = in.ConsumeBytes<uint8_t>(n);
+      unknown.resize(n, 1);
+      m.unknown(std::move(unknown));
+      break;
+    }
+    default: m.unknown(in.ConsumeBytes<uint8_t>(in.ConsumeIntegralInRange<std::size_t>(0, 64)));
+  }
+  m.allow_unknown(in.ConsumeBool());
   return m;
 }
 

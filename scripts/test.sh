@@ -56,10 +56,12 @@ if want 2; then
 echo "== 2. ASan + UBSan: core and service unit tests, service soak (${SAN_SOAK_S} s)"
 configure build/asan "${SAN_FLAGS[@]}" -DBIGHA_SANITIZE=ON
 cmake --build build/asan -j "$JOBS"
+# fontconfig (cairo's text) keeps its caches until exit: tests/lsan.supp matches only its allocations.
 export ASAN_OPTIONS=detect_leaks=1:new_delete_type_mismatch=0 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+export LSAN_OPTIONS=suppressions=$ROOT/tests/lsan.supp:print_suppressions=0
 ctest --test-dir build/asan -j "$JOBS" -L "core|service" --output-on-failure --timeout 600
 soak build/asan 192
-unset ASAN_OPTIONS UBSAN_OPTIONS
+unset ASAN_OPTIONS UBSAN_OPTIONS LSAN_OPTIONS
 stage_done "asan+ubsan"
 fi
 

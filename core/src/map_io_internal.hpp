@@ -69,10 +69,9 @@ GridMap grid_from_grey(const GreyImage& image, double resolution_m, int free_thr
 // Layers read in file order (top row first) into grid order (southern row first), in place.
 template <typename T>
 void flip_rows_to_grid_order(std::vector<T>& cells, int width, int height) {
-  const std::size_t w = static_cast<std::size_t>(width);
-  for (int top = 0, bottom = height - 1; top < bottom; ++top, --bottom) {
-    std::swap_ranges(cells.begin() + static_cast<std::ptrdiff_t>(top * w), cells.begin() + static_cast<std::ptrdiff_t>((top + 1) * w),
-                     cells.begin() + static_cast<std::ptrdiff_t>(bottom * w));
+  const auto w = static_cast<std::ptrdiff_t>(width);
+  for (std::ptrdiff_t top = 0, bottom = height - 1; top < bottom; ++top, --bottom) {
+    std::swap_ranges(cells.begin() + top * w, cells.begin() + (top + 1) * w, cells.begin() + bottom * w);
   }
 }
 

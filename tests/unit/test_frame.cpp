@@ -213,7 +213,7 @@ TEST(Frame, ConvertedAuthorsBerlinCasesKeepTheirBestCost) {
   for (const AuthorsCase& c : kBerlinCases) {
     SCOPED_TRACE(c.cost_before_m);
     // The same physical problem in both frames: the same best cost. Not to the bit: the search's
-    // cells (4 m at level 0, from the map's corner) do not mirror onto themselves across 102.4 m, so
+    // cells (4 m at level 0, counted from y = 0) do not mirror onto themselves across 102.4 m, so
     // the anytime search takes another course (measured: 95.000 and 65.401 m, +1.5% and -0.7%).
     const double image = berlin_cost(image_frame, c.image_start, c.image_goal);
     const double converted = berlin_cost(berlin, c.start, c.goal);
