@@ -253,5 +253,48 @@ TEST(ExactCollision, MovableAndValidatesInput) {
   EXPECT_THROW(ExactCollisionChecker(map, Footprint{0.0, 1.0}), std::invalid_argument);
 }
 
+// After the change of frame: on a map with an origin away from (0, 0) and unknown cells, the fast
+// check (distance field and obstacle mask) still never calls free what FCL calls colliding, with the
+// unknown cells as obstacles and as drivable; the policy changes the answer where unknown cells are.
+TEST(CollisionWithUnknownCells, FastNeverFalseFreeUnderEitherPolicy) {
+  GridMap grid;
+  grid.width = 160;
+  grid.height = 120;
+  grid.resolution_m = 0.1;
+  grid.origin_x_m = -7.3;
+  grid.origin_y_m = 2.25;
+  grid.traversability.assign(160 * 120, 255);
+  grid.unknown.assign(160 * 120, 0);
+  Sampler rng(1303);
+  for (int k = 0; k < 60; ++k) {  // scattered obstacle and unknown blobs
+    const int c0 = static_cast<int>(rng.index(150)), r0 = static_cast<int>(rng.index(110));
+    for (int r = r0; r < r0 + 6; ++r)
+      for (int c = c0; c < c0 + 8; ++c) (k % 2 ? grid.unknown : grid.traversability)[grid.index(c, r)] = k % 2 ? 1 : 0;
+  }
+  long differs = 0;
+  std::vector<Pose> poses;
+  for (int i = 0; i < 20000; ++i) {
+    poses.push_back({rng.uniform(grid.origin_x_m, grid.origin_x_m + grid.width_m()),
+                     rng.uniform(grid.origin_y_m, grid.origin_y_m + grid.height_m()), rng.uniform(-kPi, kPi)});
+  }
+  std::vector<bool> free_forbidden;
+  for (const bool allow : {false, true}) {
+    grid.allow_unknown = allow;
+    const MapSnapshotPtr map = MapSnapshot::build(grid, allow ? "allow" : "forbid");
+    const FastCollisionChecker fast(map, Footprint{});
+    const ExactCollisionChecker exact(map, Footprint{});
+    const Agreement a = compare(fast, exact, poses);
+    a.print(allow ? "unknown drivable" : "unknown as obstacle");
+    EXPECT_EQ(a.false_free, 0);
+    EXPECT_LT(a.conservative_share(), 0.02);
+    for (std::size_t i = 0; i < poses.size(); ++i) {
+      const bool free = exact.is_free(poses[i].x, poses[i].y, poses[i].theta);
+      if (!allow) free_forbidden.push_back(free);
+      else differs += free != free_forbidden[i];
+    }
+  }
+  EXPECT_GT(differs, 500) << "the policy must matter for poses over unknown cells";
+}
+
 }  // namespace
 }  // namespace bigha
