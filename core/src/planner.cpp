@@ -9,6 +9,7 @@
 #include "bigha/core/models/kinodynamic_car.hpp"
 #include "bigha/core/models/point2d.hpp"
 #include "bigha/core/search/bi_igha.hpp"
+#include "bigha/core/search/path_validator.hpp"
 
 namespace bigha {
 
@@ -90,50 +91,57 @@ State to_state(const std::vector<double>& v) {
 template <class F>
 auto with_model(const MapSnapshotPtr& map, const PlanProblem& p, F&& f) {
   if (p.model == "point2d") {
-    return f(Point2D(map, p.footprint, to_state<Point2D::State>(p.start), to_state<Point2D::State>(p.goal), p.tolerance));
+    return f(Point2D(map, p.footprint, to_state<Point2D::State>(p.start), to_state<Point2D::State>(p.goal), p.tolerance,
+                     {}, p.start_tolerance));
   }
   if (p.model == "kinematic_car") {
     return f(KinematicCar(map, p.footprint, to_state<KinematicCar::State>(p.start),
-                          to_state<KinematicCar::State>(p.goal), p.tolerance));
+                          to_state<KinematicCar::State>(p.goal), p.tolerance, {}, p.start_tolerance));
   }
   if (p.model == "kinodynamic_car") {
     return f(KinodynamicCar(map, p.footprint, to_state<KinodynamicCar::State>(p.start),
-                            to_state<KinodynamicCar::State>(p.goal), p.tolerance));
+                            to_state<KinodynamicCar::State>(p.goal), p.tolerance, {}, p.start_tolerance));
   }
   return f(Hovercraft(map, p.footprint, to_state<Hovercraft::State>(p.start), to_state<Hovercraft::State>(p.goal),
-                      p.tolerance));
+                      p.tolerance, {}, p.start_tolerance));
 }
-
-// Seconds between consecutive integration samples of an edge; point2d moves at 1 m/s.
-template <class M>
-double sample_period_s() {
-  return M::kName == std::string_view("point2d") ? 0.0 : 0.05;
-}
-constexpr double kBridgeSpeed_mps = 5.0;  // nominal speed assumed along a near-meet bridge
 
 template <class M>
 void fill_path(const BiPath<M>& path, PlanSolutionEvent& e) {
   e.path.clear();
-  e.times_s.clear();
   e.path.reserve(path.states.size());
-  double t = 0;
-  for (std::size_t i = 0; i < path.states.size(); ++i) {
-    const auto& s = path.states[i];
-    if (i > 0) {
-      const auto& p = path.states[i - 1];
-      const double d = std::hypot(s[0] - p[0], s[1] - p[1]);
-      const double period = sample_period_s<M>();
-      t += path.is_bridge[i] ? d / kBridgeSpeed_mps : (period > 0 ? period : d);
-    }
-    e.path.emplace_back(s.begin(), s.end());
-    e.times_s.push_back(t);
-  }
+  for (const auto& s : path.states) e.path.emplace_back(s.begin(), s.end());
+  e.times_s = path.times_s;
+  e.pieces = path.pieces;
+  e.executable = path.executable;
+  e.depth = path.depth;
   e.cost = path.cost;
   e.source = static_cast<SolutionSource>(path.source);
 }
 
 template <class M>
-PlanResult run_search(const M& model, const PlanOptions& o,
+PlannedPath<typename M::State> to_planned_path(const PlanSolutionEvent& e) {
+  PlannedPath<typename M::State> p;
+  for (const auto& s : e.path) p.states.push_back(to_state<typename M::State>(s));
+  p.times_s = e.times_s;
+  p.pieces = e.pieces;
+  p.cost = e.cost;
+  p.executable = e.executable;
+  return p;
+}
+
+// The model's own validator on one of its paths; an empty string when it passes.
+template <class M>
+std::string check_path(const M& model, const MapSnapshotPtr& map, const PlannedPath<typename M::State>& path,
+                       bool allow_bridges) {
+  PathValidationOptions o;
+  o.allow_bridges = allow_bridges;
+  const PathValidation v = validate_path(model, map, path, o);
+  return v.ok ? std::string() : v.message;
+}
+
+template <class M>
+PlanResult run_search(const M& model, const MapSnapshotPtr& map, const PlanOptions& o,
                       const std::function<void(const PlanSolutionEvent&)>& on_solution, const std::atomic<bool>* stop,
                       const std::vector<double>& lcr) {
   BiIghaConfig<M> cfg;
@@ -153,12 +161,19 @@ PlanResult run_search(const M& model, const PlanOptions& o,
   cfg.max_expansions_per_direction = o.max_expansions_per_direction;
   cfg.max_expansions_total = o.max_expansions_total;
   for (std::size_t i = 0; i < M::kDim; ++i) cfg.lcr[i] = lcr[i];
-  cfg.bridge_points = o.bridge_interpolation_points;
+  cfg.near_meet = o.near_meet;
+  cfg.replay_before_connect = o.replay_before_connect;
+  cfg.max_join_attempts_per_vertex = o.max_join_attempts_per_vertex;
+  cfg.max_join_ancestors = o.max_join_ancestors;
+  cfg.join_budget_base = o.join_budget_base;
+  cfg.join_budget_per_expansion = o.join_budget_per_expansion;
   cfg.goal_samples = o.goal_samples;
   cfg.seed = o.seed;
 
   BiIgha<M> bi(model, cfg);
+  std::vector<BiPath<M>> emitted;  // copies for validate_solutions, checked after the search
   bi.set_solution_callback([&](const BiSolutionEvent<M>& ev) {
+    if (o.validate_solutions) emitted.push_back(*ev.path);
     if (!on_solution) return;
     PlanSolutionEvent e;
     e.sequence = ev.sequence;
@@ -167,6 +182,9 @@ PlanResult run_search(const M& model, const PlanOptions& o,
     e.level_backward = ev.level_backward;
     e.expansions_forward = ev.expansions_forward;
     e.expansions_backward = ev.expansions_backward;
+    e.vertices_forward = ev.vertices_forward;
+    e.vertices_backward = ev.vertices_backward;
+    e.joins = ev.joins;
     e.elapsed_ms = ev.elapsed_ms;
     on_solution(e);
   });
@@ -177,6 +195,11 @@ PlanResult run_search(const M& model, const PlanOptions& o,
   r.expansions_forward = bi.expansions_forward();
   r.expansions_backward = bi.expansions_backward();
   r.solutions = bi.solutions();
+  r.joins = bi.joins();
+  for (const BiPath<M>& p : emitted) {
+    const std::string err = check_path(model, map, p, o.near_meet == NearMeetMode::kPaper);
+    r.validations.push_back({err.empty(), err});
+  }
   for (const Igha<M>* s : {bi.forward(), bi.backward()}) {
     if (!s) continue;
     r.vertices += s->num_vertices();
@@ -192,6 +215,9 @@ PlanResult run_search(const M& model, const PlanOptions& o,
     fill_path(path, best);
     best.expansions_forward = r.expansions_forward;
     best.expansions_backward = r.expansions_backward;
+    best.vertices_forward = bi.vertices_forward();
+    best.vertices_backward = bi.vertices_backward();
+    best.joins = r.joins;
     best.elapsed_ms = r.elapsed_ms;
     r.best = std::move(best);
     if (path.source == BiSource::kNearMeet) {
@@ -257,6 +283,15 @@ std::string validate_without_model(const MapSnapshot& map, const PlanProblem& p,
   // overflows, and a needle-thin footprint splits into billions of collision pieces.
   if (t.along_track_m > 1e4 || t.cross_track_m > 1e4) return "goal position tolerances must be at most 10000 m";
   if (t.heading_rad > kTwoPi) return "goal heading tolerance must be at most 2 pi rad (pi already accepts any heading)";
+  const StartTolerance& st = p.start_tolerance;
+  for (double v : {st.along_track_m, st.cross_track_m, st.heading_rad, st.speed_mps}) {
+    if (!(v >= 0) || !std::isfinite(v)) {
+      return "start tolerances must be finite and >= 0 (along_track_m, cross_track_m, heading_rad, speed_mps; "
+             "0 = the exact start state)";
+    }
+  }
+  if (st.along_track_m > 1e4 || st.cross_track_m > 1e4) return "start position tolerances must be at most 10000 m";
+  if (st.heading_rad > kTwoPi) return "start heading tolerance must be at most 2 pi rad";
   const Footprint& f = p.footprint;
   if (!(f.length_m >= 0.01 && f.length_m <= 100 && f.width_m >= 0.01 && f.width_m <= 100) ||
       f.length_m > 100 * f.width_m || f.width_m > 100 * f.length_m) {
@@ -294,8 +329,11 @@ std::string validate_without_model(const MapSnapshot& map, const PlanProblem& p,
     return "fixed_level must be a level in 0..num_levels-1";
   if (o.variant != SearchVariant::kIgha && o.planner == PlannerKind::kBidirectional)
     return "the hastar and hastar-m variants run one direction: use --planner forward or backward";
-  if (o.bridge_interpolation_points < 0 || o.bridge_interpolation_points > 1000)
-    return "bridge_interpolation_points must be in 0..1000";
+  if (o.max_join_attempts_per_vertex < 1 || o.max_join_attempts_per_vertex > 1000)
+    return "max_join_attempts_per_vertex must be in 1..1000";
+  if (o.max_join_ancestors < 0 || o.max_join_ancestors > 100) return "max_join_ancestors must be in 0..100";
+  if (!(o.join_budget_per_expansion >= 0) || !std::isfinite(o.join_budget_per_expansion))
+    return "join_budget_per_expansion must be a finite number >= 0 (joins per expansion)";
   if (o.goal_samples < 0 || o.goal_samples > 254) return "goal_samples must be in 0..254";
   return {};
 }
@@ -326,7 +364,20 @@ PlanResult plan(const MapSnapshotPtr& map, const PlanProblem& problem, const Pla
   const std::vector<double> lcr = options.lcr.empty() ? default_lcr(problem.model) : options.lcr;
   return with_model(map, problem, [&](const auto& model) {
     if (std::string err = check_model_limits(model, problem); !err.empty()) return invalid(std::move(err));
-    return run_search(model, options, on_solution, stop, lcr);
+    return run_search(model, map, options, on_solution, stop, lcr);
+  });
+}
+
+std::string validate_solution(const MapSnapshotPtr& map, const PlanProblem& problem, const PlanSolutionEvent& solution,
+                              bool allow_bridges) {
+  if (!map) return "no map";
+  if (std::string err = validate_without_model(*map, problem, PlanOptions{}); !err.empty()) return "problem: " + err;
+  for (const auto& s : solution.path) {
+    if (s.size() != static_cast<std::size_t>(model_state_dim(problem.model))) return "a path state has the wrong size";
+  }
+  return with_model(map, problem, [&](const auto& model) {
+    using M = std::decay_t<decltype(model)>;
+    return check_path(model, map, to_planned_path<M>(solution), allow_bridges);
   });
 }
 

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <initializer_list>
 #include <limits>
+#include <vector>
 
 #include "bigha/core/angles.hpp"
 
@@ -147,6 +148,19 @@ struct PathSink {
       v = vv;
     }
   }
+};
+
+// Keeps every candidate: the words a connection tries in order of length when the shortest one
+// collides. best stays infinite, so no bound test prunes a word.
+struct AllPathsSink {
+  static constexpr double best = kInf;
+  struct Candidate {
+    Word word;
+    uint8_t transform;
+    double t, u, v;
+  };
+  std::vector<Candidate> candidates;
+  void offer(double, Word w, uint8_t tr, double tt, double uu, double vv) { candidates.push_back({w, tr, tt, uu, vv}); }
 };
 
 // --- CSC (formulas 8.1 and 8.2) -------------------------------------------------------------------
@@ -318,17 +332,11 @@ double reeds_shepp_length(double x0, double y0, double th0, double x1, double y1
   return reeds_shepp_length_above(x0, y0, th0, x1, y1, th1, radius_m, -kInf);
 }
 
-ReedsSheppPath reeds_shepp_path(double x0, double y0, double th0, double x1, double y1, double th1, double radius_m) {
+namespace {
+
+// The path of one candidate word (t, u, v of its base formula) for the original goal, in metres.
+ReedsSheppPath word_path(Word word, uint8_t transform, double t, double u, double v, double radius_m) {
   ReedsSheppPath path;
-  const double dx = x1 - x0, dy = y1 - y0;
-  const double c = std::cos(th0), s = std::sin(th0);
-  const double inv_r = 1.0 / radius_m;
-  const double x = (c * dx + s * dy) * inv_r, y = (-s * dx + c * dy) * inv_r, phi = th1 - th0;
-  if (!finite(x, y, phi)) return path;
-  PathSink sink;
-  solve(x, y, wrap_heading_change(phi), sink);
-  // The base word's segments, then the transform that maps it back to the original goal.
-  const double t = sink.t, u = sink.u, v = sink.v;
   auto set = [&](std::initializer_list<char> types, std::initializer_list<double> lengths) {
     int i = 0;
     for (char ty : types) path.type[i++] = ty;
@@ -336,7 +344,7 @@ ReedsSheppPath reeds_shepp_path(double x0, double y0, double th0, double x1, dou
     for (double l : lengths) path.segment_m[i++] = l;
     path.num_segments = i;
   };
-  switch (sink.word) {
+  switch (word) {
     case kLSL: set({'L', 'S', 'L'}, {t, u, v}); break;
     case kLSR: set({'L', 'S', 'R'}, {t, u, v}); break;
     case kLRL: set({'L', 'R', 'L'}, {t, u, v}); break;
@@ -347,13 +355,13 @@ ReedsSheppPath reeds_shepp_path(double x0, double y0, double th0, double x1, dou
     case kLRSLR: set({'L', 'R', 'S', 'L', 'R'}, {t, -kHalfPi, u, -kHalfPi, v}); break;
   }
   const int n = path.num_segments;
-  if (sink.transform & kTimeflip) {
+  if (transform & kTimeflip) {
     for (int i = 0; i < n; ++i) path.segment_m[i] = -path.segment_m[i];
   }
-  if (sink.transform & kReflect) {
+  if (transform & kReflect) {
     for (int i = 0; i < n; ++i) path.type[i] = path.type[i] == 'L' ? 'R' : (path.type[i] == 'R' ? 'L' : 'S');
   }
-  if (sink.transform & kBackwards) {
+  if (transform & kBackwards) {
     std::reverse(path.type, path.type + n);
     std::reverse(path.segment_m, path.segment_m + n);
   }
@@ -363,6 +371,46 @@ ReedsSheppPath reeds_shepp_path(double x0, double y0, double th0, double x1, dou
     path.length_m += std::abs(path.segment_m[i]);
   }
   return path;
+}
+
+// The goal in the start's frame at unit radius, or false for non-finite input.
+bool unit_goal(double x0, double y0, double th0, double x1, double y1, double th1, double radius_m, double& x, double& y,
+               double& phi) {
+  const double dx = x1 - x0, dy = y1 - y0;
+  const double c = std::cos(th0), s = std::sin(th0);
+  const double inv_r = 1.0 / radius_m;
+  x = (c * dx + s * dy) * inv_r;
+  y = (-s * dx + c * dy) * inv_r;
+  phi = th1 - th0;
+  if (!finite(x, y, phi)) return false;
+  phi = wrap_heading_change(phi);
+  return true;
+}
+
+}  // namespace
+
+ReedsSheppPath reeds_shepp_path(double x0, double y0, double th0, double x1, double y1, double th1, double radius_m) {
+  double x, y, phi;
+  if (!unit_goal(x0, y0, th0, x1, y1, th1, radius_m, x, y, phi)) return {};
+  PathSink sink;
+  solve(x, y, phi, sink);
+  return word_path(sink.word, sink.transform, sink.t, sink.u, sink.v, radius_m);
+}
+
+std::vector<ReedsSheppPath> reeds_shepp_paths(double x0, double y0, double th0, double x1, double y1, double th1,
+                                              double radius_m) {
+  double x, y, phi;
+  if (!unit_goal(x0, y0, th0, x1, y1, th1, radius_m, x, y, phi)) return {};
+  AllPathsSink sink;
+  solve(x, y, phi, sink);
+  std::vector<ReedsSheppPath> out;
+  out.reserve(sink.candidates.size());
+  for (const auto& c : sink.candidates) {
+    ReedsSheppPath p = word_path(c.word, c.transform, c.t, c.u, c.v, radius_m);
+    if (std::isfinite(p.length_m)) out.push_back(p);
+  }
+  std::sort(out.begin(), out.end(), [](const ReedsSheppPath& a, const ReedsSheppPath& b) { return a.length_m < b.length_m; });
+  return out;
 }
 
 // Sampling bound of the largest RS distance from the reference to a box pose g' = (a, c, h).

@@ -26,13 +26,15 @@ class LatticeModel {
       : w_(width), h_(height), blocked_(std::move(blocked)), start_(start), goal_(goal), radius_(goal_radius) {}
 
   int num_controls() const { return 8; }
-  double propagate(const State& s, int control, Direction, State& out) const {
-    // Moves are symmetric, so Backward uses the same set (the predecessor by control c is s - d_c,
-    // but as the set of 8 moves is closed under negation the tree is the same).
-    out = {s[0] + kDx[control], s[1] + kDy[control]};
+  double propagate(const State& s, int control, Direction d, State& out) const {
+    // Backward gives the predecessor s - d_c, from which move c reaches s (the SearchModel contract).
+    const double sign = d == Direction::kForward ? 1.0 : -1.0;
+    out = {s[0] + sign * kDx[control], s[1] + sign * kDy[control]};
     if (!free_at(out[0], out[1])) return kInf;
-    // Diagonal moves must not cut blocked corners.
-    if (kDx[control] != 0 && kDy[control] != 0 && (!free_at(s[0] + kDx[control], s[1]) || !free_at(s[0], s[1] + kDy[control])))
+    // Diagonal moves must not cut blocked corners (the same two cells in either direction).
+    const State& from = d == Direction::kForward ? s : out;
+    if (kDx[control] != 0 && kDy[control] != 0 &&
+        (!free_at(from[0] + kDx[control], from[1]) || !free_at(from[0], from[1] + kDy[control])))
       return kInf;
     return std::hypot(kDx[control], kDy[control]);
   }
@@ -53,7 +55,7 @@ class LatticeModel {
   }
   State sample_goal(std::mt19937_64&) const { return goal_; }
   bool is_valid(const State& s) const { return free_at(s[0], s[1]); }
-  double bridge_cost(const State& a, const State& b) const { return std::hypot(a[0] - b[0], a[1] - b[1]); }
+  double cost_lower_bound(const State& a, const State& b) const { return std::hypot(a[0] - b[0], a[1] - b[1]); }
   State start() const { return start_; }
   State goal() const { return goal_; }
   std::array<double, 2> level0_cell() const { return {8.0, 8.0}; }

@@ -88,23 +88,29 @@ Outcome solve(const LatticeModel& m, const BiIghaConfig<LatticeModel>& cfg) {
   return o;
 }
 
+// Every piece is an edge of the lattice that its control reproduces (the lattice model has no
+// connect: exact joins happen only where both trees hold the same state), the pieces cover the
+// states, and the cost is their sum.
 void expect_valid_path(const LatticeModel& m, const BiPath<LatticeModel>& p) {
   ASSERT_GE(p.states.size(), 1u);
   EXPECT_EQ(p.states.front(), m.start());
   EXPECT_TRUE(m.in_target(p.states.back(), Direction::kForward));
+  EXPECT_TRUE(p.executable);
   double cost = 0;
-  for (std::size_t i = 1; i < p.states.size(); ++i) {
-    ASSERT_TRUE(m.is_valid(p.states[i]));
-    const double step = std::hypot(p.states[i][0] - p.states[i - 1][0], p.states[i][1] - p.states[i - 1][1]);
-    if (step == 0) continue;  // a bridge between coinciding points
-    bool edge = false;
-    for (int c = 0; c < 8; ++c) {
-      State out;
-      if (m.propagate(p.states[i - 1], c, Direction::kForward, out) < 1e18 && out == p.states[i]) edge = true;
-    }
-    EXPECT_TRUE(edge) << "state " << i;
-    cost += step;
+  uint32_t next = 0;
+  for (const PathPiece& piece : p.pieces) {
+    ASSERT_EQ(piece.kind, PieceKind::kEdge);
+    ASSERT_EQ(piece.first, next);
+    ASSERT_EQ(piece.last, piece.first + 1);
+    State out;
+    const double c = m.propagate(p.states[piece.first], piece.control, Direction::kForward, out);
+    ASSERT_LT(c, 1e18) << "state " << piece.first;
+    EXPECT_EQ(out, p.states[piece.last]);
+    EXPECT_EQ(c, piece.cost);
+    cost += c;
+    next = piece.last;
   }
+  EXPECT_EQ(next + 1, p.states.size());
   EXPECT_NEAR(cost, p.cost, 1e-9);
 }
 
@@ -147,25 +153,47 @@ TEST(BiIgha, LockstepIsDeterministic) {
   }
 }
 
-TEST(BiIgha, NearMeetsAreFoundAndBridgesAreChecked) {
+TEST(BiIgha, ExactNearMeetsJoinOnlyWhatTheModelCanDrive) {
   int near_meets = 0;
   for (uint64_t seed = 60; seed < 80; ++seed) {
     const Problem pr = random_problem(seed, 80, 80, 20);
     const LatticeModel m(pr.w, pr.h, pr.blocked, pr.start, pr.goal);
     auto cfg = config(BiPlanner::kBidirectional, BiSchedule::kLockstep);
-    cfg.lcr = {1.5, 1.5};
+    cfg.lcr = {1.5, 1.5};  // neighbours are candidates, but only coinciding states can be joined
     const Outcome o = solve(m, cfg);
     for (BiSource s : o.sources) near_meets += s == BiSource::kNearMeet;
     if (o.costs.empty()) continue;
-    // Every state, bridges included, is free; bridges are at most one LCR box diagonal long.
-    for (std::size_t i = 1; i < o.best.states.size(); ++i) {
-      EXPECT_TRUE(m.is_valid(o.best.states[i]));
-      if (o.best.is_bridge[i]) {
-        EXPECT_LT(std::abs(o.best.states[i][0] - o.best.states[i - 1][0]), 1.5);
-      }
-    }
+    expect_valid_path(m, o.best);
+    EXPECT_NEAR(o.costs.back(), dijkstra(m), 1e-9) << "seed " << seed;
   }
   EXPECT_GT(near_meets, 10);
+}
+
+TEST(BiIgha, PaperModeBridgesNeighboursAndSaysSo) {
+  int bridged = 0;
+  for (uint64_t seed = 60; seed < 80; ++seed) {
+    const Problem pr = random_problem(seed, 80, 80, 20);
+    const LatticeModel m(pr.w, pr.h, pr.blocked, pr.start, pr.goal);
+    auto cfg = config(BiPlanner::kBidirectional, BiSchedule::kLockstep);
+    cfg.lcr = {1.5, 1.5};
+    cfg.near_meet = NearMeetMode::kPaper;
+    const Outcome o = solve(m, cfg);
+    if (o.costs.empty()) continue;
+    bool has_bridge = false;
+    for (const PathPiece& piece : o.best.pieces) {
+      if (piece.kind != PieceKind::kBridge) continue;
+      has_bridge = true;
+      const State& a = o.best.states[piece.first];
+      const State& b = o.best.states[piece.last];
+      EXPECT_LT(std::abs(a[0] - b[0]), 1.5);
+      EXPECT_LT(std::abs(a[1] - b[1]), 1.5);
+      EXPECT_TRUE(m.is_valid(a) && m.is_valid(b));
+      EXPECT_DOUBLE_EQ(piece.cost, m.cost_lower_bound(a, b));
+    }
+    EXPECT_EQ(o.best.executable, !has_bridge);
+    bridged += has_bridge;
+  }
+  EXPECT_GT(bridged, 3);
 }
 
 TEST(BiIgha, TotalBudgetAndStopAreHonoured) {

@@ -14,7 +14,9 @@ namespace bigha {
 namespace {
 
 // An explicit directed graph embedded in the plane: a node's state is its position. Control c
-// follows the c-th outgoing edge (Forward) or the c-th incoming edge (Backward).
+// follows the c-th outgoing edge (Forward); Backward from a node, it gives the tail of the incoming
+// edge that is its tail's c-th outgoing edge (the SearchModel contract: Forward with the same control
+// leads back). Every node of the family has at most one incoming edge per such position.
 class GraphModel {
  public:
   using State = std::array<double, 2>;
@@ -31,8 +33,8 @@ class GraphModel {
   }
   void add_edge(int a, int b, double cost) {
     out_[a].push_back({b, cost});
-    in_[b].push_back({a, cost});
-    max_degree_ = std::max({max_degree_, static_cast<int>(out_[a].size()), static_cast<int>(in_[b].size())});
+    in_[b].push_back({a, cost, static_cast<int>(out_[a].size()) - 1});
+    max_degree_ = std::max(max_degree_, static_cast<int>(out_[a].size()));
   }
   void set_start_goal(int s, int g) {
     start_ = s;
@@ -42,10 +44,17 @@ class GraphModel {
   int num_controls() const { return max_degree_; }
   double propagate(const State& s, int control, Direction d, State& out) const {
     const int n = node(s);
-    const auto& edges = d == Direction::kForward ? out_[n] : in_[n];
-    if (control >= static_cast<int>(edges.size())) return kInf;
-    out = pos_[edges[control].first];
-    return edges[control].second;
+    if (d == Direction::kForward) {
+      if (control >= static_cast<int>(out_[n].size())) return kInf;
+      out = pos_[out_[n][control].first];
+      return out_[n][control].second;
+    }
+    for (const InEdge& e : in_[n]) {
+      if (e.position != control) continue;
+      out = pos_[e.tail];
+      return e.cost;
+    }
+    return kInf;
   }
   void edge_samples(const State& s, int control, Direction d, std::vector<State>& samples) const {
     State out;
@@ -57,7 +66,7 @@ class GraphModel {
   State sample_goal(std::mt19937_64&) const { return pos_[goal_]; }
   bool is_valid(const State& s) const { return index_.count(key(s)) > 0; }
   // Bridges only between coinciding nodes (a near-meet of the same vertex from both sides).
-  double bridge_cost(const State& a, const State& b) const { return std::hypot(a[0] - b[0], a[1] - b[1]); }
+  double cost_lower_bound(const State& a, const State& b) const { return std::hypot(a[0] - b[0], a[1] - b[1]); }
   State start() const { return pos_[start_]; }
   State goal() const { return pos_[goal_]; }
   std::array<double, 2> level0_cell() const { return {4.0, 4.0}; }
@@ -67,7 +76,13 @@ class GraphModel {
   static std::pair<long, long> key(const State& s) { return {std::lround(s[0] * 1000), std::lround(s[1] * 1000)}; }
   int node(const State& s) const { return index_.at(key(s)); }
   std::vector<State> pos_;
-  std::vector<std::vector<std::pair<int, double>>> out_, in_;
+  struct InEdge {
+    int tail;
+    double cost;
+    int position;  // among the tail's outgoing edges: the control that follows it
+  };
+  std::vector<std::vector<std::pair<int, double>>> out_;
+  std::vector<std::vector<InEdge>> in_;
   std::map<std::pair<long, long>, int> index_;
   int max_degree_ = 1;
   int start_ = 0, goal_ = 0;

@@ -8,20 +8,14 @@
 #include "../../bench/problem_sampler.hpp"
 #include "bigha/core/map_io.hpp"
 #include "bigha/core/planner.hpp"
+#include "real_maps.hpp"
 
 namespace bigha {
 namespace {
 
-std::string data(const std::string& rel) { return std::string(BIGHA_DATA_DIR) + "/maps/" + rel; }
-
-const MapSnapshotPtr& berlin() {
-  static const MapSnapshotPtr m = MapSnapshot::build(load_map(data("street/Berlin_0_1024.map"), 0.1), "berlin");
-  return m;
-}
-const MapSnapshotPtr& race2() {
-  static const MapSnapshotPtr m = MapSnapshot::build(load_map(data("offroad/race-2.npy"), 0.1), "race-2");
-  return m;
-}
+using testing::berlin;
+using testing::data;
+using testing::race2;
 
 PlanProblem berlin_case(int i) {
   PlanProblem p;

@@ -12,6 +12,8 @@
 #include "bigha/core/collision.hpp"
 #include "bigha/core/map_snapshot.hpp"
 #include "bigha/core/models/goal_tolerance.hpp"
+#include "bigha/core/search/join_types.hpp"
+#include "bigha/core/search/planned_path.hpp"
 
 namespace bigha {
 
@@ -41,6 +43,9 @@ struct PlanProblem {
   std::vector<double> start;  // model state: point2d (x, y); cars (x, y, theta[, v]); hovercraft (x, y, theta, vx, vy, omega)
   std::vector<double> goal;
   GoalTolerance tolerance;
+  // Where the Backward search may stop (default: the start state itself). Every path begins at the
+  // exact start state whatever this says: the Backward branch is joined to the start.
+  StartTolerance start_tolerance;
   Footprint footprint;
 };
 
@@ -57,7 +62,13 @@ struct PlanOptions {
   double division_factor = 2.0;
   std::vector<double> level0_cell;           // empty = the model's default
   std::vector<double> lcr;                   // local controllability radius per dimension; empty = model default
-  int bridge_interpolation_points = 5;       // states checked along a near-meet bridge (0 = endpoints only)
+  NearMeetMode near_meet = NearMeetMode::kExact;  // kPaper: the paper's straight bridges (not executable)
+  bool replay_before_connect = false;        // exact mode: try the Backward branch's controls from u before connect
+  int max_join_attempts_per_vertex = 4;      // near-meet joins tried per generated vertex
+  int max_join_ancestors = 3;                // exact joins also try this many of v's Backward ancestors
+  uint64_t join_budget_base = 64;            // joins per direction: at most base + per_expansion * its expansions
+  double join_budget_per_expansion = 0.25;
+  bool validate_solutions = false;           // check every emitted path (PlanResult::validations), after the search
   int goal_samples = 0;                      // extra Backward roots sampled in the goal region
   uint64_t seed = 1;
   bool record_tree = false;                  // keep vertices for rendering (PlanResult::tree)
@@ -69,8 +80,13 @@ struct PlanSolutionEvent {
   SolutionSource source = SolutionSource::kForwardGoal;
   std::vector<std::vector<double>> path;     // states from start to goal, every integration step
   std::vector<double> times_s;               // time stamp of each path state from the start, seconds
+  std::vector<PathPiece> pieces;             // edges, connections and (paper mode) bridges: planned_path.hpp
+  bool executable = true;                    // false when the path holds a paper-mode bridge
+  PathDepth depth;                           // vertices of the Forward and Backward branches and the connection
   int level_forward = 0, level_backward = 0;
   uint64_t expansions_forward = 0, expansions_backward = 0;
+  uint64_t vertices_forward = 0, vertices_backward = 0;  // generated so far, per direction
+  JoinCounts joins;                          // so far
   double elapsed_ms = 0;                     // since the search started
 };
 
@@ -95,11 +111,24 @@ struct PlanResult {
   std::vector<uint64_t> expansions_per_level_forward, expansions_per_level_backward;
   std::vector<TreeVertex> tree;              // when PlanOptions::record_tree
   std::vector<std::vector<double>> near_meet; // the forward and backward meeting states of the best solution
+  JoinCounts joins;                          // near-meet and start joins of the whole plan
+  // With PlanOptions::validate_solutions: one per emitted solution, in order (validate_solution).
+  struct Validation {
+    bool ok = false;
+    std::string message;
+  };
+  std::vector<Validation> validations;
 };
 
 // Checks a problem before planning: known model, state sizes, finite numbers, start and goal inside
 // the map and collision free, sane options. Returns an empty string when fine, else a message.
 std::string validate_problem(const MapSnapshot& map, const PlanProblem& problem, const PlanOptions& options);
+
+// Is this emitted path drivable? validate_path (search/path_validator.hpp) for the problem's model on
+// this map: exact start, goal region, every step reproduced, exact collision checks, limits, cost.
+// Paper-mode bridges are refused unless allow_bridges. Returns an empty string when it passes.
+std::string validate_solution(const MapSnapshotPtr& map, const PlanProblem& problem, const PlanSolutionEvent& solution,
+                              bool allow_bridges = false);
 
 // Plans; calls on_solution (from a search thread) for every improved solution, in increasing
 // sequence and decreasing cost. `stop` (may be null) is polled often; setting it ends the search

@@ -21,14 +21,22 @@
 //
 // Cost: time, dt * steps per edge (0.5 s). Goal region: the PoseBox of the tolerance around the goal
 // and |(vx, vy) - goal velocity| <= tolerance.speed_mps (omega is free); Backward target: the same
-// around the start. Heuristic (time, admissible): the largest of
+// with the start tolerance around the start (by default the start state itself). Heuristic (time, admissible): the largest of
 //   distance to the rectangle / (max_speed + a dt/2)        (fastest drift of a step),
 //   velocity error beyond the band / (a + c max_speed)      (fastest change of velocity),
 //   heading error beyond the band / (max_yaw_rate + alpha dt/2).
+//
+// Connection (connection.hpp): local steering by shooting (shooting.hpp), as for the kinodynamic
+// car: n steps of one duration h <= dt, thrust and torque constant over each of up to four blocks and
+// anywhere in [-a, a] x [-alpha, alpha]; solved until the motion ends within 1e-9 (m, rad, m/s,
+// rad/s) of v in every dimension, else it fails. Checked like edges (limits and footprint at every
+// state) plus the footprint swept between states at half a cell (within a step the pose moves only
+// in the drift, linearly in time). Cost: its duration.
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <random>
 #include <stdexcept>
 #include <string_view>
@@ -36,6 +44,7 @@
 
 #include "bigha/core/angles.hpp"
 #include "bigha/core/collision.hpp"
+#include "bigha/core/models/connection.hpp"
 #include "bigha/core/models/edge_collision.hpp"
 #include "bigha/core/models/model.hpp"
 #include "bigha/core/models/planar_step.hpp"
@@ -65,14 +74,21 @@ class Hovercraft {
   static constexpr std::string_view kName = "hovercraft";
   static constexpr std::array<bool, 6> kPeriodic = {false, false, true, false, false, false};
 
+  // One step of a connection: body-frame thrust (m/s^2) and yaw torque (rad/s^2) held for dt_s.
+  struct Steer {
+    double thrust_mps2;
+    double torque_radps2;
+    double dt_s;
+  };
+
   Hovercraft(MapSnapshotPtr map, Footprint footprint, State start, State goal, GoalTolerance tolerance,
-             HovercraftParams params = {})
+             HovercraftParams params = {}, StartTolerance start_tolerance = {})
       : checker_(std::move(map), footprint), start_(start), goal_(goal), params_(params),
-        speed_tol_(tolerance.speed_mps) {
+        speed_tol_(tolerance.speed_mps), start_speed_tol_(start_tolerance.speed_mps) {
     const HovercraftParams& p = params_;
     if (!(p.dt_s > 0) || p.steps_per_edge < 1 || !(p.max_speed_mps > 0) || !(p.max_yaw_rate_radps > 0) ||
         !(p.thrust_mps2 >= 0) || !(p.torque_radps2 >= 0) || !(p.linear_damping_per_s >= 0) ||
-        !(p.angular_damping_per_s >= 0) || !(speed_tol_ >= 0)) {
+        !(p.angular_damping_per_s >= 0) || !(speed_tol_ >= 0) || !(start_speed_tol_ >= 0)) {
       throw std::invalid_argument(
           "hovercraft: dt, steps, max speed and yaw rate must be positive; thrust, torque, damping and the "
           "speed tolerance >= 0");
@@ -102,8 +118,8 @@ class Hovercraft {
     inv_yaw_accel_ = yaw_accel > 0 ? 1.0 / yaw_accel : kInf;
     goal_box_ = PoseBox(goal_[0], goal_[1], goal_[2], tolerance.along_track_m, tolerance.cross_track_m,
                         tolerance.heading_rad);
-    start_box_ = PoseBox(start_[0], start_[1], start_[2], tolerance.along_track_m, tolerance.cross_track_m,
-                         tolerance.heading_rad);
+    start_box_ = PoseBox(start_[0], start_[1], start_[2], start_tolerance.along_track_m, start_tolerance.cross_track_m,
+                         start_tolerance.heading_rad);
   }
 
   int num_controls() const { return static_cast<int>(controls_.size()); }
@@ -139,7 +155,7 @@ class Hovercraft {
     const PoseBox& box = dir == Direction::kForward ? goal_box_ : start_box_;
     const State& ref = dir == Direction::kForward ? goal_ : start_;
     const double t_pos = box.distance_m(s[0], s[1]) * inv_drift_speed_;
-    const double t_vel = time_for(std::hypot(s[3] - ref[3], s[4] - ref[4]) - speed_tol_, inv_accel_);
+    const double t_vel = time_for(std::hypot(s[3] - ref[3], s[4] - ref[4]) - speed_tolerance(dir), inv_accel_);
     const double t_turn = box.heading_excess_rad(s[2]) * inv_yaw_rate_;
     return std::max({t_pos, t_vel, t_turn});
   }
@@ -147,7 +163,7 @@ class Hovercraft {
   bool in_target(const State& s, Direction dir) const {
     const PoseBox& box = dir == Direction::kForward ? goal_box_ : start_box_;
     const State& ref = dir == Direction::kForward ? goal_ : start_;
-    return box.contains(s[0], s[1], s[2]) && std::hypot(s[3] - ref[3], s[4] - ref[4]) <= speed_tol_;
+    return box.contains(s[0], s[1], s[2]) && std::hypot(s[3] - ref[3], s[4] - ref[4]) <= speed_tolerance(dir);
   }
 
   State sample_goal(std::mt19937_64& rng) const {
@@ -166,11 +182,44 @@ class Hovercraft {
   }
 
   // A lower bound of the time between two states (see the heuristic's rates).
-  double bridge_cost(const State& a, const State& b) const {
+  double cost_lower_bound(const State& a, const State& b) const {
     return std::max({std::hypot(b[0] - a[0], b[1] - a[1]) * inv_drift_speed_,
                      time_for(std::hypot(b[3] - a[3], b[4] - a[4]), inv_accel_),
                      std::abs(angle_diff(b[2], a[2])) * inv_yaw_rate_, time_for(std::abs(b[5] - a[5]), inv_yaw_accel_)});
   }
+
+  // --- connections (connection.hpp; connect in hovercraft_connect.cpp) ---
+  State steer_step(const State& s, const Steer& u, Direction dir) const {
+    const double dt = dir == Direction::kForward ? u.dt_s : -u.dt_s;
+    Integrator in(*this, s, std::cos(s[2]), std::sin(s[2]), Control{u.thrust_mps2, u.torque_radps2}, dt);
+    in.step();
+    State out = in.state();
+    out[2] = wrap_angle(out[2]);
+    return out;
+  }
+  // Within a step the pose moves only in the drift: dt times the velocities after the first kick, so
+  // those follow from the poses, and the controls from them.
+  std::optional<Steer> infer_steer(const State& a, const State& b, double dt_s) const {
+    if (!(dt_s > 0)) return std::nullopt;
+    const double damp = std::exp(-0.5 * dt_s * params_.linear_damping_per_s);
+    const double damp_w = std::exp(-0.5 * dt_s * params_.angular_damping_per_s);
+    const double w_mid = angle_diff(b[2], a[2]) / dt_s;
+    const double vx_mid = (b[0] - a[0]) / dt_s, vy_mid = (b[1] - a[1]) / dt_s;
+    const double c = std::cos(a[2]), sn = std::sin(a[2]);
+    const double thrust = ((vx_mid - damp * a[3]) * c + (vy_mid - damp * a[4]) * sn) * 2.0 / dt_s;
+    return Steer{thrust, (w_mid - damp_w * a[5]) * 2.0 / dt_s, dt_s};
+  }
+  double steer_duration_s(const Steer& u) const { return u.dt_s; }
+  bool steer_feasible(const State& a, const Steer& u, const State& b) const;
+  double connection_cost(const std::vector<State>& /*states*/, const std::vector<Steer>& steers) const {
+    double t = 0;
+    for (const Steer& u : steers) t += u.dt_s;
+    return t;
+  }
+  std::optional<Connection<State, Steer>> connect(const State& u, const State& v, Direction dir, double max_cost) const;
+  double edge_step_duration_s(int /*control*/) const { return params_.dt_s; }
+  bool straight_line_free(const State& a, const State& b) const;
+  double bridge_duration_s(const State& a, const State& b) const { return cost_lower_bound(a, b); }
 
   const State& start() const { return start_; }
   const State& goal() const { return goal_; }
@@ -203,6 +252,14 @@ class Hovercraft {
       damp = m.damp_[d];
       damp_w = m.damp_w_[d];
     }
+    // A step of any signed duration (connections).
+    Integrator(const Hovercraft& m, const State& st, double cos_th, double sin_th, const Control& u, double signed_dt)
+        : x(st[0]), y(st[1]), th(st[2]), vx(st[3]), vy(st[4]), w(st[5]), c(cos_th), s(sin_th), dt(signed_dt) {
+      half_thrust = 0.5 * dt * u.thrust;
+      half_torque = 0.5 * dt * u.torque;
+      damp = std::exp(-0.5 * dt * m.params_.linear_damping_per_s);
+      damp_w = std::exp(-0.5 * dt * m.params_.angular_damping_per_s);
+    }
     void step() {
       vx *= damp;
       vy *= damp;
@@ -231,12 +288,13 @@ class Hovercraft {
     return vx * vx + vy * vy <= max_speed2_ && std::abs(w) <= params_.max_yaw_rate_radps;
   }
   static double time_for(double excess, double inv_rate) { return excess > 0 ? excess * inv_rate : 0.0; }
+  double speed_tolerance(Direction dir) const { return dir == Direction::kForward ? speed_tol_ : start_speed_tol_; }
 
   uint64_t serial_ = next_model_serial();  // identifies this model's per-thread memos (start_memo.hpp)
   FastCollisionChecker checker_;
   State start_, goal_;
   HovercraftParams params_;
-  double speed_tol_;
+  double speed_tol_, start_speed_tol_;
   std::vector<Control> controls_;
   double edge_time_s_ = 0, max_speed2_ = 0, circumscribed_m_ = 0, undamp_half_ = 1;
   double dt_[2] = {0, 0}, damp_[2] = {1, 1}, damp_w_[2] = {1, 1};  // signed step and damping factors per direction
@@ -244,6 +302,6 @@ class Hovercraft {
   PoseBox goal_box_, start_box_;
 };
 
-static_assert(SearchModel<Hovercraft>);
+static_assert(ConnectingModel<Hovercraft>);
 
 }  // namespace bigha

@@ -15,7 +15,8 @@
 //
 // Goal region (GoalRegionForm::kBox, the default): the PoseBox of the tolerance around the goal
 // (|along| <= along_track_m, |cross| <= cross_track_m, |heading error| <= heading_rad); Backward
-// target: the same box around the start. Alternative (kReedsSheppBall): RS(s, goal) <= threshold.
+// target: the PoseBox of the start tolerance around the start (by default the start pose itself).
+// Alternative goal (kReedsSheppBall): RS(s, goal) <= threshold.
 //
 // Heuristic (admissible for the region, not just the goal pose): with r the minimum turning radius
 // wheelbase / tan(max |steer|) and D an upper bound of RS(g', goal) over the region's poses g'
@@ -24,11 +25,21 @@
 //              r * (heading error beyond the band),      // |dtheta/ds| <= 1/r
 //              RS(s, goal) - D)                          // triangle inequality for the RS metric
 // Every term is a lower bound of the length of any path into the region, and cost >= length.
-// For the RS ball: h(s) = max(0, RS(s, goal) - threshold).
+// For the RS ball: h(s) = max(0, RS(s, goal) - threshold). The Backward heuristic is the same with the
+// start region and its own D.
+//
+// Connection (connection.hpp): the shortest collision-free Reeds-Shepp path: the candidate words are
+// tried in order of their cost (length, reverse segments times reverse_penalty) until one is free.
+// Each segment is driven in integration steps of at most |v| dt at the model's fastest speed of that
+// sign, with the curvatures +-1/r and 0 of the steering set's extremes and centre (r: the smaller of
+// the left and right turning radii; words that need a speed sign or curvature the controls lack are
+// skipped). Every step's footprint is checked at no coarser than half a cell. It ends on v up to
+// rounding (< 1e-9 m).
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <random>
 #include <stdexcept>
 #include <string_view>
@@ -36,6 +47,7 @@
 
 #include "bigha/core/angles.hpp"
 #include "bigha/core/collision.hpp"
+#include "bigha/core/models/connection.hpp"
 #include "bigha/core/models/edge_collision.hpp"
 #include "bigha/core/models/model.hpp"
 #include "bigha/core/models/planar_step.hpp"
@@ -71,8 +83,16 @@ class KinematicCar {
   static constexpr std::string_view kName = "kinematic_car";
   static constexpr std::array<bool, 3> kPeriodic = {false, false, true};
 
+  // One step of a connection: an arc of curvature `curvature` (1/m) and signed length ds_m (> 0
+  // forwards), driven at speed_mps (> 0), so it lasts |ds_m| / speed_mps.
+  struct Steer {
+    double curvature;
+    double ds_m;
+    double speed_mps;
+  };
+
   KinematicCar(MapSnapshotPtr map, Footprint footprint, State start, State goal, GoalTolerance tolerance,
-               KinematicCarParams params = {})
+               KinematicCarParams params = {}, StartTolerance start_tolerance = {})
       : checker_(std::move(map), footprint), start_(start), goal_(goal), params_(std::move(params)) {
     const KinematicCarParams& p = params_;
     if (!(p.wheelbase_m > 0) || !(p.dt_s > 0) || p.steps_per_edge < 1 || p.steering_deg.empty() ||
@@ -88,6 +108,9 @@ class KinematicCar {
     for (double steer_deg : p.steering_deg) {
       if (!(std::abs(steer_deg) < 89.0)) throw std::invalid_argument("kinematic_car: |steering| must be < 89 degrees");
       max_steer = std::max(max_steer, std::abs(steer_deg) * kPi / 180.0);
+      const double k = std::tan(steer_deg * kPi / 180.0) / p.wheelbase_m;
+      min_curvature_ = std::min(min_curvature_, k);
+      max_curvature_ = std::max(max_curvature_, k);
       for (double v : p.speeds_mps) {
         if (v == 0 || !std::isfinite(v)) throw std::invalid_argument("kinematic_car: speeds must be finite and non-zero");
         Arc a;
@@ -100,6 +123,7 @@ class KinematicCar {
         a.cost = std::abs(ds) * p.steps_per_edge * (v < 0 ? p.reverse_penalty : 1.0);
         a.step_length_m = std::abs(ds);
         arcs_.push_back(a);
+        (v > 0 ? forward_speed_ : reverse_speed_) = std::max(v > 0 ? forward_speed_ : reverse_speed_, std::abs(v));
       }
     }
     // A straight-only car has no finite turning radius; RS with a huge radius degrades gracefully.
@@ -112,8 +136,16 @@ class KinematicCar {
     circumscribed_m_ = footprint.circumscribed_radius_m();
     goal_box_ = PoseBox(goal_[0], goal_[1], goal_[2], tolerance.along_track_m, tolerance.cross_track_m,
                         tolerance.heading_rad);
-    start_box_ = PoseBox(start_[0], start_[1], start_[2], tolerance.along_track_m, tolerance.cross_track_m,
-                         tolerance.heading_rad);
+    start_box_ = PoseBox(start_[0], start_[1], start_[2], start_tolerance.along_track_m, start_tolerance.cross_track_m,
+                         start_tolerance.heading_rad);
+    const bool exact_start =
+        start_tolerance.along_track_m == 0 && start_tolerance.cross_track_m == 0 && start_tolerance.heading_rad == 0;
+    start_bound_m_ = exact_start ? 0.0
+                                 : reeds_shepp_box_bound_cached(start_tolerance.along_track_m, start_tolerance.cross_track_m,
+                                                                start_tolerance.heading_rad, radius_m_, p.goal_bound_samples);
+    // Connections turn at the tighter of the two sides' radii, so both L and R words are drivable.
+    const double connect_curvature = std::min(max_curvature_, -min_curvature_);
+    connect_radius_m_ = connect_curvature > 0 ? 1.0 / connect_curvature : 0.0;
     if (p.goal_form == GoalRegionForm::kBox) {
       region_bound_m_ = reeds_shepp_box_bound_cached(tolerance.along_track_m, tolerance.cross_track_m, tolerance.heading_rad,
                                               radius_m_, p.goal_bound_samples);
@@ -162,20 +194,19 @@ class KinematicCar {
 
   double heuristic(const State& s, Direction dir) const {
     const PoseBox& box = dir == Direction::kForward ? goal_box_ : start_box_;
-    const double base = heuristic_base(box, s);
+    const double bound = region_bound(dir);
+    const double base = heuristic_base(box, s, dir);
     // Only an RS length above base + D can raise h. Usually RS is below: the edge s came from proves
     // that without an RS evaluation (rs_below_through_parent), else the RS search may stop early.
-    const double floor = base + region_bound_m_;
+    const double floor = base + bound;
     if (rs_below_through_parent(s, dir, floor)) return base;
-    if (params_.goal_form == GoalRegionForm::kReedsSheppBall) {
-      return std::max(rs_from_reference(box, s, region_bound_m_) - region_bound_m_, 0.0);
-    }
-    return std::max(base, rs_from_reference(box, s, floor) - region_bound_m_);
+    if (rs_ball(dir)) return std::max(rs_from_reference(box, s, bound) - bound, 0.0);
+    return std::max(base, rs_from_reference(box, s, floor) - bound);
   }
 
   bool in_target(const State& s, Direction dir) const {
     const PoseBox& box = dir == Direction::kForward ? goal_box_ : start_box_;
-    if (params_.goal_form == GoalRegionForm::kReedsSheppBall) {
+    if (rs_ball(dir)) {
       // The same evaluation as the heuristic's, so that h is exactly 0 wherever this holds.
       return rs_from_reference(box, s, region_bound_m_) <= region_bound_m_;
     }
@@ -200,8 +231,55 @@ class KinematicCar {
 
   bool is_valid(const State& s) const { return std::isfinite(s[2]) && checker_.is_free(s[0], s[1], s[2]); }
 
-  // Euclidean distance: a lower bound of any connecting path's length.
-  double bridge_cost(const State& a, const State& b) const { return std::hypot(b[0] - a[0], b[1] - a[1]); }
+  // Euclidean distance: a lower bound of any connecting path's length (and cost: penalty >= 1).
+  double cost_lower_bound(const State& a, const State& b) const { return std::hypot(b[0] - a[0], b[1] - a[1]); }
+
+  // --- connections (connection.hpp) ---
+  State steer_step(const State& s, const Steer& u, Direction dir) const {
+    const double ds = dir == Direction::kForward ? u.ds_m : -u.ds_m;
+    const double half = 0.5 * u.curvature * ds;
+    double hs, hc;
+    sincos_small(half, hs, hc);
+    double x = s[0], y = s[1], c = std::cos(s[2]), sn = std::sin(s[2]);
+    arc_step(x, y, c, sn, ds * sinc_small(half), hc, hs);
+    return {x, y, wrap_angle(s[2] + 2.0 * half)};
+  }
+  std::optional<Steer> infer_steer(const State& a, const State& b, double dt_s) const {
+    if (!(dt_s > 0)) return std::nullopt;
+    const double dtheta = angle_diff(b[2], a[2]);
+    const double mid = a[2] + 0.5 * dtheta;
+    // The chord of an arc points along the mid-step heading (backwards for ds < 0).
+    const double along = std::cos(mid) * (b[0] - a[0]) + std::sin(mid) * (b[1] - a[1]);
+    const double ds = along / sinc_small(0.5 * dtheta);
+    if (!(std::abs(ds) > 1e-12)) return std::nullopt;
+    return Steer{dtheta / ds, ds, std::abs(ds) / dt_s};
+  }
+  double steer_duration_s(const Steer& u) const { return std::abs(u.ds_m) / u.speed_mps; }
+  bool steer_feasible(const State& a, const Steer& u, const State& b) const {
+    const double top = u.ds_m > 0 ? forward_speed_ : reverse_speed_;  // the speed a connection drives at
+    if (!(top > 0) || !(std::abs(u.speed_mps - top) <= 1e-6 * top)) return false;
+    if (!(std::abs(u.ds_m) <= top * params_.dt_s * (1 + 1e-9))) return false;  // the integration spacing
+    if (!(u.curvature >= min_curvature_ - 1e-9 && u.curvature <= max_curvature_ + 1e-9)) return false;
+    if (!checker_.is_free(b[0], b[1], b[2])) return false;
+    const int n = sweep_subdivisions(u.ds_m, u.curvature * u.ds_m, circumscribed_m_, checker_.map().grid.resolution_m);
+    for (int k = 1; k < n; ++k) {
+      const State p = steer_step(a, Steer{u.curvature, u.ds_m * k / n, u.speed_mps}, Direction::kForward);
+      if (!checker_.is_free(p[0], p[1], p[2])) return false;
+    }
+    return true;
+  }
+  double connection_cost(const std::vector<State>& /*states*/, const std::vector<Steer>& steers) const {
+    double c = 0;
+    for (const Steer& u : steers) c += std::abs(u.ds_m) * (u.ds_m < 0 ? params_.reverse_penalty : 1.0);
+    return c;
+  }
+  std::optional<Connection<State, Steer>> connect(const State& u, const State& v, Direction dir, double max_cost) const;
+  double edge_step_duration_s(int /*control*/) const { return params_.dt_s; }
+  bool straight_line_free(const State& a, const State& b) const;
+  // A straight bridge at the fastest speed (paper mode only).
+  double bridge_duration_s(const State& a, const State& b) const {
+    return cost_lower_bound(a, b) / std::max(forward_speed_, reverse_speed_);
+  }
 
   const State& start() const { return start_; }
   const State& goal() const { return goal_; }
@@ -209,8 +287,9 @@ class KinematicCar {
 
   const KinematicCarParams& params() const { return params_; }
   double turning_radius_m() const { return radius_m_; }
-  // D of the heuristic (kBox) or the RS threshold (kReedsSheppBall), metres.
+  // D of the heuristic (kBox) or the RS threshold (kReedsSheppBall), metres; D of the start region.
   double region_bound_m() const { return region_bound_m_; }
+  double start_region_bound_m() const { return start_bound_m_; }
   double curvature(int control) const { return arcs_[control].curvature; }
   const FastCollisionChecker& checker() const { return checker_; }
 
@@ -226,10 +305,14 @@ class KinematicCar {
     return radius_m_ * reeds_shepp_length_unit_above(x, y, box.heading_error(s[2]), floor_m * inv_radius_);
   }
 
+  // The start region is always a box; the goal region has the form of the parameters.
+  bool rs_ball(Direction dir) const { return dir == Direction::kForward && params_.goal_form == GoalRegionForm::kReedsSheppBall; }
+  double region_bound(Direction dir) const { return dir == Direction::kForward ? region_bound_m_ : start_bound_m_; }
+
   // The heuristic without its RS term: max(distance to the rectangle, r * heading excess) for kBox,
   // 0 for the RS ball.
-  double heuristic_base(const PoseBox& box, const State& s) const {
-    if (params_.goal_form == GoalRegionForm::kReedsSheppBall) return 0.0;
+  double heuristic_base(const PoseBox& box, const State& s, Direction dir) const {
+    if (rs_ball(dir)) return 0.0;
     return std::max(box.distance_m(s[0], s[1]), radius_m_ * box.heading_excess_rad(s[2]));
   }
 
@@ -263,7 +346,7 @@ class KinematicCar {
       const PoseBox& box = dir == Direction::kForward ? goal_box_ : start_box_;
       // A child's base is at least the parent's minus one edge (both terms are 1-Lipschitz along an
       // edge), so a bound below this floor serves every child; above it the RS search is exact.
-      const double parent_floor = heuristic_base(box, e.from) + region_bound_m_ - 2 * max_edge_m_ - rs_margin_m_;
+      const double parent_floor = heuristic_base(box, e.from, dir) + region_bound(dir) - 2 * max_edge_m_ - rs_margin_m_;
       parent.rs_upper_m = rs_from_reference(box, e.from, parent_floor);
       parent.serial = serial_;
       parent.dir = dir;
@@ -288,10 +371,13 @@ class KinematicCar {
   double radius_m_ = 0, inv_radius_ = 0, circumscribed_m_ = 0;
   double max_edge_m_ = 0;    // the longest edge (arc length), metres
   double rs_margin_m_ = 0;   // slack of the RS bound through the parent, metres
-  double region_bound_m_ = 0;
+  double region_bound_m_ = 0, start_bound_m_ = 0;
+  double min_curvature_ = kInf, max_curvature_ = -kInf;  // of the steering set, 1/m (connections stay inside)
+  double forward_speed_ = 0, reverse_speed_ = 0;   // fastest |v| of each sign, m/s (0: none)
+  double connect_radius_m_ = 0;                    // turning radius of connections; 0: no connections
   PoseBox goal_box_, start_box_;
 };
 
-static_assert(SearchModel<KinematicCar>);
+static_assert(ConnectingModel<KinematicCar>);
 
 }  // namespace bigha

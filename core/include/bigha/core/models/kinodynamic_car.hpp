@@ -31,13 +31,26 @@
 // directions).
 //
 // Goal region: the PoseBox of the tolerance around the goal plus |v - v_goal| <= tolerance.speed_mps;
-// Backward target: the same around the start. Heuristic (time, admissible, consistent): the largest of
+// Backward target: the same with the start tolerance around the start (by default the start state
+// itself). Heuristic (time, admissible, consistent): the largest of
 //   distance to the region's rectangle / max_speed,  speed error beyond the band / max |accel|,
 //   heading error beyond the band / (max_speed * max curvature)   (the largest yaw rate).
+//
+// Connection (connection.hpp): local steering by shooting (shooting.hpp). The motion is n steps of
+// one duration h <= dt, with curvature and acceleration constant over each of up to four blocks of
+// steps, anywhere inside the control set's ranges (the hull of its steering angles and
+// accelerations); h and the block controls are solved for so that the motion ends on v. A solve
+// that does not get within 1e-9 (m, rad, m/s) of v in every dimension fails: far below the single
+// precision to which the search stores v itself (about 4e-6 m at 50 m), so the join that replays
+// v's Backward branch from the motion's end follows the branch the search checked. The result is
+// checked like an edge (every state: speed, footprint, attitude, load and rollover with the
+// curvatures of the steps on either side) plus the footprint swept between states at half a cell.
+// Cost as for edges: time, plus reversal_penalty_s if the speed changes sign along the motion.
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <random>
 #include <stdexcept>
 #include <string_view>
@@ -45,6 +58,7 @@
 
 #include "bigha/core/angles.hpp"
 #include "bigha/core/collision.hpp"
+#include "bigha/core/models/connection.hpp"
 #include "bigha/core/models/edge_collision.hpp"
 #include "bigha/core/models/model.hpp"
 #include "bigha/core/models/planar_step.hpp"
@@ -77,10 +91,17 @@ class KinodynamicCar {
   static constexpr std::string_view kName = "kinodynamic_car";
   static constexpr std::array<bool, 4> kPeriodic = {false, false, true, false};
 
+  // One step of a connection: curvature (1/m) and acceleration (m/s^2) held for dt_s seconds.
+  struct Steer {
+    double curvature;
+    double accel_mps2;
+    double dt_s;
+  };
+
   KinodynamicCar(MapSnapshotPtr map, Footprint footprint, State start, State goal, GoalTolerance tolerance,
-                 KinodynamicCarParams params = {})
+                 KinodynamicCarParams params = {}, StartTolerance start_tolerance = {})
       : checker_(std::move(map), footprint), start_(start), goal_(goal),
-        params_(std::move(params)), speed_tol_(tolerance.speed_mps) {
+        params_(std::move(params)), speed_tol_(tolerance.speed_mps), start_speed_tol_(start_tolerance.speed_mps) {
     const KinodynamicCarParams& p = params_;
     if (!(p.wheelbase_m > 0) || !(p.dt_s > 0) || p.steps_per_edge < 1 || p.steering_deg.empty() ||
         p.accelerations_mps2.empty() || !(p.max_speed_mps > 0) || !(p.gravity_mps2 > 0)) {
@@ -90,7 +111,7 @@ class KinodynamicCar {
     if (!(p.max_roll_rad > 0 && p.max_roll_rad < kPi / 2) || !(p.max_pitch_rad > 0 && p.max_pitch_rad < kPi / 2)) {
       throw std::invalid_argument("kinodynamic_car: roll and pitch limits must lie in (0, pi/2)");
     }
-    if (!(p.reversal_penalty_s >= 0) || !(speed_tol_ >= 0)) {
+    if (!(p.reversal_penalty_s >= 0) || !(speed_tol_ >= 0) || !(start_speed_tol_ >= 0)) {
       throw std::invalid_argument("kinodynamic_car: reversal penalty and speed tolerance must be >= 0");
     }
     if (!(footprint.length_m > 0) || !(footprint.width_m > 0)) {
@@ -103,9 +124,13 @@ class KinodynamicCar {
       if (!(std::abs(steer_deg) < 89.0)) throw std::invalid_argument("kinodynamic_car: |steering| must be < 89 degrees");
       const double k = std::tan(steer_deg * kPi / 180.0) / p.wheelbase_m;
       max_curvature = std::max(max_curvature, std::abs(k));
+      min_curvature_ = std::min(min_curvature_, k);
+      max_curvature_ = std::max(max_curvature_, k);
       for (double a : p.accelerations_mps2) {
         if (!std::isfinite(a)) throw std::invalid_argument("kinodynamic_car: accelerations must be finite");
         max_accel = std::max(max_accel, std::abs(a));
+        min_accel_ = std::min(min_accel_, a);
+        max_accel_ = std::max(max_accel_, a);
         controls_.push_back({k, a});
       }
     }
@@ -139,8 +164,8 @@ class KinodynamicCar {
     tan_max_pitch_ = std::tan(p.max_pitch_rad);
     goal_box_ = PoseBox(goal_[0], goal_[1], goal_[2], tolerance.along_track_m, tolerance.cross_track_m,
                         tolerance.heading_rad);
-    start_box_ = PoseBox(start_[0], start_[1], start_[2], tolerance.along_track_m, tolerance.cross_track_m,
-                         tolerance.heading_rad);
+    start_box_ = PoseBox(start_[0], start_[1], start_[2], start_tolerance.along_track_m, start_tolerance.cross_track_m,
+                         start_tolerance.heading_rad);
   }
 
   int num_controls() const { return static_cast<int>(controls_.size()); }
@@ -216,7 +241,7 @@ class KinodynamicCar {
     const PoseBox& box = dir == Direction::kForward ? goal_box_ : start_box_;
     const double v_ref = dir == Direction::kForward ? goal_[3] : start_[3];
     const double t_pos = box.distance_m(s[0], s[1]) * inv_max_speed_;
-    const double t_speed = time_for(std::abs(s[3] - v_ref) - speed_tol_, inv_max_accel_);
+    const double t_speed = time_for(std::abs(s[3] - v_ref) - speed_tolerance(dir), inv_max_accel_);
     const double t_turn = time_for(box.heading_excess_rad(s[2]), inv_max_yaw_rate_);
     return std::max({t_pos, t_speed, t_turn});
   }
@@ -224,7 +249,7 @@ class KinodynamicCar {
   bool in_target(const State& s, Direction dir) const {
     const PoseBox& box = dir == Direction::kForward ? goal_box_ : start_box_;
     const double v_ref = dir == Direction::kForward ? goal_[3] : start_[3];
-    return box.contains(s[0], s[1], s[2]) && std::abs(s[3] - v_ref) <= speed_tol_;
+    return box.contains(s[0], s[1], s[2]) && std::abs(s[3] - v_ref) <= speed_tolerance(dir);
   }
 
   State sample_goal(std::mt19937_64& rng) const {
@@ -245,12 +270,46 @@ class KinodynamicCar {
 
   // A lower bound of the time between two states: distance at top speed, speed change at the largest
   // acceleration, heading change at the largest yaw rate.
-  double bridge_cost(const State& a, const State& b) const {
+  double cost_lower_bound(const State& a, const State& b) const {
     const double t_pos = std::hypot(b[0] - a[0], b[1] - a[1]) * inv_max_speed_;
     const double t_speed = time_for(std::abs(b[3] - a[3]), inv_max_accel_);
     const double t_turn = time_for(std::abs(angle_diff(b[2], a[2])), inv_max_yaw_rate_);
     return std::max({t_pos, t_speed, t_turn});
   }
+
+  // --- connections (connection.hpp; connect in kinodynamic_car_connect.cpp) ---
+  State steer_step(const State& s, const Steer& u, Direction dir) const {
+    const double sign = dir == Direction::kForward ? 1.0 : -1.0;
+    const double v_next = s[3] + sign * u.accel_mps2 * u.dt_s;
+    const double ds = sign * 0.5 * (s[3] + v_next) * u.dt_s;
+    const double half = 0.5 * u.curvature * ds;
+    double hs, hc;
+    sincos_small(half, hs, hc);
+    double x = s[0], y = s[1], c = std::cos(s[2]), sn = std::sin(s[2]);
+    arc_step(x, y, c, sn, ds * sinc_small(half), hc, hs);
+    return {x, y, wrap_angle(s[2] + 2.0 * half), v_next};
+  }
+  std::optional<Steer> infer_steer(const State& a, const State& b, double dt_s) const {
+    if (!(dt_s > 0)) return std::nullopt;
+    const double ds = 0.5 * (a[3] + b[3]) * dt_s;
+    const double dtheta = angle_diff(b[2], a[2]);
+    return Steer{std::abs(ds) > 1e-12 ? dtheta / ds : 0.0, (b[3] - a[3]) / dt_s, dt_s};
+  }
+  double steer_duration_s(const Steer& u) const { return u.dt_s; }
+  bool steer_feasible(const State& a, const Steer& u, const State& b) const;
+  double connection_cost(const std::vector<State>& states, const std::vector<Steer>& steers) const {
+    double t = 0, vmin = states.empty() ? 0.0 : states.front()[3], vmax = vmin;
+    for (const Steer& u : steers) t += u.dt_s;
+    for (const State& s : states) {
+      vmin = std::min(vmin, s[3]);
+      vmax = std::max(vmax, s[3]);
+    }
+    return t + (vmin < -kSpeedSignEps && vmax > kSpeedSignEps ? params_.reversal_penalty_s : 0.0);
+  }
+  std::optional<Connection<State, Steer>> connect(const State& u, const State& v, Direction dir, double max_cost) const;
+  double edge_step_duration_s(int /*control*/) const { return params_.dt_s; }
+  bool straight_line_free(const State& a, const State& b) const;
+  double bridge_duration_s(const State& a, const State& b) const { return cost_lower_bound(a, b); }
 
   const State& start() const { return start_; }
   const State& goal() const { return goal_; }
@@ -384,6 +443,8 @@ class KinodynamicCar {
   // rate, i.e. a quantity the controls cannot change).
   static double time_for(double excess, double inv_rate) { return excess > 0 ? excess * inv_rate : 0.0; }
 
+  double speed_tolerance(Direction dir) const { return dir == Direction::kForward ? speed_tol_ : start_speed_tol_; }
+
   double edge_cost(double vmin, double vmax) const {
     const bool reverses = vmin < -kSpeedSignEps && vmax > kSpeedSignEps;
     return edge_time_s_ + (reverses ? params_.reversal_penalty_s : 0.0);
@@ -393,8 +454,10 @@ class KinodynamicCar {
   FastCollisionChecker checker_;
   State start_, goal_;
   KinodynamicCarParams params_;
-  double speed_tol_;
+  double speed_tol_, start_speed_tol_;
   std::vector<Control> controls_;
+  double min_curvature_ = kInf, max_curvature_ = -kInf;  // ranges of the control set (connections stay inside)
+  double min_accel_ = kInf, max_accel_ = -kInf;
   double edge_time_s_ = 0, inv_max_speed_ = 0, inv_max_accel_ = 0, inv_max_yaw_rate_ = 0;
   double tan_max_roll_ = 0, tan_max_pitch_ = 0, circumscribed_m_ = 0;
   double inv_length_ = 0, inv_width_ = 0, inv_half_length2_ = 0;  // of the footprint, 1/m and 1/m^2
@@ -407,6 +470,6 @@ class KinodynamicCar {
   PoseBox goal_box_, start_box_;
 };
 
-static_assert(SearchModel<KinodynamicCar>);
+static_assert(ConnectingModel<KinodynamicCar>);
 
 }  // namespace bigha

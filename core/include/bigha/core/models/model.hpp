@@ -45,16 +45,16 @@ concept SearchModel = requires(const M& m, const typename M::State& s, typename 
   // Admissible estimate of the cost still needed: Forward, from s to the goal region; Backward, from
   // the start to s.
   { m.heuristic(s, dir) } -> std::same_as<double>;
-  // Forward: s lies in the goal region. Backward: s lies in the start region (same tolerances
-  // around the start state).
+  // Forward: s lies in the goal region. Backward: s lies in the start region (the start tolerance
+  // around the start state; by default the start state itself).
   { m.in_target(s, dir) } -> std::same_as<bool>;
   // A random state of the goal region (for extra Backward roots); need not be valid.
   { m.sample_goal(rng) } -> std::same_as<typename M::State>;
   // Inside the map, collision free (fast check) and within the model's state limits.
   { m.is_valid(s) } -> std::same_as<bool>;
-  // Cost of a short straight bridge between two nearby states (a near-meet connection), and a lower
-  // bound of the true cost between them.
-  { m.bridge_cost(s, s) } -> std::same_as<double>;
+  // A lower bound of the cost of any motion from the first state to the second: near-meet candidates
+  // are ranked by g_forward + g_backward + this bound (and the paper mode charges it for a bridge).
+  { m.cost_lower_bound(s, s) } -> std::same_as<double>;
 
   { m.start() } -> std::convertible_to<typename M::State>;
   { m.goal() } -> std::convertible_to<typename M::State>;

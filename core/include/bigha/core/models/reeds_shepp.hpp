@@ -12,6 +12,7 @@
 // Units: metres and radians; poses follow the models' convention x += cos(theta) ds,
 // y += sin(theta) ds, theta += curvature * ds.
 #include <limits>
+#include <vector>
 
 namespace bigha {
 
@@ -52,5 +53,9 @@ struct ReedsSheppPath {
   double segment_m[5] = {};
 };
 ReedsSheppPath reeds_shepp_path(double x0, double y0, double th0, double x1, double y1, double th1, double radius_m);
+// Every candidate word's path (each one really ends at the goal), shortest first: the kinematic car's
+// connection tries them in this order until one is free. Empty for non-finite input.
+std::vector<ReedsSheppPath> reeds_shepp_paths(double x0, double y0, double th0, double x1, double y1, double th1,
+                                              double radius_m);
 
 }  // namespace bigha

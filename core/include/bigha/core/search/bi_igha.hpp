@@ -3,10 +3,19 @@
 // samples), sharing one Incumbent and finding each other through near-meets (DESIGN.md section 1).
 //
 // Every generated vertex goes into its direction's NearMeetIndex and is looked up in the other's;
-// a pair within R_LCR whose straight bridge is collision free closes a path of cost
-// g_f + g_b + bridge_cost. Each direction keeps its own level. Two schedules run the same code:
-// lockstep (one thread alternating one expansion each: bit-reproducible) and threads (one thread per
-// direction: what the daemon uses).
+// a pair (u, v) within R_LCR is a candidate, ranked by g_u + g_v + the model's cost lower bound
+// between them, and tried (joined: join() below) only while that rank can beat the incumbent.
+// The Backward search's target is the start: a popped Backward vertex in the start region or within
+// R_LCR of the start is joined to the start the same way. Only a joined path, with its true cost,
+// reaches the incumbent (NearMeetMode::kExact), unless the paper's rule is asked for (kPaper).
+// Each direction keeps its own level. Two schedules run the same code: lockstep (one thread
+// alternating one expansion each: bit-reproducible) and threads (one thread per direction).
+//
+// Threads: a join on one direction's thread reads the other direction's vertex pool (the branch of
+// the vertex it found in the index). That is safe: pool chunks never move, a vertex is written
+// completely before the index publishes it (under the index's mutex), and of a published vertex
+// only `status` changes later, which the other thread never reads. Everything else a join touches
+// is its own thread's (failure cache, candidate buffer) or atomic (counters, levels, expansions).
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -15,35 +24,28 @@
 #include <optional>
 #include <random>
 #include <thread>
+#include <unordered_set>
 #include <vector>
 
 #include "bigha/core/models/model.hpp"
+#include "bigha/core/search/bi_path.hpp"
 #include "bigha/core/search/igha.hpp"
 #include "bigha/core/search/incumbent.hpp"
+#include "bigha/core/search/join_types.hpp"
 #include "bigha/core/search/near_meet_index.hpp"
 
 namespace bigha {
 
 enum class BiPlanner : uint8_t { kForward, kBackward, kBidirectional };
 enum class BiSchedule : uint8_t { kLockstep, kThreads };
-enum class BiSource : uint8_t { kForwardGoal, kBackwardGoal, kNearMeet };
-
-template <SearchModel M>
-struct BiPath {
-  using State = typename M::State;
-  std::vector<State> states;        // start to goal, every integration step
-  std::vector<uint8_t> is_bridge;   // per state: 1 if the segment ending at it is a straight bridge
-  double cost = 0;                  // recomputed from the path's edges and bridges
-  BiSource source = BiSource::kForwardGoal;
-  State meet_forward{}, meet_backward{};
-};
-
 template <SearchModel M>
 struct BiSolutionEvent {
   uint32_t sequence;
   const BiPath<M>* path;
   int level_forward, level_backward;
   uint64_t expansions_forward, expansions_backward;
+  uint64_t vertices_forward, vertices_backward;  // generated so far
+  JoinCounts joins;                               // so far
   double elapsed_ms;
 };
 
@@ -56,7 +58,17 @@ struct BiIghaConfig {
   uint64_t max_expansions_per_direction = 0; // 0 = unlimited
   uint64_t max_expansions_total = 0;         // both directions together; 0 = unlimited
   std::array<double, N> lcr{};               // near-meet radius per dimension
-  int bridge_points = 5;                     // interior states checked along every bridge
+  NearMeetMode near_meet = NearMeetMode::kExact;
+  // Exact mode: first try to join by replaying the Backward branch's controls from u itself (no
+  // connection; works when the gap is small against the goal region), then connect.
+  bool replay_before_connect = false;
+  int max_join_attempts_per_vertex = 4;      // joins tried per generated vertex (the cheapest-ranked first)
+  int max_join_ancestors = 3;                // exact mode: also connect to this many of v's Backward ancestors
+  // Join budget per direction: at most join_budget_base + join_budget_per_expansion * (its expansions)
+  // joins tried so far, so that a model whose connections rarely succeed (and cost many rollouts
+  // each) cannot spend the search's time on them. Deterministic (counts, not clocks).
+  uint64_t join_budget_base = 64;
+  double join_budget_per_expansion = 0.25;
   int goal_samples = 0;                      // extra Backward roots in the goal region
   uint64_t seed = 1;
 };
@@ -75,8 +87,13 @@ class BiIgha {
     fc.max_expansions = bc.max_expansions = cfg_.max_expansions_per_direction;
     if (cfg_.planner != BiPlanner::kBackward)
       forward_ = std::make_unique<Igha<M>>(model_, Direction::kForward, fc, &incumbent_cost());
-    if (cfg_.planner != BiPlanner::kForward)
+    if (cfg_.planner != BiPlanner::kForward) {
+      for (int i = 0; i < N; ++i) {
+        if (!(cfg_.lcr[i] > 0)) throw std::invalid_argument("LCR values must be positive");
+      }
       backward_ = std::make_unique<Igha<M>>(model_, Direction::kBackward, bc, &incumbent_cost());
+      backward_->set_target_test(&BiIgha::is_backward_target, this);
+    }
     if (cfg_.planner == BiPlanner::kBidirectional) {
       index_[0] = std::make_unique<NearMeetIndex<N>>(cfg_.lcr, M::kPeriodic);
       index_[1] = std::make_unique<NearMeetIndex<N>>(cfg_.lcr, M::kPeriodic);
@@ -119,6 +136,20 @@ class BiIgha {
   double elapsed_ms() const { return elapsed_ms_; }
   uint64_t expansions_forward() const { return forward_ ? forward_->expansions() : 0; }
   uint64_t expansions_backward() const { return backward_ ? backward_->expansions() : 0; }
+  uint64_t vertices_forward() const { return forward_ ? forward_->vertices_generated() : 0; }
+  uint64_t vertices_backward() const { return backward_ ? backward_->vertices_generated() : 0; }
+  JoinCounts joins() const {
+    JoinCounts j;
+    for (const Side& s : side_) {
+      j.candidates += s.candidates.load(std::memory_order_relaxed);
+      j.attempts += s.attempts.load(std::memory_order_relaxed);
+      j.successes += s.successes.load(std::memory_order_relaxed);
+      j.cached += s.cached.load(std::memory_order_relaxed);
+      j.by_replay += s.by_replay.load(std::memory_order_relaxed);
+      j.over_budget += s.over_budget.load(std::memory_order_relaxed);
+    }
+    return j;
+  }
   std::size_t bytes() const {
     std::size_t b = 0;
     if (forward_) b += forward_->bytes();
@@ -130,23 +161,21 @@ class BiIgha {
   // States of the Backward roots (goal first, then accepted goal samples).
   const std::vector<State>& backward_roots() const { return backward_roots_; }
 
-  // A straight bridge a -> b is free when every interpolated state is valid. Public for tests.
-  bool bridge_free(const State& a, const State& b) const {
-    const int n = std::max(0, cfg_.bridge_points);
-    for (int k = 1; k <= n; ++k) {
-      if (!model_.is_valid(interpolate(a, b, static_cast<double>(k) / (n + 1)))) return false;
-    }
-    return model_.is_valid(a) && model_.is_valid(b);
-  }
-  static State interpolate(const State& a, const State& b, double t) {
-    State s;
-    for (int i = 0; i < N; ++i) {
-      s[i] = M::kPeriodic[i] ? wrap_angle(a[i] + t * angle_diff(b[i], a[i])) : a[i] + t * (b[i] - a[i]);
-    }
-    return s;
-  }
-
  private:
+  static constexpr uint32_t kStart = kNoVertex;  // "the start itself" in place of a Forward vertex id
+
+  // Per direction, touched only by that direction's thread (the counters are read by any).
+  struct Side {
+    std::unordered_set<uint64_t> failed;  // (forward id, backward id) pairs whose join failed
+    struct Candidate {
+      double rank;
+      uint32_t id;
+    };
+    std::vector<Candidate> buffer;
+    std::atomic<uint64_t> candidates{0}, attempts{0}, successes{0}, cached{0}, by_replay{0}, over_budget{0};
+    void bump(std::atomic<uint64_t>& c) { c.store(c.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed); }
+  };
+
   const std::atomic<double>& incumbent_cost() const { return incumbent_.cost_atomic(); }
   static bool running(const Igha<M>* s) { return s && !s->finished(); }
 
@@ -162,13 +191,14 @@ class BiIgha {
     if (backward_) {
       backward_roots_.push_back(model_.goal());
       backward_->add_root(model_.goal(), 0.0, 0);
+      // Goal-region samples are goal states themselves: a path may end on one, so they start at g = 0.
       std::mt19937_64 rng(cfg_.seed);
       for (int i = 0; i < cfg_.goal_samples && backward_roots_.size() < 255; ++i) {
         const State s = model_.sample_goal(rng);
-        if (!model_.in_target(s, Direction::kForward) || !bridge_free(s, model_.goal())) continue;
+        if (!model_.in_target(s, Direction::kForward) || !model_.is_valid(s)) continue;
         const uint8_t index = static_cast<uint8_t>(backward_roots_.size());
         backward_roots_.push_back(s);
-        backward_->add_root(s, model_.bridge_cost(s, model_.goal()), index);
+        backward_->add_root(s, 0.0, index);
       }
     }
   }
@@ -177,106 +207,147 @@ class BiIgha {
     return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0_).count();
   }
 
-  // --- path assembly -------------------------------------------------------------------------
+  // --- paths ---------------------------------------------------------------------------------
 
-  // Appends the forward branch root..id (start first).
-  void append_forward_branch(const Igha<M>& s, uint32_t id, Path& p, double& cost) const {
-    const std::vector<uint32_t> ids = s.branch(id);
-    p.states.push_back(s.state_of(ids.front()));
-    p.is_bridge.push_back(0);
-    std::vector<State> samples;
-    State out;
+  // Re-integrates the Forward branch root..id from the exact start; false if a replayed edge fails
+  // (possible only by rounding: the tree's states are single precision).
+  bool replay_forward(uint32_t id, PathBuilder<M>& b, Path& p) const {
+    b.start_at(model_.start());
+    p.depth.forward = 1;
+    if (id == kStart) return true;
+    const std::vector<uint32_t> ids = forward_->branch(id);
     for (std::size_t k = 1; k < ids.size(); ++k) {
-      const State parent = s.state_of(ids[k - 1]);
-      const int control = s.pool()[ids[k]].control;
-      cost += model_.propagate(parent, control, Direction::kForward, out);
-      samples.clear();
-      model_.edge_samples(parent, control, Direction::kForward, samples);
-      for (const State& x : samples) {
-        p.states.push_back(x);
-        p.is_bridge.push_back(0);
-      }
+      if (!b.append_edge(forward_->pool()[ids[k]].control)) return false;
     }
+    p.depth.forward = static_cast<uint32_t>(ids.size());
+    return true;
   }
 
-  // Appends the backward branch from id to its root, in the order of real time (id first), then
-  // the bridge of a goal-sample root to the goal.
-  void append_backward_branch(const Igha<M>& s, uint32_t id, Path& p, double& cost, bool include_first) const {
-    std::vector<uint32_t> ids = s.branch(id);  // root .. id
-    std::reverse(ids.begin(), ids.end());      // id .. root
-    if (include_first) {
-      p.states.push_back(s.state_of(ids.front()));
-      p.is_bridge.push_back(0);
+  // Drives the Backward branch id..root from the path's last state: each edge of that branch,
+  // Backward from parent to child, is driven Forward from child to parent with the same control.
+  bool replay_backward(uint32_t id, PathBuilder<M>& b, Path& p) const {
+    const std::vector<uint32_t> ids = backward_->branch(id);  // root .. id
+    for (std::size_t k = ids.size() - 1; k >= 1; --k) {
+      if (!b.append_edge(backward_->pool()[ids[k]].control)) return false;
     }
-    std::vector<State> samples;
-    State out;
-    for (std::size_t k = 0; k + 1 < ids.size(); ++k) {
-      const State parent = s.state_of(ids[k + 1]);  // nearer the goal
-      const int control = s.pool()[ids[k]].control;
-      cost += model_.propagate(parent, control, Direction::kBackward, out);
-      samples.clear();
-      model_.edge_samples(parent, control, Direction::kBackward, samples);  // parent -> child, back in time
-      // Real time runs child -> parent: samples reversed, the child itself already emitted.
-      for (int j = static_cast<int>(samples.size()) - 2; j >= 0; --j) {
-        p.states.push_back(samples[j]);
-        p.is_bridge.push_back(0);
-      }
-      p.states.push_back(parent);
-      p.is_bridge.push_back(0);
-    }
-    const uint8_t root = s.pool()[ids.back()].root_index;
-    if (root != 0) append_bridge(backward_roots_[root], model_.goal(), p, cost);
+    p.depth.backward = static_cast<uint32_t>(ids.size());
+    return model_.in_target(b.last(), Direction::kForward);
   }
 
-  void append_bridge(const State& from, const State& to, Path& p, double& cost) const {
-    const int n = std::max(0, cfg_.bridge_points);
-    for (int k = 1; k <= n + 1; ++k) {
-      p.states.push_back(interpolate(from, to, static_cast<double>(k) / (n + 1)));
-      p.is_bridge.push_back(1);
+  // Joins Forward vertex fid (or the start) to Backward vertex bid; the path, if one exists that
+  // could beat `best`. Exact: connect(u, v) then the Backward branch from the connection's end.
+  std::optional<Path> join(uint32_t fid, uint32_t bid, double best, Side& side) const {
+    Path p;
+    PathBuilder<M> b(model_, p);
+    if (!replay_forward(fid, b, p)) return std::nullopt;
+    const State u = b.last();
+    const State v = backward_->state_of(bid);
+    p.meet_forward = u;
+    p.meet_backward = v;
+    p.source = fid == kStart ? BiSource::kBackwardGoal : BiSource::kNearMeet;
+    if (u == v) return replay_backward(bid, b, p) ? std::optional<Path>(std::move(p)) : std::nullopt;
+    if (cfg_.near_meet == NearMeetMode::kPaper) {
+      if (!bridge_free(u, v)) return std::nullopt;
+      b.append_bridge(v);
+      return replay_backward(bid, b, p) ? std::optional<Path>(std::move(p)) : std::nullopt;
     }
-    cost += model_.bridge_cost(from, to);
+    const auto at_u = b.mark();
+    if (cfg_.replay_before_connect) {
+      if (replay_backward(bid, b, p)) {
+        side.bump(side.by_replay);
+        return p;
+      }
+      b.rewind(at_u);
+    }
+    if constexpr (ConnectingModel<M>) {
+      // To v, else to v's first ancestors on its Backward branch: a state a little further along
+      // leaves the connection room for what v's own heading and speed would not allow.
+      uint32_t w = bid;
+      for (int up = 0; up <= cfg_.max_join_ancestors && w != kNoVertex; ++up, w = backward_->pool()[w].parent) {
+        // What the connection may cost: the rest of the budget once both branches are paid for (the
+        // replayed Backward branch costs what the tree says up to rounding; the final test is exact).
+        const double room = best - p.cost - backward_->g_of(w);
+        const auto c = model_.connect(u, backward_->state_of(w), Direction::kForward, room + 1e-9 * std::max(1.0, best));
+        if (!c) continue;
+        b.append_connection(*c);
+        if (replay_backward(w, b, p)) {
+          p.meet_backward = backward_->state_of(w);
+          return p;
+        }
+        b.rewind(at_u);
+      }
+    }
+    return std::nullopt;  // (a model without connect only joins coinciding states)
+  }
+
+  bool bridge_free(const State& a, const State& b) const {
+    if constexpr (requires { model_.straight_line_free(a, b); }) {
+      return model_.straight_line_free(a, b);
+    } else {
+      return model_.is_valid(a) && model_.is_valid(b);
+    }
   }
 
   bool offer(Path&& path) {
     const double cost = path.cost;
-    return incumbent_.offer(cost, std::move(path), [this](double c, const Path& accepted) {
-      (void)c;
-      if (on_solution_) {
-        on_solution_(BiSolutionEvent<M>{sequence_++, &accepted, forward_ ? forward_->level() : 0,
-                                        backward_ ? backward_->level() : 0, expansions_forward(),
-                                        expansions_backward(), ms_since_start()});
-      } else {
-        ++sequence_;
-      }
+    return incumbent_.offer(cost, std::move(path), [this](double, const Path& accepted) {
+      const uint32_t seq = sequence_++;
+      if (!on_solution_) return;
+      on_solution_(BiSolutionEvent<M>{seq, &accepted, forward_ ? forward_->level() : 0, backward_ ? backward_->level() : 0,
+                                      expansions_forward(), expansions_backward(), vertices_forward(),
+                                      vertices_backward(), joins(), ms_since_start()});
     });
+  }
+
+  // Tries one pair once: a failure (or a path that cannot beat the incumbent, which only falls) is
+  // remembered, so the pair is not tried again; new vertices make new pairs.
+  bool try_join(uint32_t fid, uint32_t bid, Side& side, const Igha<M>& own) {
+    const uint64_t key = (static_cast<uint64_t>(fid) << 32) | bid;
+    if (side.failed.count(key)) {
+      side.bump(side.cached);
+      return false;
+    }
+    const double budget = static_cast<double>(cfg_.join_budget_base) + cfg_.join_budget_per_expansion * own.expansions();
+    if (static_cast<double>(side.attempts.load(std::memory_order_relaxed)) >= budget) {
+      side.bump(side.over_budget);
+      return false;
+    }
+    side.bump(side.attempts);
+    const double best = incumbent_.cost();
+    std::optional<Path> p = join(fid, bid, best, side);
+    if (p) side.bump(side.successes);
+    if (!p || !(p->cost < best)) {
+      side.failed.insert(key);
+      return false;
+    }
+    return offer(std::move(*p));
   }
 
   bool on_forward_target(uint32_t id) {
     Path p;
-    double cost = 0;
-    append_forward_branch(*forward_, id, p, cost);
-    p.cost = cost;
+    PathBuilder<M> b(model_, p);
+    if (!replay_forward(id, b, p) || !model_.in_target(b.last(), Direction::kForward)) return false;
     p.source = BiSource::kForwardGoal;
-    p.meet_forward = p.meet_backward = p.states.back();
+    p.meet_forward = p.meet_backward = b.last();
     return offer(std::move(p));
   }
 
+  // The start region, or close enough to the start for a near-meet with it.
+  static bool is_backward_target(const void* self, const State& s) {
+    const BiIgha& bi = *static_cast<const BiIgha*>(self);
+    if (bi.model_.in_target(s, Direction::kBackward)) return true;
+    const State& start = bi.model_.start();
+    for (int i = 0; i < N; ++i) {
+      const double d = M::kPeriodic[i] ? std::abs(angle_diff(s[i], start[i])) : std::abs(s[i] - start[i]);
+      if (!(d < bi.cfg_.lcr[i])) return false;
+    }
+    return true;
+  }
+
   bool on_backward_target(uint32_t id) {
-    const State v = backward_->state_of(id);
-    const double bridge = model_.bridge_cost(model_.start(), v);
-    if (!(backward_->g_of(id) + bridge < incumbent_.cost())) return false;
-    if (!bridge_free(model_.start(), v)) return false;
-    Path p;
-    double cost = 0;
-    p.states.push_back(model_.start());
-    p.is_bridge.push_back(0);
-    append_bridge(model_.start(), v, p, cost);
-    append_backward_branch(*backward_, id, p, cost, /*include_first=*/false);
-    p.cost = cost;
-    p.source = BiSource::kBackwardGoal;
-    p.meet_forward = model_.start();
-    p.meet_backward = v;
-    return offer(std::move(p));
+    Side& side = side_[static_cast<int>(Direction::kBackward)];
+    side.bump(side.candidates);
+    return try_join(kStart, id, side, *backward_);
   }
 
   static void on_generated_forward(void* self, uint32_t id) {
@@ -286,44 +357,38 @@ class BiIgha {
     static_cast<BiIgha*>(self)->on_generated(Direction::kBackward, id);
   }
 
-  // Near-meet: index the new vertex, then look for the cheapest bridgeable partner.
+  // Near-meet: index the new vertex, then try its partners, cheapest rank first, while they can
+  // beat the incumbent.
   void on_generated(Direction d, uint32_t id) {
     const int me = static_cast<int>(d);
+    Side& side = side_[me];
     const Igha<M>& own = d == Direction::kForward ? *forward_ : *backward_;
     const State s = own.state_of(id);
     const double g = own.g_of(id);
     index_[me]->insert(s, g, id);
     const double best = incumbent_.cost();
-    candidates_[me].clear();
+    auto& cands = side.buffer;
+    cands.clear();
     index_[1 - me]->for_each_near(s, g, best, [&](const typename NearMeetIndex<N>::Entry& e) {
       State o;
       for (int i = 0; i < N; ++i) o[i] = e.state[i];
-      const double c = g + e.g + model_.bridge_cost(s, o);
-      if (c < best) candidates_[me].push_back({c, e.id, o});
+      const double rank = g + e.g + (d == Direction::kForward ? model_.cost_lower_bound(s, o) : model_.cost_lower_bound(o, s));
+      if (rank < best) cands.push_back({rank, e.id});
     });
-    if (candidates_[me].empty()) return;
-    auto& cands = candidates_[me];
+    if (cands.empty()) return;
     std::sort(cands.begin(), cands.end(), [](const auto& a, const auto& b) {
-      return a.cost != b.cost ? a.cost < b.cost : a.id < b.id;
+      return a.rank != b.rank ? a.rank < b.rank : a.id < b.id;
     });
+    int tried = 0;
     for (const auto& c : cands) {
-      if (!(c.cost < incumbent_.cost())) return;
-      const uint32_t fid = d == Direction::kForward ? id : c.id;
+      if (!(c.rank < incumbent_.cost()) || tried >= cfg_.max_join_attempts_per_vertex) return;
+      uint32_t fid = d == Direction::kForward ? id : c.id;
       const uint32_t bid = d == Direction::kForward ? c.id : id;
-      const State fs = forward_->state_of(fid);
-      const State bs = backward_->state_of(bid);
-      if (!bridge_free(fs, bs)) continue;
-      Path p;
-      double cost = 0;
-      append_forward_branch(*forward_, fid, p, cost);
-      append_bridge(fs, bs, p, cost);
-      append_backward_branch(*backward_, bid, p, cost, /*include_first=*/false);
-      p.cost = cost;
-      p.source = BiSource::kNearMeet;
-      p.meet_forward = fs;
-      p.meet_backward = bs;
-      offer(std::move(p));
-      return;
+      if (forward_->pool()[fid].parent == kNoVertex) fid = kStart;  // the Forward root is the start
+      side.bump(side.candidates);
+      const uint64_t attempts_before = side.attempts.load(std::memory_order_relaxed);
+      if (try_join(fid, bid, side, own)) return;
+      tried += side.attempts.load(std::memory_order_relaxed) != attempts_before;
     }
   }
 
@@ -333,15 +398,10 @@ class BiIgha {
   std::atomic<bool> stop_all_{false};
   std::unique_ptr<Igha<M>> forward_, backward_;
   std::unique_ptr<NearMeetIndex<N>> index_[2];
-  struct CandidateBuf {
-    double cost;
-    uint32_t id;
-    State state;
-  };
-  std::vector<CandidateBuf> candidates_[2];  // per direction's thread, reused
+  Side side_[2];
   std::vector<State> backward_roots_;
   SolutionCallback on_solution_;
-  uint32_t sequence_ = 0;
+  uint32_t sequence_ = 0;  // changed under the incumbent's lock only
   std::chrono::steady_clock::time_point t0_;
   double elapsed_ms_ = 0;
 };

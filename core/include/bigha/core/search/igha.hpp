@@ -71,6 +71,9 @@ class Igha {
   using TargetHook = std::function<bool(uint32_t id)>;
   // Called for every stored successor (active or frozen): the near-meet hook.
   using GeneratedHook = void (*)(void* context, uint32_t id);
+  // Replaces the model's in_target(s, direction) as the test that makes a popped vertex a candidate
+  // solution (Bi-IGHA*: a Backward vertex the start may be joined to).
+  using TargetTest = bool (*)(const void* context, const State& s);
 
   Igha(const M& model, Direction direction, IghaConfig config, const std::atomic<double>* incumbent_cost)
       : model_(model), dir_(direction), cfg_(std::move(config)), incumbent_(incumbent_cost) {
@@ -101,6 +104,10 @@ class Igha {
   void set_generated_hook(GeneratedHook hook, void* context) {
     on_generated_ = hook;
     generated_ctx_ = context;
+  }
+  void set_target_test(TargetTest test, const void* context) {
+    target_test_ = test;
+    target_ctx_ = context;
   }
 
   // Adds a root (the start, or the goal and goal-region samples for the Backward search).
@@ -139,7 +146,7 @@ class Igha {
 
     Vertex<N>& v = pool_[id];
     const State s = state_of(id);
-    if (model_.in_target(s, dir_) && on_target_ && on_target_(id)) {
+    if (is_target(s) && on_target_ && on_target_(id)) {
       // A new incumbent: the iteration ends and the search goes on one level finer.
       pop_heap();
       v.status = VertexStatus::kTarget;
@@ -179,6 +186,8 @@ class Igha {
   const std::vector<uint32_t>& expansion_order() const { return expansion_order_; }
   const VertexPool<N>& pool() const { return pool_; }
   uint32_t num_vertices() const { return pool_.size(); }
+  // Vertices generated so far (roots included); readable from any thread.
+  uint64_t vertices_generated() const { return generated_.load(std::memory_order_relaxed); }
   std::size_t open_size() const { return heap_.size(); }
 
   // The state of a vertex as doubles, angles re-wrapped after the float round trip. Safe to call
@@ -240,6 +249,9 @@ class Igha {
   };
 
   double bound() const { return incumbent_ ? incumbent_->load(std::memory_order_acquire) : kInf; }
+  bool is_target(const State& s) const { return target_test_ ? target_test_(target_ctx_, s) : model_.in_target(s, dir_); }
+  // Only this direction's thread adds vertices: a load and a store, no atomic read-modify-write.
+  void count_generated() { generated_.store(generated_.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed); }
   bool finish(IghaEnd why) {
     if (end_ == IghaEnd::kRunning) end_ = why;
     return false;
@@ -263,6 +275,7 @@ class Igha {
     Vertex<N> v{to_float(r.state), r.g, static_cast<float>(model_.heuristic(r.state, dir_)), kNoVertex, 0,
                 VertexStatus::kActive, static_cast<uint8_t>(level_), r.index};
     const uint32_t id = pool_.add(v);
+    count_generated();
     bool inserted = false;
     uint32_t& e = dominance_[level_].find_or_insert(cell_of(r.state, level_), id, inserted);
     if (inserted || r.g < pool_[e].g) {
@@ -324,6 +337,7 @@ class Igha {
     const uint32_t id = pool_.add(Vertex<N>{to_float(s), g, static_cast<float>(h), parent, control,
                                             VertexStatus::kFrozen, static_cast<uint8_t>(level_),
                                             pool_[parent].root_index});
+    count_generated();
     Vertex<N>& v = pool_[id];
     if (cfg_.hysteresis >= 0 && cfg_.variant == IghaVariant::kIgha) {
       // Novel at a coarser level: record it there (the coarsest such level) for Shift.
@@ -480,6 +494,8 @@ class Igha {
   TargetHook on_target_;
   GeneratedHook on_generated_ = nullptr;
   void* generated_ctx_ = nullptr;
+  TargetTest target_test_ = nullptr;
+  const void* target_ctx_ = nullptr;
 
   std::vector<std::array<double, N>> inv_cell_;  // 1 / cell edge per level and dimension
   VertexPool<N> pool_;
@@ -495,6 +511,7 @@ class Igha {
   uint64_t steps_ = 0;
   uint64_t iterations_ = 0;
   std::atomic<uint64_t> expansions_{0};
+  std::atomic<uint64_t> generated_{0};
   std::vector<uint64_t> expansions_per_level_;
   std::vector<SolutionRecord> solutions_;
   std::vector<uint32_t> expansion_order_;

@@ -1,0 +1,92 @@
+#pragma once
+// Exact connections: a motion of a model between two given states (DESIGN.md section 1, the ways to
+// make a near-meet drivable). A model that can connect states offers, besides the SearchModel
+// contract (model.hpp, concept ConnectingModel):
+//
+//   Steer                         one integration step of a continuous control within the model's
+//                                 limits (the convex hull of its control set), with its duration
+//   steer_step(s, u, dir)         integrates one such step (Backward: the state it starts from)
+//   infer_steer(a, b, dt)         the step that would lead from a to b in dt seconds, if the model has
+//                                 one of that shape (the caller checks that it reproduces b)
+//   steer_feasible(a, u, b)       the step's control limits, the state limits at a and b, and the
+//                                 footprint swept from a to b at no coarser than half a cell
+//   connection_cost(...)          the true cost of a connection, costed like the model's edges
+//   connect(u, v, dir, max_cost)  a feasible motion from u to v cheaper than max_cost, or nothing
+//   edge_step_duration_s(c)       seconds per integration step of control c (the path's time stamps)
+//   straight_line_free(a, b)      the paper mode's straight bridge, swept at no coarser than half a
+//                                 cell (never executable, but never through a wall either)
+//
+// Direction of a connection: kForward: the motion starts exactly at u (bit for bit) and ends at v or
+// within the model's documented end tolerance of it; kBackward: it ends exactly at u and starts at (or
+// near) v, integrated backward in time from u. In both cases states are in the order of real time.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <optional>
+#include <vector>
+
+#include "bigha/core/angles.hpp"
+#include "bigha/core/models/model.hpp"
+
+namespace bigha {
+
+template <class State, class Steer>
+struct Connection {
+  std::vector<State> states;  // real-time order, both ends included
+  std::vector<Steer> steers;  // steers[i] drives states[i] to states[i + 1]
+  double cost = 0;            // the model's units (metres or seconds)
+};
+
+// Sub-steps per step so that no point of a footprint of radius reach_m moves more than half a cell
+// between two checked poses, for a step that moves the centre by at most move_m and turns by turn_rad.
+inline int sweep_subdivisions(double move_m, double turn_rad, double reach_m, double resolution_m) {
+  const double travel = std::abs(move_m) + reach_m * std::abs(turn_rad);
+  const double n = std::ceil(travel / (0.5 * resolution_m));
+  return n < 1 ? 1 : (n > 1e6 ? 1000000 : static_cast<int>(n));
+}
+
+// Largest per-dimension difference of two states (angles on the circle).
+template <std::size_t N>
+inline double state_gap(const std::array<double, N>& a, const std::array<double, N>& b,
+                        const std::array<bool, N>& periodic) {
+  double d = 0;
+  for (std::size_t i = 0; i < N; ++i) {
+    double e = a[i] - b[i];
+    if (periodic[i]) e = angle_diff(a[i], b[i]);
+    d = std::max(d, std::abs(e));
+  }
+  return d;
+}
+
+// Turns a motion that starts at (or near) v and ends near u into one that ends exactly at u:
+// re-integrates its steers backward in time from u (the models' steps are exact inverses up to
+// rounding), then checks every step again. For connect(u, v, Direction::kBackward).
+template <class M, class C>
+bool anchor_at_end(const M& model, C& c, const typename M::State& u) {
+  const std::size_t n = c.steers.size();
+  c.states.assign(n + 1, u);
+  for (std::size_t i = n; i-- > 0;) c.states[i] = model.steer_step(c.states[i + 1], c.steers[i], Direction::kBackward);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!model.steer_feasible(c.states[i], c.steers[i], c.states[i + 1])) return false;
+  }
+  return true;
+}
+
+// A model with exact connections.
+template <class M>
+concept ConnectingModel = SearchModel<M> && requires(const M& m, const typename M::State& s, const typename M::Steer& u,
+                                                     Direction dir, double x, int control,
+                                                     const std::vector<typename M::State>& states,
+                                                     const std::vector<typename M::Steer>& steers) {
+  { m.steer_step(s, u, dir) } -> std::same_as<typename M::State>;
+  { m.infer_steer(s, s, x) } -> std::same_as<std::optional<typename M::Steer>>;
+  { m.steer_duration_s(u) } -> std::convertible_to<double>;
+  { m.steer_feasible(s, u, s) } -> std::same_as<bool>;
+  { m.connection_cost(states, steers) } -> std::convertible_to<double>;
+  { m.connect(s, s, dir, x) } -> std::same_as<std::optional<Connection<typename M::State, typename M::Steer>>>;
+  { m.edge_step_duration_s(control) } -> std::convertible_to<double>;
+  { m.straight_line_free(s, s) } -> std::same_as<bool>;
+  { m.bridge_duration_s(s, s) } -> std::convertible_to<double>;
+};
+
+}  // namespace bigha

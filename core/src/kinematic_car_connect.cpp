@@ -1,0 +1,78 @@
+// The kinematic car's exact connection: the shortest collision-free Reeds-Shepp path, driven in
+// integration steps (kinematic_car.hpp), and its paper-mode straight bridge.
+#include <algorithm>
+
+#include "bigha/core/models/kinematic_car.hpp"
+
+namespace bigha {
+
+std::optional<Connection<KinematicCar::State, KinematicCar::Steer>> KinematicCar::connect(const State& u, const State& v,
+                                                                                         Direction dir,
+                                                                                         double max_cost) const {
+  if (!(connect_radius_m_ > 0)) return std::nullopt;
+  // Backward: the motion from v to u, anchored on u afterwards.
+  const State& from = dir == Direction::kForward ? u : v;
+  const State& to = dir == Direction::kForward ? v : u;
+  struct Word {
+    ReedsSheppPath path;
+    double cost;
+  };
+  std::vector<Word> words;
+  for (const ReedsSheppPath& p : reeds_shepp_paths(from[0], from[1], from[2], to[0], to[1], to[2], connect_radius_m_)) {
+    double cost = 0;
+    bool drivable = true;
+    for (int i = 0; i < p.num_segments; ++i) {
+      const double l = p.segment_m[i];
+      cost += std::abs(l) * (l < 0 ? params_.reverse_penalty : 1.0);
+      if (std::abs(l) > 1e-9 && !((l > 0 ? forward_speed_ : reverse_speed_) > 0)) drivable = false;
+    }
+    if (drivable && cost < max_cost) words.push_back({p, cost});
+  }
+  std::stable_sort(words.begin(), words.end(), [](const Word& a, const Word& b) { return a.cost < b.cost; });
+
+  const double curvature = 1.0 / connect_radius_m_;
+  Connection<State, Steer> c;
+  for (const Word& w : words) {
+    c.states.assign(1, from);
+    c.steers.clear();
+    bool free = true;
+    for (int i = 0; i < w.path.num_segments && free; ++i) {
+      const double l = w.path.segment_m[i];
+      if (!(std::abs(l) > 1e-9)) continue;
+      const double speed = l > 0 ? forward_speed_ : reverse_speed_;
+      const int n = std::max(1, static_cast<int>(std::ceil(std::abs(l) / (speed * params_.dt_s) - 1e-9)));
+      const char t = w.path.type[i];
+      const Steer step{t == 'L' ? curvature : (t == 'R' ? -curvature : 0.0), l / n, speed};
+      for (int k = 0; k < n; ++k) {
+        const State next = steer_step(c.states.back(), step, Direction::kForward);
+        if (!steer_feasible(c.states.back(), step, next)) {
+          free = false;
+          break;
+        }
+        c.states.push_back(next);
+        c.steers.push_back(step);
+      }
+    }
+    if (!free || c.steers.empty()) continue;
+    if (dir == Direction::kBackward && !anchor_at_end(*this, c, u)) continue;
+    // The end that is not anchored is v up to RS rounding (~1e-12): a guard, not a tolerance.
+    const State& loose = dir == Direction::kForward ? c.states.back() : c.states.front();
+    if (!(state_gap(loose, v, kPeriodic) <= 1e-6)) continue;
+    c.cost = connection_cost(c.states, c.steers);
+    return c;
+  }
+  return std::nullopt;
+}
+
+bool KinematicCar::straight_line_free(const State& a, const State& b) const {
+  const double dtheta = angle_diff(b[2], a[2]);
+  const double dist = std::hypot(b[0] - a[0], b[1] - a[1]);
+  const int n = sweep_subdivisions(dist, dtheta, circumscribed_m_, checker_.map().grid.resolution_m);
+  for (int k = 0; k <= n; ++k) {
+    const double t = static_cast<double>(k) / n;
+    if (!checker_.is_free(a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]), wrap_angle(a[2] + t * dtheta))) return false;
+  }
+  return true;
+}
+
+}  // namespace bigha

@@ -1,0 +1,115 @@
+// The kinodynamic car's exact connection (local steering by shooting, kinodynamic_car.hpp) and its
+// step and bridge checks.
+#include <algorithm>
+
+#include "bigha/core/models/kinodynamic_car.hpp"
+#include "bigha/core/models/reeds_shepp.hpp"
+#include "bigha/core/models/shooting.hpp"
+
+namespace bigha {
+
+namespace {
+constexpr int kMaxSteps = 60;  // 3 s at dt = 0.05 s: connections are local
+}  // namespace
+
+bool KinodynamicCar::steer_feasible(const State& a, const Steer& u, const State& b) const {
+  if (!(u.dt_s > 0 && u.dt_s <= params_.dt_s * (1 + 1e-9))) return false;
+  if (!(u.curvature >= min_curvature_ - 1e-9 && u.curvature <= max_curvature_ + 1e-9)) return false;
+  if (!(u.accel_mps2 >= min_accel_ - 1e-9 && u.accel_mps2 <= max_accel_ + 1e-9)) return false;
+  if (!speed_ok(a[3]) || !speed_ok(b[3])) return false;
+  // Both ends with this step's curvature (an edge checks all its states with its control).
+  if (!state_ok(b[0], b[1], b[2], std::cos(b[2]), std::sin(b[2]), b[3], u.curvature)) return false;
+  if (!dynamics_ok(a[0], a[1], std::cos(a[2]), std::sin(a[2]), a[3], u.curvature)) return false;
+  const double ds = 0.5 * (a[3] + b[3]) * u.dt_s;
+  const int n = sweep_subdivisions(ds, u.curvature * ds, circumscribed_m_, checker_.map().grid.resolution_m);
+  for (int k = 1; k < n; ++k) {
+    const double sigma = ds * k / n;  // arc length along the step
+    const double half = 0.5 * u.curvature * sigma;
+    const double chord = sigma * sinc_small(half);
+    const double heading = a[2] + half;
+    if (!checker_.is_free(a[0] + chord * std::cos(heading), a[1] + chord * std::sin(heading), a[2] + 2 * half)) return false;
+  }
+  return true;
+}
+
+bool KinodynamicCar::straight_line_free(const State& a, const State& b) const {
+  const double dtheta = angle_diff(b[2], a[2]);
+  const int n = sweep_subdivisions(std::hypot(b[0] - a[0], b[1] - a[1]), dtheta, circumscribed_m_,
+                                   checker_.map().grid.resolution_m);
+  for (int k = 0; k <= n; ++k) {
+    const double t = static_cast<double>(k) / n;
+    if (!is_valid({a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]), wrap_angle(a[2] + t * dtheta), a[3] + t * (b[3] - a[3])}))
+      return false;
+  }
+  return true;
+}
+
+std::optional<Connection<KinodynamicCar::State, KinodynamicCar::Steer>> KinodynamicCar::connect(const State& u, const State& v,
+                                                                                               Direction dir,
+                                                                                               double max_cost) const {
+  // Backward: the motion from v to u, anchored on u afterwards.
+  const State& from = dir == Direction::kForward ? u : v;
+  const State& to = dir == Direction::kForward ? v : u;
+  const double lower = cost_lower_bound(from, to);
+  if (!(lower < max_cost)) return std::nullopt;
+  const double max_accel = std::max(std::abs(min_accel_), std::abs(max_accel_));
+  const double top = params_.max_speed_mps;
+  // Necessary conditions for a motion of duration T: the speed change within the accelerations, and
+  // a path at least as long as the Reeds-Shepp distance (curvature <= the largest the steering
+  // allows) within the longest distance |v(t)| <= min(top, |v0| + A t, |v1| + A (T - t)) covers.
+  // Tested with slack: each side's slope times w (duration_window).
+  const double max_k = std::max(std::abs(min_curvature_), std::abs(max_curvature_));
+  const double rs = max_k > 0 ? reeds_shepp_length(from[0], from[1], from[2], to[0], to[1], to[2], 1.0 / max_k)
+                              : std::hypot(to[0] - from[0], to[1] - from[1]);
+  const double t_cap = kMaxSteps * params_.dt_s, t_min = std::max(lower, 1e-3);
+  auto possible = [&](double t, double w) {
+    const double dv = to[3] - from[3];
+    if (!(dv >= min_accel_ * t - max_accel * w - 1e-9 && dv <= max_accel_ * t + max_accel * w + 1e-9)) return false;
+    double reach = 0;
+    constexpr int kSlices = 16;
+    for (int i = 0; i < kSlices; ++i) {
+      const double tau = t * (i + 0.5) / kSlices;
+      reach += std::min({top, std::abs(from[3]) + max_accel * tau, std::abs(to[3]) + max_accel * (t - tau)});
+    }
+    return rs <= reach * t / kSlices * (1 + 1e-6) + top * w + 1e-9;
+  };
+  double t_first = 0, t_last = 0;
+  if (!duration_window(t_min, t_cap, possible, t_first, t_last)) return std::nullopt;
+  t_first = std::max(t_first, t_min);
+  t_last = std::min(t_last, t_cap);
+  if (!(t_first < max_cost)) return std::nullopt;  // the cost is at least the duration
+  const double mean_speed = 0.5 * (from[3] + to[3]);
+  const double dtheta = angle_diff(to[2], from[2]);
+  // A first duration: the distance at the mean speed where the car moves, else the window's start.
+  const double dist = std::hypot(to[0] - from[0], to[1] - from[1]);
+  const double guess = std::clamp(std::abs(mean_speed) > 0.2 ? dist / std::abs(mean_speed) : t_first, t_first, t_last);
+  const double c0 = std::cos(from[2]), s0 = std::sin(from[2]);
+  // The same steps as steer_step, with the heading carried as (cos, sin): no libm call per step.
+  auto residual = [&](const BlockSchedule& plan, const ShootParams& q, Eigen::Matrix<double, 4, 1>& r) {
+    const double h = plan.step_s(q);
+    double x = from[0], y = from[1], th = from[2], vel = from[3], c = c0, sn = s0;
+    for (int i = 0; i < plan.steps; ++i) {
+      double k, a;
+      plan.controls(q, i, k, a);
+      const double v_next = vel + a * h;
+      const double ds = 0.5 * (vel + v_next) * h;
+      const double half = 0.5 * k * ds;
+      double hs, hc;
+      sincos_small(half, hs, hc);
+      arc_step(x, y, c, sn, ds * sinc_small(half), hc, hs);
+      th += 2.0 * half;
+      vel = v_next;
+    }
+    r << x - to[0], y - to[1], angle_diff(th, to[2]), vel - to[3];
+    return r.allFinite();
+  };
+  // Start from one curvature that turns the heading over the guessed arc, and one acceleration.
+  auto initial = [&](const BlockSchedule& plan, double t0, ShootParams& q) {
+    plan.set_uniform(q, t0, std::abs(mean_speed) > 0.1 ? dtheta / (mean_speed * t0) : 0.0, (to[3] - from[3]) / t0);
+  };
+  return shoot_connection<4>(*this, from, u, dir, max_cost, t_first, t_last, guess, params_.dt_s, kMaxSteps,
+                             {min_curvature_, min_accel_}, {max_curvature_, max_accel_}, residual, initial,
+                             [](double k, double a, double h) { return Steer{k, a, h}; });
+}
+
+}  // namespace bigha
