@@ -47,6 +47,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(fcl 0.7 REQUIRED)
 find_package(PNG REQUIRED)
 find_package(Threads REQUIRED)
+find_package(nlohmann_json 3.11 REQUIRED)  # bigha plan --path-out
 find_package(GTest REQUIRED)
 
 enable_testing()

@@ -11,6 +11,7 @@
 #include "bigha/core/map_io.hpp"
 #include "bigha/core/render.hpp"
 #include "json_text.hpp"
+#include "path_json.hpp"
 #include "plan_args.hpp"
 #include "plan_offline.hpp"
 
@@ -77,6 +78,8 @@ PlanSolutionEvent to_event(const Solution& s) {
   e.source = s.source;
   e.path = s.path;
   e.times_s = s.times_s;
+  e.pieces = s.pieces;
+  e.executable = s.executable;
   e.level_forward = s.level_forward;
   e.level_backward = s.level_backward;
   e.expansions_forward = s.expansions_forward;
@@ -177,6 +180,14 @@ int run_plan(const std::vector<std::string>& words) {
   }
   const PlanOutcome& outcome = handle.wait();
   print_status(outcome.final_status, json);
+  if (!a.path_out.empty()) {
+    if (auto best = outcome.best()) {
+      write_path_json(a.path_out, model, to_event(*best));
+      if (!json) std::printf("wrote %s\n", a.path_out.c_str());
+    } else {
+      std::fprintf(stderr, "bigha: --path-out %s: no path to write\n", a.path_out.c_str());
+    }
+  }
 
   if (!a.png_path.empty()) {
     MapSnapshotPtr map = local_copy_of_map(a);

@@ -45,15 +45,22 @@ std::string plan_usage() {
                   [--model point2d|kinematic_car|kinodynamic_car|hovercraft]
                   [--start x,y,theta[,...]] [--goal x,y,theta[,...]]
                   [--tolerance ALONG_M,CROSS_M,HEADING_RAD[,SPEED_MPS]] [--footprint LENGTH_M,WIDTH_M]
-                  [--planner forward|backward|bi] [--schedule lockstep|threads]
+                  [--start-tolerance ALONG_M,CROSS_M,HEADING_RAD[,SPEED_MPS]]
+                  [--planner forward|backward|bi] [--schedule lockstep|threads] [--near-meet exact|paper]
                   [--variant igha|hastar|hastar-m] [--fixed-level L] [--levels N]
                   [--lcr a,b,c[,...]] [--hysteresis N|inf] [--goal-samples N] [--seed N]
                   [--max-expansions N] [--max-total-expansions N] [--deadline-ms T]
-                  [--png out.png] [--json]
+                  [--png out.png] [--json] [--path-out FILE.json]
                   [--daemon --map-id ID [--domain-id N] [--timeout S] [--security DIR]]
 States are in metres, radians and metres per second; x along map columns, y along rows, from the
 map's upper-left corner. Without --map the embedded generated map is used (no files needed) with
 its demo start and goal. --max-expansions is per direction (default 50000; 0 = unlimited).
+--start-tolerance: where the backward search may stop around the start (default 0,0,0,0: the start
+state itself); every path still begins at the exact start. --near-meet exact (default): the two
+searches join through an exact motion of the model, so every path is drivable; paper: the paper's
+straight bridges within the LCR (for reproduction; such solutions say "executable": false).
+--path-out FILE writes the best path as JSON: model, cost, cost_unit, executable and its states
+with the model's own keys (t, x, y[, theta][, v][, vx, vy, omega]; s, m, rad, m/s, rad/s).
 --security DIR plans through a daemon in secure mode (DDS Security) with the certificate, key, CAs
 and signed governance and permissions in DIR (scripts/make_security_ca.sh makes a test set).
 )";
@@ -96,6 +103,22 @@ PlanArgs parse_plan_args(const std::vector<std::string>& args) {
       a.problem.tolerance.cross_track_m = t[1];
       a.problem.tolerance.heading_rad = t[2];
       if (t.size() == 4) a.problem.tolerance.speed_mps = t[3];
+    } else if (flag == "--start-tolerance") {
+      const auto t = parse_list(flag, value());
+      if (t.size() < 3 || t.size() > 4) throw UsageError("--start-tolerance takes ALONG_M,CROSS_M,HEADING_RAD[,SPEED_MPS]");
+      for (double v : t)
+        if (v < 0) throw UsageError("--start-tolerance values must be >= 0 (metres, metres, radians, metres per second)");
+      a.problem.start_tolerance.along_track_m = t[0];
+      a.problem.start_tolerance.cross_track_m = t[1];
+      a.problem.start_tolerance.heading_rad = t[2];
+      if (t.size() == 4) a.problem.start_tolerance.speed_mps = t[3];
+    } else if (flag == "--near-meet") {
+      const auto m = parse_near_meet_mode(value());
+      if (!m) throw UsageError("--near-meet takes exact or paper");
+      a.options.near_meet = *m;
+    } else if (flag == "--path-out") {
+      a.path_out = value();
+      if (a.path_out.empty()) throw UsageError("--path-out needs a file name");
     } else if (flag == "--footprint") {
       const auto f = parse_list(flag, value());
       if (f.size() != 2 || f[0] <= 0 || f[1] <= 0) throw UsageError("--footprint takes LENGTH_M,WIDTH_M (positive)");

@@ -22,9 +22,10 @@ struct PlanArgs {
   int domain_id = 0;              // --domain-id N (default $BIGHA_DOMAIN_ID, else 0)
   double timeout_s = 10.0;        // --timeout S: how long to wait for the daemon
   std::string security_dir;       // --security DIR: secure mode (DDS Security) with this participant's files
-  PlanProblem problem;            // --model, --start, --goal, --tolerance
-  PlanOptions options;            // --planner, --schedule, --max-expansions, --deadline-ms, --lcr, --hysteresis, ...
+  PlanProblem problem;            // --model, --start, --goal, --tolerance, --start-tolerance
+  PlanOptions options;            // --planner, --schedule, --near-meet, --max-expansions, --deadline-ms, --lcr, ...
   std::string png_path;           // --png FILE
+  std::string path_out;           // --path-out FILE: the best path as JSON (path_json.hpp)
   bool json = false;              // --json: one JSON object per line
   bool have_start = false, have_goal = false;
 };

@@ -10,6 +10,7 @@ PACKAGES=(
   libprotobuf-dev protobuf-compiler
   libgtest-dev libgmock-dev libbenchmark-dev
   libpng-dev
+  nlohmann-json3-dev
   libompl-dev libboost-filesystem-dev libboost-system-dev libboost-serialization-dev
   python3-matplotlib python3-numpy
   clang libclang-rt-14-dev

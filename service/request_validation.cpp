@@ -79,6 +79,14 @@ std::variant<ValidatedRequest, Rejection> validate_request(const wire::PlanReque
     }
   }
   p.tolerance = GoalTolerance{tol.along_track_m(), tol.cross_track_m(), tol.heading_rad(), tol.speed_mps()};
+  const auto& st = r.start_tolerance();
+  for (double v : {st.along_track_m(), st.cross_track_m(), st.heading_rad(), st.speed_mps()}) {
+    if (!std::isfinite(v) || v < 0) {
+      return reject(wire::INVALID_REQUEST, "start_tolerance values must be finite and >= 0 (along_track_m, "
+                                           "cross_track_m, heading_rad, speed_mps; all 0 = the exact start state)");
+    }
+  }
+  p.start_tolerance = StartTolerance{st.along_track_m(), st.cross_track_m(), st.heading_rad(), st.speed_mps()};
   const auto& fp = r.footprint();
   if (fp.length_m() != 0 || fp.width_m() != 0) {
     // The collision checker splits the footprint into about length / width pieces: a 100 m x 1e-7 m
@@ -96,6 +104,11 @@ std::variant<ValidatedRequest, Rejection> validate_request(const wire::PlanReque
   o.schedule = Schedule::kThreads;
   o.planner = r.options().bidirectional() ? PlannerKind::kBidirectional : PlannerKind::kForward;
   o.hysteresis = r.options().hysteresis();
+  switch (r.options().near_meet()) {
+    case wire::NEAR_MEET_EXACT: o.near_meet = NearMeetMode::kExact; break;
+    case wire::NEAR_MEET_PAPER: o.near_meet = NearMeetMode::kPaper; break;
+    default: return reject(wire::INVALID_REQUEST, "options.near_meet must be NEAR_MEET_EXACT or NEAR_MEET_PAPER");
+  }
   if (o.hysteresis < -1) return reject(wire::INVALID_REQUEST, "hysteresis must be -1 (never drop a level) or >= 0");
   if (!r.options().lcr().empty()) {
     if (static_cast<int>(r.options().lcr().size()) != dim) {

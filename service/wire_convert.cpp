@@ -53,6 +53,19 @@ wire::PlanSolution to_wire_solution(const std::string& daemon, const std::string
   s.elapsed_ms(e.elapsed_ms);
   s.map_version(map_version);
   s.path_states_planned(static_cast<uint32_t>(std::min<std::size_t>(n, UINT32_MAX)));
+  s.executable(e.executable);
+  if (keep == n) {  // a thinned path's states no longer match the pieces' indices
+    s.pieces().reserve(e.pieces.size());
+    for (const PathPiece& p : e.pieces) {
+      wire::PathPiece w;
+      w.kind(static_cast<wire::PathPieceKind>(p.kind));
+      w.control(p.control);
+      w.first_state(p.first);
+      w.last_state(p.last);
+      w.cost(p.cost);
+      s.pieces().push_back(w);
+    }
+  }
   return s;
 }
 

@@ -2,6 +2,19 @@
 
 namespace bigha::client_detail {
 
+namespace {
+// GoalTolerance and StartTolerance have the same fields; the wire has one type for both.
+template <class Tolerance>
+wire::GoalTolerance to_wire_tolerance(const Tolerance& t) {
+  wire::GoalTolerance w;
+  w.along_track_m(t.along_track_m);
+  w.cross_track_m(t.cross_track_m);
+  w.heading_rad(t.heading_rad);
+  w.speed_mps(t.speed_mps);
+  return w;
+}
+}  // namespace
+
 wire::PlanRequest to_wire_request(const PlanRequest& r, const std::string& client_id, const std::string& target_daemon) {
   wire::PlanRequest w;
   w.request_id(r.request_id);
@@ -10,12 +23,7 @@ wire::PlanRequest to_wire_request(const PlanRequest& r, const std::string& clien
   w.model(r.problem.model);
   w.start(r.problem.start);
   w.goal(r.problem.goal);
-  wire::GoalTolerance tol;
-  tol.along_track_m(r.problem.tolerance.along_track_m);
-  tol.cross_track_m(r.problem.tolerance.cross_track_m);
-  tol.heading_rad(r.problem.tolerance.heading_rad);
-  tol.speed_mps(r.problem.tolerance.speed_mps);
-  w.tolerance(tol);
+  w.tolerance(to_wire_tolerance(r.problem.tolerance));
   wire::VehicleFootprint fp;
   fp.length_m(r.problem.footprint.length_m);
   fp.width_m(r.problem.footprint.width_m);
@@ -31,8 +39,10 @@ wire::PlanRequest to_wire_request(const PlanRequest& r, const std::string& clien
   options.bidirectional(r.options.planner == PlannerKind::kBidirectional);
   options.hysteresis(r.options.hysteresis);
   options.lcr(r.options.lcr);
+  options.near_meet(r.options.near_meet == NearMeetMode::kPaper ? wire::NEAR_MEET_PAPER : wire::NEAR_MEET_EXACT);
   w.options(options);
   w.replaces(r.replaces);
+  w.start_tolerance(to_wire_tolerance(r.problem.start_tolerance));
   return w;
 }
 
@@ -85,6 +95,13 @@ Solution from_wire(const wire::PlanSolution& s) {
   out.elapsed_ms = s.elapsed_ms();
   out.map_version = s.map_version();
   out.path_states_planned = s.path_states_planned();
+  out.executable = s.executable();
+  out.pieces.reserve(s.pieces().size());
+  for (const auto& p : s.pieces()) {
+    const uint32_t kind = static_cast<uint32_t>(p.kind());
+    out.pieces.push_back(PathPiece{kind <= 2 ? static_cast<PieceKind>(kind) : PieceKind::kBridge, p.control(),
+                                   p.first_state(), p.last_state(), p.cost()});
+  }
   return out;
 }
 

@@ -58,7 +58,7 @@ struct PlanRequest {
   std::string map_id;
   uint64_t min_map_version = 0;
   PlanProblem problem;
-  PlanOptions options;            // planner (bidirectional or forward), budgets, hysteresis, lcr; the daemon picks the schedule
+  PlanOptions options;            // planner (bidirectional or forward), budgets, hysteresis, lcr, near_meet; the daemon picks the schedule
   std::string replaces;           // this client's previous request that this one supersedes
 };
 
@@ -77,6 +77,8 @@ struct Solution {
   // The planned path's states: more than path.size() when the daemon thinned the path to its
   // limits.max_path_states (evenly, keeping the first and last state).
   uint32_t path_states_planned = 0;
+  bool executable = true;          // false when the path holds a paper-mode bridge
+  std::vector<PathPiece> pieces;   // edges, connections, bridges (planned_path.hpp); empty when thinned
 };
 
 struct StatusUpdate {

@@ -1,0 +1,26 @@
+#pragma once
+// `bigha plan --path-out FILE`: the best path as one JSON document,
+//   {"model": ..., "cost": ..., "cost_unit": "m"|"s", "executable": ...,
+//    "states": [{"t": ..., "x": ..., "y": ..., ...}, ...]}
+// with the model's own state keys only: point2d x, y; kinematic_car x, y, theta; kinodynamic_car
+// x, y, theta, v; hovercraft x, y, theta, vx, vy, omega. Metres, radians, seconds, m/s, rad/s.
+#include <string>
+#include <vector>
+
+#include "bigha/core/planner.hpp"
+
+namespace bigha::cli {
+
+// "m" for the models that cost path length, "s" for those that cost time.
+const char* cost_unit(const std::string& model);
+
+// The state keys of a model, in state order (empty for an unknown model).
+std::vector<std::string> state_keys(const std::string& model);
+
+// The document as text (two-space indentation).
+std::string path_json(const std::string& model, const PlanSolutionEvent& path);
+
+// Writes it to `file`; throws std::runtime_error naming the file when that fails.
+void write_path_json(const std::string& file, const std::string& model, const PlanSolutionEvent& path);
+
+}  // namespace bigha::cli
