@@ -71,23 +71,6 @@ std::string pool_from_env() {
 }
 
 // ---- bigha plan --daemon -------------------------------------------------------------------------
-PlanSolutionEvent to_event(const Solution& s) {
-  PlanSolutionEvent e;
-  e.sequence = s.sequence;
-  e.cost = s.cost;
-  e.source = s.source;
-  e.path = s.path;
-  e.times_s = s.times_s;
-  e.pieces = s.pieces;
-  e.executable = s.executable;
-  e.level_forward = s.level_forward;
-  e.level_backward = s.level_backward;
-  e.expansions_forward = s.expansions_forward;
-  e.expansions_backward = s.expansions_backward;
-  e.elapsed_ms = s.elapsed_ms;
-  return e;
-}
-
 void print_status(const StatusUpdate& u, bool json) {
   if (json) {
     std::printf("{\"event\":\"status\",\"request_id\":\"%s\",\"daemon\":\"%s\",\"status\":\"%s\",\"error\":\"%s\","
@@ -170,7 +153,7 @@ int run_plan(const std::vector<std::string>& words) {
   PlanHandle handle;
   try {
     handle = client.plan(
-        request, [&](const Solution& s) { print_solution(to_event(s), model, json); },
+        request, [&](const Solution& s) { print_solution(as_plan_event(s), model, json); },
         [&](const StatusUpdate& u) {
           if (!is_terminal(u.status)) print_status(u, json);
         });
@@ -182,7 +165,7 @@ int run_plan(const std::vector<std::string>& words) {
   print_status(outcome.final_status, json);
   if (!a.path_out.empty()) {
     if (auto best = outcome.best()) {
-      write_path_json(a.path_out, model, to_event(*best));
+      write_path_json(a.path_out, model, as_plan_event(*best));
       if (!json) std::printf("wrote %s\n", a.path_out.c_str());
     } else {
       std::fprintf(stderr, "bigha: --path-out %s: no path to write\n", a.path_out.c_str());
@@ -197,7 +180,7 @@ int run_plan(const std::vector<std::string>& words) {
     } else {
       PlanResult r;
       r.status = outcome.final_status.status == RequestStatus::kSucceeded ? PlanStatus::kSolved : PlanStatus::kNoPathInBudget;
-      if (auto best = outcome.best()) r.best = to_event(*best);
+      if (auto best = outcome.best()) r.best = as_plan_event(*best);
       r.solutions = static_cast<uint32_t>(outcome.solutions.size());
       r.expansions_forward = outcome.final_status.expansions_forward;
       r.expansions_backward = outcome.final_status.expansions_backward;

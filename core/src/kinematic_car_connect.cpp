@@ -31,6 +31,11 @@ std::optional<Connection<KinematicCar::State, KinematicCar::Steer>> KinematicCar
   std::stable_sort(words.begin(), words.end(), [](const Word& a, const Word& b) { return a.cost < b.cost; });
 
   const double curvature = 1.0 / connect_radius_m_;
+  // Segments shorter than this are left out: a step of a few nanometres is not a motion anyone can
+  // time (its duration would be below the rounding of the path's time stamps). The end then misses
+  // v by at most this much per segment, which the join absorbs (it drives v's Backward branch from
+  // wherever the connection ends).
+  constexpr double kShortestSegmentM = 1e-4;
   Connection<State, Steer> c;
   for (const Word& w : words) {
     c.states.assign(1, from);
@@ -38,7 +43,7 @@ std::optional<Connection<KinematicCar::State, KinematicCar::Steer>> KinematicCar
     bool free = true;
     for (int i = 0; i < w.path.num_segments && free; ++i) {
       const double l = w.path.segment_m[i];
-      if (!(std::abs(l) > 1e-9)) continue;
+      if (!(std::abs(l) >= kShortestSegmentM)) continue;
       const double speed = l > 0 ? forward_speed_ : reverse_speed_;
       const int n = std::max(1, static_cast<int>(std::ceil(std::abs(l) / (speed * params_.dt_s) - 1e-9)));
       const char t = w.path.type[i];
@@ -55,9 +60,9 @@ std::optional<Connection<KinematicCar::State, KinematicCar::Steer>> KinematicCar
     }
     if (!free || c.steers.empty()) continue;
     if (dir == Direction::kBackward && !anchor_at_end(*this, c, u)) continue;
-    // The end that is not anchored is v up to RS rounding (~1e-12): a guard, not a tolerance.
+    // The end that is not anchored is v up to the left-out segments and RS rounding: a guard.
     const State& loose = dir == Direction::kForward ? c.states.back() : c.states.front();
-    if (!(state_gap(loose, v, kPeriodic) <= 1e-6)) continue;
+    if (!(state_gap(loose, v, kPeriodic) <= 5 * kShortestSegmentM)) continue;
     c.cost = connection_cost(c.states, c.steers);
     return c;
   }

@@ -50,6 +50,28 @@ for e in sol:
 PY
 then pass=$((pass + 1)); else echo "FAIL: --json output"; cat "$TMP/json"; failures=$((failures + 1)); fi
 
+# --path-out: the best path as JSON with the model's own state keys, starting at the exact start;
+# paper mode says when a path holds a bridge.
+"$BIGHA" plan --map "$DATA/maps/offroad/race-2.npy" --model kinodynamic_car --start 5.6,8.9,1.584,4.94 \
+  --goal 21.1,46.1,0.608,4.52 --tolerance 2,2,0.2,1 --max-expansions 3000 --path-out "$TMP/path.json" >"$TMP/out" 2>"$TMP/err"
+"$BIGHA" plan --map "$DATA/maps/street/Berlin_0_1024.map" --start 94.5,19.5,2.828 --goal 38.7,81.6,0.632 \
+  --max-expansions 300 --near-meet paper --json >"$TMP/paper" 2>>"$TMP/err"
+if python3 - "$TMP/path.json" "$TMP/paper" <<'PY'
+import json, sys
+doc = json.load(open(sys.argv[1]))
+assert doc["model"] == "kinodynamic_car" and doc["cost_unit"] == "s" and doc["executable"] is True, doc.keys()
+states = doc["states"]
+assert len(states) > 2
+assert all(set(s) == {"t", "x", "y", "theta", "v"} for s in states), states[0]
+assert states[0] == {"t": 0.0, "x": 5.6, "y": 8.9, "theta": 1.584, "v": 4.94}, states[0]
+assert all(b["t"] > a["t"] for a, b in zip(states, states[1:]))
+paper = [json.loads(l) for l in open(sys.argv[2])]
+sol = [e for e in paper if e["event"] == "solution"]
+assert sol and any(e["executable"] is False for e in sol), "paper mode reported no bridged solution"
+assert all((e["source"] == "near-meet") or e["executable"] for e in sol)
+PY
+then pass=$((pass + 1)); else echo "FAIL: --path-out / --near-meet paper"; cat "$TMP/err" "$TMP/path.json"; failures=$((failures + 1)); fi
+
 # Bad input: one line, non-zero status.
 printf 'type octile\nheight 2\nwidth 3\nmap\n...\n.\n' >"$TMP/broken.map"
 expect 1 "broken.map.*row" -- "$BIGHA" plan --map "$TMP/broken.map" --start 0.1,0.1,0 --goal 0.2,0.1,0
@@ -67,6 +89,9 @@ expect 2 "unknown option" -- "$BIGHA" plan --frobnicate
 expect 2 "required with --map" -- "$BIGHA" plan --map "$DATA/maps/street/Berlin_0_1024.map"
 expect 2 "--max-expansions: '-5'" -- "$BIGHA" plan --max-expansions -5
 expect 2 "--security applies only with --daemon" -- "$BIGHA" plan --security "$TMP"
+expect 2 "--near-meet takes exact or paper" -- "$BIGHA" plan --near-meet bridges
+expect 2 "--start-tolerance values must be >= 0" -- "$BIGHA" plan --start-tolerance 1,1,-0.1
+expect 2 "--start-tolerance takes" -- "$BIGHA" plan --start-tolerance 1,1
 # Secure mode with an incomplete folder fails before joining any DDS domain (builds with the client).
 if ! "$BIGHA" status --help 2>&1 | grep -q "no DDS client"; then
   expect 4 "identity_ca.pem is missing" -- "$BIGHA" status --security "$TMP" --domain-id 232 --timeout 1

@@ -71,6 +71,10 @@ TEST(PlanLifecycle, RequestOnShippedMapSucceedsWithValidPaths) {
     EXPECT_LE(std::abs(dx * std::cos(heading) + dy * std::sin(heading)), request.problem.tolerance.along_track_m + 1e-6);
     EXPECT_LE(std::abs(-dx * std::sin(heading) + dy * std::cos(heading)), request.problem.tolerance.cross_track_m + 1e-6);
     EXPECT_LE(std::abs(wrap_angle(end[2] - heading)), request.problem.tolerance.heading_rad + 1e-6);
+    // The whole validator on what the wire carried (states, times, pieces): a drivable path.
+    EXPECT_TRUE(s.executable);
+    EXPECT_FALSE(s.pieces.empty());
+    EXPECT_EQ(validate_solution(map, request.problem, as_plan_event(s)), "");
     for (std::size_t i = 0; i < s.path.size(); ++i) {
       ASSERT_EQ(s.path[i].size(), 3u);
       ASSERT_TRUE(checker.is_free(s.path[i][0], s.path[i][1], s.path[i][2])) << "state " << i << " collides";

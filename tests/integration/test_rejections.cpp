@@ -73,6 +73,8 @@ TEST_F(Rejections, EachBadInputGetsItsCodeAndTheDaemonKeepsServing) {
       {"zero tolerance", [](PlanRequest& r) { r.problem.tolerance.heading_rad = 0; }, ErrorCode::kInvalidRequest},
       {"negative footprint", [](PlanRequest& r) { r.problem.footprint.width_m = -1; }, ErrorCode::kInvalidRequest},
       {"lcr of the wrong size", [](PlanRequest& r) { r.options.lcr = {1, 1}; }, ErrorCode::kInvalidRequest},
+      {"negative start tolerance", [](PlanRequest& r) { r.problem.start_tolerance.along_track_m = -1; }, ErrorCode::kInvalidRequest},
+      {"NaN start tolerance", [&](PlanRequest& r) { r.problem.start_tolerance.speed_mps = nan; }, ErrorCode::kInvalidRequest},
       {"map id longer than the daemon allows", [](PlanRequest& r) { r.map_id = std::string(150, 'x'); }, ErrorCode::kInvalidRequest},
   };
   for (const BadCase& c : cases) {

@@ -1,5 +1,6 @@
 // The daemon's conversion of solutions to the wire: paths beyond limits.max_path_states are thinned
-// evenly, keeping the first and the last state, and the sample says how many states were planned.
+// evenly, keeping the first and the last state, and the sample says how many states were planned;
+// a whole path carries its pieces and whether it is executable, a thinned one no pieces.
 #include "wire_convert.hpp"
 
 #include <gtest/gtest.h>
@@ -31,10 +32,28 @@ TEST(WireConvert, LongPathsAreThinnedAndSaySo) {
 }
 
 TEST(WireConvert, ShortPathsAreSentWhole) {
-  const wire::PlanSolution s = service::to_wire_solution("d", "r", "c", 0, 3, path_of(7), 11);
+  PlanSolutionEvent e = path_of(7);
+  e.executable = false;
+  e.pieces = {{PieceKind::kEdge, 3, 0, 2, 5.0}, {PieceKind::kBridge, -1, 2, 4, 1.5}, {PieceKind::kConnection, -1, 4, 6, 6.0}};
+  const wire::PlanSolution s = service::to_wire_solution("d", "r", "c", 0, 3, e, 11);
   ASSERT_EQ(s.path().size(), 7u);
   EXPECT_EQ(s.path_states_planned(), 7u);
   for (std::size_t i = 0; i < 7; ++i) EXPECT_EQ(s.path()[i].state()[0], static_cast<double>(i));
+  EXPECT_FALSE(s.executable());
+  ASSERT_EQ(s.pieces().size(), 3u);
+  EXPECT_EQ(s.pieces()[0].kind(), wire::PIECE_EDGE);
+  EXPECT_EQ(s.pieces()[0].control(), 3);
+  EXPECT_EQ(s.pieces()[1].kind(), wire::PIECE_BRIDGE);
+  EXPECT_EQ(s.pieces()[2].kind(), wire::PIECE_CONNECTION);
+  EXPECT_EQ(s.pieces()[2].first_state(), 4u);
+  EXPECT_EQ(s.pieces()[2].last_state(), 6u);
+  EXPECT_DOUBLE_EQ(s.pieces()[2].cost(), 6.0);
+}
+
+TEST(WireConvert, ThinnedPathsCarryNoPieces) {
+  PlanSolutionEvent e = path_of(101);
+  e.pieces = {{PieceKind::kEdge, 0, 0, 100, 1.0}};
+  EXPECT_TRUE(service::to_wire_solution("d", "r", "c", 0, 3, e, 11).pieces().empty());
 }
 
 }  // namespace

@@ -1,11 +1,15 @@
 // Bi-IGHA* on the exact lattice: the shared incumbent under contention, optimality, path
-// continuity, determinism of the lockstep schedule and validity of the threads schedule.
+// continuity, determinism of the lockstep schedule and validity of the threads schedule; and the
+// threads schedule joining real connections across threads (CI runs this binary under TSan).
 #include <gtest/gtest.h>
 
 #include <queue>
 #include <thread>
 
+#include "bigha/core/map_generator.hpp"
+#include "bigha/core/models/kinematic_car.hpp"
 #include "bigha/core/search/bi_igha.hpp"
+#include "bigha/core/search/path_validator.hpp"
 #include "lattice_model.hpp"
 
 namespace bigha {
@@ -222,6 +226,44 @@ TEST(BiIgha, TotalBudgetAndStopAreHonoured) {
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   stopper.join();
   EXPECT_LT(ms, 200.0);
+}
+
+// Each direction's thread joins through the other's vertex pool and Backward branch (replayed from
+// the connection's end) while that thread keeps growing it: under TSan this is the race check.
+TEST(BiIgha, ThreadsJoinRealConnectionsAcrossThreads) {
+  const MapSnapshotPtr city = MapSnapshot::build(generate_city_map(7), "city");
+  const DemoProblem demo = city_demo_problem(7);
+  const KinematicCar car(city, Footprint{}, {demo.start[0], demo.start[1], demo.start[2]},
+                         {demo.goal[0], demo.goal[1], demo.goal[2]}, GoalTolerance{});
+  int joined = 0;
+  for (NearMeetMode mode : {NearMeetMode::kExact, NearMeetMode::kPaper}) {
+    for (int round = 0; round < 3; ++round) {
+      BiIghaConfig<KinematicCar> cfg;
+      cfg.schedule = BiSchedule::kThreads;
+      cfg.near_meet = mode;
+      cfg.lcr = {1.0, 1.0, kPi / 2};
+      cfg.max_expansions_per_direction = 1500;
+      BiIgha<KinematicCar> bi(car, cfg);
+      std::mutex mu;
+      std::vector<BiPath<KinematicCar>> paths;
+      bi.set_solution_callback([&](const BiSolutionEvent<KinematicCar>& e) {
+        std::lock_guard<std::mutex> lock(mu);
+        paths.push_back(*e.path);
+        EXPECT_GE(e.vertices_forward + e.vertices_backward, e.path->depth.forward + e.path->depth.backward);
+      });
+      bi.run();
+      ASSERT_FALSE(paths.empty());
+      PathValidationOptions o;
+      o.allow_bridges = mode == NearMeetMode::kPaper;
+      for (const auto& p : paths) {
+        const PathValidation v = validate_path(car, city, p, o);
+        EXPECT_TRUE(v.ok) << v.message;
+        joined += p.source != BiSource::kForwardGoal;
+      }
+      EXPECT_GT(bi.joins().attempts, 0u);
+    }
+  }
+  EXPECT_GT(joined, 0);
 }
 
 }  // namespace

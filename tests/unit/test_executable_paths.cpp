@@ -10,6 +10,7 @@
 #include "../../bench/problem_sampler.hpp"
 #include "bigha/core/map_io.hpp"
 #include "bigha/core/models/kinematic_car.hpp"
+#include "bigha/core/models/kinodynamic_car.hpp"
 #include "bigha/core/models/point2d.hpp"
 #include "bigha/core/planner.hpp"
 #include "real_maps.hpp"
@@ -305,6 +306,53 @@ TEST(Connect, KinematicCarReedsSheppStartsAndEndsExactlyAndAvoidsObstacles) {
     EXPECT_GT(c->cost, 8.0 + 1e-6);
     for (const auto& s : c->states) EXPECT_TRUE(car2.is_valid(s));
   }
+}
+
+// What the validator does to a connection in the middle of a long path (steps recovered from the
+// states and the difference of large time stamps) must accept every connection the model makes.
+template <class M>
+int check_connections_as_validator_would(const M& model, std::mt19937_64& rng, int pairs,
+                                         const std::function<typename M::State(std::mt19937_64&)>& draw) {
+  int connected = 0;
+  for (int k = 0; k < pairs; ++k) {
+    const typename M::State u = draw(rng), v = draw(rng);
+    const auto c = model.connect(u, v, Direction::kForward, 1e9);
+    if (!c) continue;
+    ++connected;
+    std::vector<double> t = {73.1};  // seconds into a path
+    for (const auto& step : c->steers) t.push_back(t.back() + model.steer_duration_s(step));
+    for (std::size_t i = 0; i + 1 < c->states.size(); ++i) {
+      const auto step = model.infer_steer(c->states[i], c->states[i + 1], t[i + 1] - t[i]);
+      EXPECT_TRUE(step.has_value()) << "pair " << k << " step " << i;
+      if (!step) continue;
+      EXPECT_LT(state_gap(model.steer_step(c->states[i], *step, Direction::kForward), c->states[i + 1], M::kPeriodic), 1e-6);
+      EXPECT_TRUE(model.steer_feasible(c->states[i], *step, c->states[i + 1])) << "pair " << k << " step " << i;
+    }
+  }
+  return connected;
+}
+
+TEST(Connect, EveryConnectionPassesTheValidatorsStepChecks) {
+  const MapSnapshotPtr open = walled([](int, int) { return false; });
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> px(12, 28), py(7, 13), th(-kPi, kPi), sp(2, 6), small(-1, 1);
+  const KinematicCar car(open, Footprint{}, {10, 10, 0}, {30, 10, 0}, GoalTolerance{});
+  EXPECT_GT(check_connections_as_validator_would<KinematicCar>(car, rng, 300, [&](auto& r) {
+              return KinematicCar::State{px(r), py(r), th(r)};
+            }),
+            250);
+  const KinodynamicCar kc(open, Footprint{}, {10, 10, 0, 3}, {30, 10, 0, 3}, GoalTolerance{});
+  EXPECT_GT(check_connections_as_validator_would<KinodynamicCar>(kc, rng, 300, [&](auto& r) {
+              // Pairs a short motion apart: the second a few random control steps after the first.
+              static KinodynamicCar::State last{};
+              static bool second = false;
+              second = !second;
+              if (second) return last = KinodynamicCar::State{px(r), py(r), th(r), sp(r)};
+              KinodynamicCar::State s = last;
+              for (int i = 0; i < 6; ++i) s = kc.steer_step(s, {0.15 * small(r), 4 * small(r), 0.05}, Direction::kForward);
+              return s;
+            }),
+            60);
 }
 
 TEST(Connect, Point2DSegmentIsRefusedThroughAWall) {

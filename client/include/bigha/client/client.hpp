@@ -81,6 +81,10 @@ struct Solution {
   std::vector<PathPiece> pieces;   // edges, connections, bridges (planned_path.hpp); empty when thinned
 };
 
+// The solution as the core's event (path, times, pieces, source, counts), e.g. for
+// validate_solution (bigha/core/planner.hpp).
+PlanSolutionEvent as_plan_event(const Solution& s);
+
 struct StatusUpdate {
   std::string request_id;
   std::string daemon;
