@@ -108,6 +108,9 @@ MissionResult drive_mission(Client& client, WindowPublisher& windows, const Worl
       req.options.max_expansions_per_direction = 0;
       req.options.max_expansions_total = config.expansions_per_plan;
       req.options.deadline_ms = o.plan_deadline_ms;
+      req.options.near_meet = o.near_meet;
+      req.options.lcr = o.lcr;
+      req.options.hysteresis = o.hysteresis;
       // A plan the daemon ended for being orphaned (on a loaded machine DDS liveliness can lapse
       // either way: CANCELED "its client is gone", or the client's time-out) says nothing about the
       // planner: it is sent again, in the same tick.
@@ -150,6 +153,11 @@ MissionResult drive_mission(Client& client, WindowPublisher& windows, const Worl
         chosen = std::move(traj);
       }
       if (best) {
+        // The path the vehicle takes, checked on the window the daemon planned it on (paper-mode
+        // bridges excepted: they are what that mode is about).
+        const std::string err = validate_solution(MapSnapshot::build(window, windows.map_id(), version), req.problem,
+                                                  as_plan_event(*best), o.near_meet == NearMeetMode::kPaper);
+        if (!err.empty() && r.plans_invalid++ == 0) r.first_invalid = "plan " + req.request_id + ": " + err;
         vehicle.follow(std::move(chosen));
       } else {
         ++r.plans_without_solution;

@@ -45,6 +45,9 @@ struct SimOptions {
   double stall_progress_m = 0.5;
   double max_mission_s = 60.0;
   BridgePolicy bridges = BridgePolicy::kInterpolate;
+  NearMeetMode near_meet = NearMeetMode::kExact;  // how Bi-IGHA* joins (paper: straight bridges)
+  std::vector<double> lcr;           // near-meet radius per dimension; empty = the planner's default
+  int hysteresis = -1;               // IGHA*'s H; -1 = infinity
   double plan_deadline_ms = 2000;    // a safety net; the expansion budget is what limits a plan
   double map_wait_s = 10.0;          // for the daemon to report a published window
   std::string map_id = "closed-loop-window";
@@ -102,6 +105,8 @@ struct MissionResult {
   int bridges = 0, undrivable_bridges = 0, start_bridges = 0;  // see vehicle.hpp's TickMotion
   double max_bridge_heading_change_rad = 0, max_bridge_speed_change_mps = 0;
   int solutions_skipped = 0;    // kDrivable: better solutions not taken for an undrivable bridge in their first tick
+  int plans_invalid = 0;        // plans taken whose path fails validate_solution on the window it was planned on
+  std::string first_invalid;    // why the first one failed
   std::vector<CarState> trajectory;  // the vehicle at the end of every tick (start first)
   CarState end_state{};
   std::string message;          // why it ended, for humans

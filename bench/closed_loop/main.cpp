@@ -45,6 +45,7 @@ const char* kUsage =
     "usage: bigha-closed-loop [--missions N] [--waypoints N] [--min-leg-m M] [--max-leg-m M] [--seed N]\n"
     "                         [--budgets A,B,..] [--planners igha,bi]\n"
     "                         [--window-m M] [--max-mission-s S] [--bridges interpolate|drivable] [--out DIR]\n"
+    "                         [--near-meet exact|paper] [--lcr X,Y,THETA,V] [--hysteresis N|inf]\n"
     "                         [--domain-id N] [--daemon-running]\n"
     "                         [--bighad PATH] [--data-dir DIR] [--map FILE] [--smoke] [--require-success] [--trace]\n"
     "Drives a simulated kinodynamic car on race-2 through waypoint missions, replanning through bighad\n"
@@ -56,6 +57,10 @@ const char* kUsage =
     "  --planners LIST    igha (forward IGHA*) and/or bi (Bi-IGHA*) (default igha,bi)\n"
     "  --window-m M       side of the robot-centred map window, metres (default 30)\n"
     "  --max-mission-s S  simulated time limit of a mission (default 60)\n"
+    "  --near-meet MODE   how Bi-IGHA* joins its searches: exact (default: drivable connections) or paper\n"
+    "                     (the paper's straight bridges, driven as --bridges says)\n"
+    "  --lcr LIST         near-meet radius (m, m, rad, m/s; default the planner's 1,1,pi/2,2.5)\n"
+    "  --hysteresis N     IGHA*'s H for both planners (default inf)\n"
     "  --bridges POLICY   what the car does with Bi-IGHA*'s bridges: interpolate (drive along their states,\n"
     "                     default) or drivable (only bridges some control could cover: it takes the\n"
     "                     cheapest solution with no undrivable bridge in its first tick; see vehicle.hpp)\n"
@@ -164,6 +169,19 @@ Args parse_args(int argc, char** argv) {
       if (v == "interpolate") a.sim.bridges = BridgePolicy::kInterpolate;
       else if (v == "drivable") a.sim.bridges = BridgePolicy::kDrivable;
       else throw UsageError("--bridges takes interpolate or drivable, got '" + v + "'");
+    } else if (f == "--near-meet") {
+      const std::string v = value();
+      const auto m = parse_near_meet_mode(v);
+      if (!m) throw UsageError("--near-meet takes exact or paper, got '" + v + "'");
+      a.sim.near_meet = *m;
+    } else if (f == "--lcr") {
+      a.sim.lcr.clear();
+      std::stringstream ss(value());
+      for (std::string item; std::getline(ss, item, ',');) a.sim.lcr.push_back(parse_positive("--lcr", item));
+      if (a.sim.lcr.size() != 4) throw UsageError("--lcr takes 4 radii: X_M,Y_M,THETA_RAD,V_MPS");
+    } else if (f == "--hysteresis") {
+      const std::string v = value();
+      a.sim.hysteresis = v == "inf" ? -1 : static_cast<int>(parse_count("--hysteresis", v, 0));
     } else if (f == "--window-m") {
       a.sim.window_m = parse_positive(f, value());
     } else if (f == "--max-mission-s") {

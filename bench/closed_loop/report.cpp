@@ -29,7 +29,8 @@ std::string fixed(double v, int digits) {
 // One row of cells per configuration, shared by both table layouts.
 const std::vector<std::string> kHeader = {"planner", "expansions/plan", "missions", "success rate", "mean mission time (s)",
                                           "plans without solution", "mean expansions/plan", "mean planning ms/plan",
-                                          "failures (collision/limits/stall/time)", "bridge time share"};
+                                          "failures (collision/limits/stall/time)", "bridge time share",
+                                          "plans failing the validator"};
 
 std::vector<std::string> cells(const ConfigSummary& s) {
   return {s.config.name(),
@@ -42,7 +43,8 @@ std::vector<std::string> cells(const ConfigSummary& s) {
           fixed(s.mean_planning_ms_per_plan, 1),
           std::to_string(s.collisions) + "/" + std::to_string(s.limit_violations) + "/" + std::to_string(s.stalls) + "/" +
               std::to_string(s.time_limits),
-          fixed(100.0 * s.bridge_time_share, 1) + "%"};
+          fixed(100.0 * s.bridge_time_share, 1) + "%",
+          std::to_string(s.plans_invalid)};
 }
 
 void draw_region(RgbImage& img, const CarState& w, const GoalTolerance& tol, Rgb colour) {
@@ -79,6 +81,7 @@ ConfigSummary summarise(const PlannerConfig& config, const std::vector<MissionRe
     }
     s.plans += static_cast<uint64_t>(r.plans);
     s.plans_without_solution += static_cast<uint64_t>(r.plans_without_solution);
+    s.plans_invalid += static_cast<uint64_t>(r.plans_invalid);
     expansions += static_cast<double>(r.expansions);
     planning_ms += r.planning_ms;
     round_trip_ms += r.round_trip_ms;
@@ -116,6 +119,11 @@ std::string mission_json(const MissionResult& r, const Mission& m, uint64_t seed
       .add("plans", r.plans)
       .add("plans_without_solution", r.plans_without_solution)
       .add("plans_rejected", r.plans_rejected)
+      .add("plans_invalid", r.plans_invalid)
+      .add("first_invalid", r.first_invalid)
+      .add("near_meet", std::string(to_string(o.near_meet)))
+      .add("lcr", o.lcr)
+      .add("hysteresis", o.hysteresis)
       .add("plan_retries", r.plan_retries)
       .add("ticks_without_goal", r.ticks_without_goal)
       .add("projected_goals", r.projected_goals)

@@ -15,7 +15,7 @@ struct ConfigSummary {
   int missions = 0, successes = 0;
   int collisions = 0, limit_violations = 0, stalls = 0, time_limits = 0;
   double mean_success_time_s = 0;       // of successful missions; NaN when none succeeded
-  uint64_t plans = 0, plans_without_solution = 0;
+  uint64_t plans = 0, plans_without_solution = 0, plans_invalid = 0;
   double mean_expansions_per_plan = 0;
   double mean_planning_ms_per_plan = 0; // the daemon's search time
   double mean_round_trip_ms_per_tick = 0;

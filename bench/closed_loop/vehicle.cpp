@@ -88,13 +88,31 @@ Trajectory classify_path(const KinodynamicCar& car, const std::vector<std::vecto
   }
   t.times_s = times_s;
   t.control.push_back(Trajectory::kBridge);  // unused: no segment ends at state 0
+  t.curvature.push_back(0.0);
+  t.accel.push_back(0.0);
   for (std::size_t i = 1; i < t.states.size(); ++i) {
     const double dt = times_s[i] - times_s[i - 1];
     int found = Trajectory::kBridge;
+    double k = 0, a = 0;
     for (int c = 0; c < car.num_controls() && found == Trajectory::kBridge; ++c) {
-      if (same_state(integrate(t.states[i - 1], car.curvature(c), car.acceleration(c), dt), t.states[i])) found = c;
+      if (same_state(integrate(t.states[i - 1], car.curvature(c), car.acceleration(c), dt), t.states[i])) {
+        found = c;
+        k = car.curvature(c);
+        a = car.acceleration(c);
+      }
+    }
+    if (found == Trajectory::kBridge) {
+      const auto u = car.infer_steer(t.states[i - 1], t.states[i], dt);
+      if (u && same_state(integrate(t.states[i - 1], u->curvature, u->accel_mps2, dt), t.states[i]) &&
+          car.steer_feasible(t.states[i - 1], *u, t.states[i])) {
+        found = Trajectory::kConnection;
+        k = u->curvature;
+        a = u->accel_mps2;
+      }
     }
     t.control.push_back(found);
+    t.curvature.push_back(k);
+    t.accel.push_back(a);
   }
   return t;
 }
@@ -212,7 +230,7 @@ TickMotion Vehicle::advance(double dt_s) {
   const auto& st = plan_.states;
   const auto& ts = plan_.times_s;
   const double start = cursor_s_, target = cursor_s_ + dt_s, end = plan_.duration_s();
-  auto curvature = [&](std::size_t i) { return plan_.control[i] >= 0 ? car_.curvature(plan_.control[i]) : 0.0; };
+  auto curvature = [&](std::size_t i) { return plan_.curvature[i]; };
   double at = start;  // the plan time the vehicle has reached
   for (; next_ < st.size(); ++next_) {
     const bool bridge = plan_.control[next_] == Trajectory::kBridge;
@@ -227,7 +245,7 @@ TickMotion Vehicle::advance(double dt_s) {
       const std::size_t i = next_;
       const double tau = target - ts[i - 1], seg = ts[i] - ts[i - 1];
       const CarState s = bridge ? lerp(st[i - 1], st[i], seg > 0 ? tau / seg : 1.0)
-                                : integrate(st[i - 1], car_.curvature(plan_.control[i]), car_.acceleration(plan_.control[i]), tau);
+                                : integrate(st[i - 1], plan_.curvature[i], plan_.accel[i], tau);
       m.bridge_time_s = bridge_overlap_s(start, target);
       if (reach(s, curvature(i), bridge ? Where::kInsideBridge : Where::kInsideStep, m)) cursor_s_ = target;
       return m;

@@ -5,10 +5,11 @@
 //
 // Following: each segment of a received path (state i-1 -> state i) is classified once. A segment
 // that one integration step of one of the model's controls reproduces (to 1e-4) is a model edge;
-// the vehicle moves along that exact arc (constant curvature and acceleration), also to a time
-// inside the step. Any other segment is a near-meet bridge of Bi-IGHA* (a straight connection at
-// the planner's nominal bridge speed, which may change heading and speed faster than any control
-// can). BridgePolicy says what the vehicle does with one:
+// one that a step of a control inside the model's ranges reproduces (KinodynamicCar::infer_steer,
+// the steps of an exact connection) is a connection step. The vehicle moves along either exactly
+// (constant curvature and acceleration), also to a time inside the step. Any other segment is a
+// paper-mode near-meet bridge of Bi-IGHA* (a straight line in state space, which may change heading
+// and speed faster than any control can). BridgePolicy says what the vehicle does with one:
 //   kInterpolate  drives along the bridge's states by linear interpolation, whatever it takes (what
 //                 the planner's bridge check assumes; the vehicle may then do what no control can);
 //   kDrivable     drives a bridge only if it is drivable (below); it does not take a plan whose first
@@ -43,8 +44,12 @@ using CarState = std::array<double, 4>;  // x_m, y_m, theta_rad, v_mps
 struct Trajectory {
   std::vector<CarState> states;
   std::vector<double> times_s;     // from the plan's start
-  std::vector<int> control;        // per state i >= 1: the model control of segment i-1 -> i, or kBridge
+  // Per state i >= 1: the model control of segment i-1 -> i, kConnection or kBridge; with the
+  // curvature (1/m) and acceleration (m/s^2) it is driven with (0 on bridges).
+  std::vector<int> control;
+  std::vector<double> curvature, accel;
   static constexpr int kBridge = -1;
+  static constexpr int kConnection = -2;
   double duration_s() const { return times_s.empty() ? 0.0 : times_s.back(); }
 };
 

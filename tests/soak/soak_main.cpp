@@ -39,10 +39,12 @@
 #include "bigha/core/collision.hpp"
 #include "bigha/core/map_generator.hpp"
 #include "bigha/core/map_snapshot.hpp"
+#include "bigha/core/planner.hpp"
 #include "bigha/wire/bighaPubSubTypes.h"
 #include "bigha/wire/participant.hpp"
 #include "bigha/wire/topics.hpp"
 #include "child_daemon.hpp"
+#include "../../client/src/wire_messages.hpp"
 
 #ifndef BIGHA_BIGHAD_PATH
 #define BIGHA_BIGHAD_PATH "bighad"
@@ -222,6 +224,7 @@ struct Track {
   std::vector<uint32_t> solution_sequences;
   bool status_after_terminal = false;
   bool client_timed_out = false;
+  PlanProblem problem;  // what was asked: the validator checks every solution against it
 };
 
 class Tracker {
@@ -272,6 +275,12 @@ class Tracker {
     auto it = tracks_.find(id);
     if (it != tracks_.end()) it->second.client_timed_out = true;
   }
+  std::optional<PlanProblem> problem_of(const std::string& id) const {
+    std::lock_guard lock(mutex_);
+    const auto it = tracks_.find(id);
+    if (it == tracks_.end()) return std::nullopt;
+    return it->second.problem;
+  }
   std::size_t pending() const {
     std::lock_guard lock(mutex_);
     std::size_t n = 0;
@@ -294,19 +303,21 @@ class Tracker {
 };
 
 // ---------------------------------------------------------------------------------------------
-// Checks every solution's path against the map version it reports, off the DDS threads.
+// Checks every solution's path against the map version it reports, off the DDS threads: the whole
+// validator (validate_solution: exact start, goal region, every step reproduced, exact collision
+// checks, limits, cost) on what the wire carried.
 class PathChecker {
  public:
   explicit PathChecker(VersionStore& versions) : versions_(versions), thread_([this] { loop(); }) {}
   ~PathChecker() { stop(); }
-  void submit(uint64_t version, std::vector<std::array<double, 3>> path, std::string request_id) {
+  void submit(uint64_t version, PlanSolutionEvent path, PlanProblem problem, std::string request_id) {
     {
       std::lock_guard lock(mutex_);
       if (queue_.size() > 20000) {
         ++skipped_;
         return;
       }
-      queue_.push_back({version, std::move(path), std::move(request_id), Clock::now()});
+      queue_.push_back({version, std::move(path), std::move(problem), std::move(request_id), Clock::now()});
     }
     cv_.notify_one();
   }
@@ -330,7 +341,8 @@ class PathChecker {
  private:
   struct Job {
     uint64_t version;
-    std::vector<std::array<double, 3>> path;
+    PlanSolutionEvent path;
+    PlanProblem problem;
     std::string request_id;
     Clock::time_point queued;
   };
@@ -357,17 +369,10 @@ class PathChecker {
       note("request " + job.request_id + ": solution on map version " + std::to_string(job.version) + " never published");
       return;
     }
-    const FastCollisionChecker checker(map, Footprint{});
-    for (std::size_t i = 0; i < job.path.size(); ++i) {
-      const auto& s = job.path[i];
-      if (!map->grid.contains(s[0], s[1]) || !checker.is_free(s[0], s[1], s[2])) {
-        ++invalid_;
-        std::ostringstream m;
-        m << "request " << job.request_id << ": path state " << i << " (" << s[0] << ", " << s[1] << ", " << s[2]
-          << ") collides on map version " << job.version;
-        note(m.str());
-        return;
-      }
+    if (const std::string err = validate_solution(map, job.problem, job.path); !err.empty()) {
+      ++invalid_;
+      note("request " + job.request_id + " on map version " + std::to_string(job.version) + ": " + err);
+      return;
     }
     ++checked_;
   }
@@ -418,12 +423,9 @@ class Monitor {
         [this](const wire::PlanStatus& s) { tracker_.on_status(s, Clock::now()); });
     solution_listener_ = std::make_unique<TakeAll<wire::PlanSolution>>([this](const wire::PlanSolution& s) {
       tracker_.on_solution(s, Clock::now());
-      std::vector<std::array<double, 3>> path;
-      path.reserve(s.path().size());
-      for (const auto& p : s.path()) {
-        if (p.state().size() >= 3) path.push_back({p.state()[0], p.state()[1], p.state()[2]});
+      if (auto problem = tracker_.problem_of(s.request_id())) {
+        checker_.submit(s.map_version(), as_plan_event(client_detail::from_wire(s)), std::move(*problem), s.request_id());
       }
-      checker_.submit(s.map_version(), std::move(path), s.request_id());
     });
     daemon_listener_ = std::make_unique<TakeAll<wire::DaemonStatus>>([this](const wire::DaemonStatus& s) {
       std::lock_guard lock(daemon_mutex_);
@@ -638,6 +640,7 @@ void client_loop(Shared& sh, int index) {
         r.replaces = previous;
       }
       t.sent = Clock::now();
+      t.problem = r.problem;
       const std::string id = r.request_id;
       sh.tracker.sent(id, t);
       try {
