@@ -1,67 +1,76 @@
 // bigha-bi-compare: forward IGHA*, backward IGHA* and Bi-IGHA* on the same seeded random problems,
-// for the Bi-IGHA* issue's figures. Lockstep schedule for reproducible expansion counts, then the
-// threads schedule for wall time. Prints medians, 90th percentiles and speedup statistics, and
-// writes one CSV row per problem and planner.
+// for the Bi-IGHA* issues' figures. Lockstep schedule for reproducible expansion counts, then the
+// threads schedule for Bi-IGHA*'s wall time. Every emitted path goes through the validator. One CSV
+// row per problem and run is appended as it ends (--resume continues an interrupted comparison);
+// the summary (medians, 90th percentiles, speedups, validity, joins) is computed from the file.
 //
 //   bigha-bi-compare --map FILE --model kinematic_car --count 50 --seed 1 [--max-expansions 50000]
-//                    [--lcr 1,1,1.5708] [--csv out.csv]
-#include <algorithm>
+//                    [--near-meet exact|paper] [--lcr 1,1,1.5708] [--tolerance A,C,H[,S]]
+//                    [--min-distance M] [--csv out.csv [--resume]] [--summary-only]
 #include <cmath>
 #include <cstdio>
 #include <fstream>
-#include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "bi_compare_rows.hpp"
 #include "bigha/core/map_io.hpp"
 #include "problem_sampler.hpp"
 
 namespace {
 
 using namespace bigha;
+using bench::CompareRow;
 
-struct Run {
-  bool solved = false;
-  uint64_t first = 0;           // expansions (both directions) at the first solution
-  double first_cost = 0;
-  std::vector<std::pair<uint64_t, double>> trace;  // (expansions, cost) per solution
-  double best = INFINITY;
-  double wall_ms = 0;
-  uint64_t expansions = 0;
+struct Trace {
+  std::vector<PlanSolutionEvent> events;  // without their paths: only counts and times are needed
 };
 
-Run run(const MapSnapshotPtr& map, const PlanProblem& p, PlanOptions o) {
-  Run r;
+// Runs one planner; fills the row (reference cost: forward's best, or +inf while unknown).
+CompareRow run(const MapSnapshotPtr& map, const PlanProblem& p, PlanOptions o, double reference) {
+  Trace t;
+  o.validate_solutions = true;
   const PlanResult res = plan(map, p, o, [&](const PlanSolutionEvent& e) {
-    const uint64_t n = e.expansions_forward + e.expansions_backward;
-    if (!r.solved) {
-      r.first = n;
-      r.first_cost = e.cost;
-    }
-    r.solved = true;
-    r.trace.push_back({n, e.cost});
+    PlanSolutionEvent lean = e;
+    lean.path.clear();
+    lean.times_s.clear();
+    lean.pieces.clear();
+    t.events.push_back(std::move(lean));
   });
-  r.best = res.best ? res.best->cost : INFINITY;
-  r.wall_ms = res.elapsed_ms;
-  r.expansions = res.expansions_forward + res.expansions_backward;
   if (res.status == PlanStatus::kInvalidInput) std::fprintf(stderr, "invalid problem: %s\n", res.message.c_str());
+  CompareRow r;
+  r.mode = std::string(to_string(o.near_meet));
+  r.planner = o.planner == PlannerKind::kForward ? "forward" : (o.planner == PlannerKind::kBackward ? "backward" : "bi");
+  r.schedule = std::string(to_string(o.schedule));
+  r.solved = res.best.has_value();
+  r.exp_first = r.ms_first = r.cost_first = r.exp_best_ref = r.ms_best_ref = INFINITY;
+  r.best_cost = res.best ? res.best->cost : INFINITY;
+  const double ref = std::isfinite(reference) ? reference : r.best_cost;
+  for (const PlanSolutionEvent& e : t.events) {
+    const double n = static_cast<double>(e.expansions_forward + e.expansions_backward);
+    if (!std::isfinite(r.exp_first)) {
+      r.exp_first = n;
+      r.ms_first = e.elapsed_ms;
+      r.cost_first = e.cost;
+    }
+    if (!std::isfinite(r.exp_best_ref) && e.cost <= ref + 1e-9) {
+      r.exp_best_ref = n;
+      r.ms_best_ref = e.elapsed_ms;
+    }
+  }
+  r.expansions = static_cast<double>(res.expansions_forward + res.expansions_backward);
+  r.wall_ms = res.elapsed_ms;
+  r.paths = static_cast<int>(t.events.size());
+  for (std::size_t i = 0; i < res.validations.size() && i < t.events.size(); ++i) {
+    r.valid_paths += res.validations[i].ok;
+    r.executable_paths += res.validations[i].ok && t.events[i].executable;
+    if (!res.validations[i].ok) std::fprintf(stderr, "\nsolution %zu of %s fails the validator: %s\n", i, r.planner.c_str(),
+                                             res.validations[i].message.c_str());
+  }
+  r.join_attempts = static_cast<double>(res.joins.attempts);
+  r.join_successes = static_cast<double>(res.joins.successes);
   return r;
-}
-
-// Expansions until the cost first reached `target` or better (infinite if never).
-double expansions_to_cost(const Run& r, double target) {
-  for (const auto& [n, c] : r.trace)
-    if (c <= target + 1e-9) return static_cast<double>(n);
-  return INFINITY;
-}
-
-double percentile(std::vector<double> v, double q) {
-  v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  const double pos = q * (v.size() - 1);
-  const std::size_t i = static_cast<std::size_t>(pos);
-  return i + 1 < v.size() ? v[i] + (pos - i) * (v[i + 1] - v[i]) : v[i];
 }
 
 std::vector<double> parse_list(const std::string& s) {
@@ -82,8 +91,10 @@ int main(int argc, char** argv) {
   std::string map_path, model = "kinematic_car", csv_path;
   int count = 50;
   uint64_t seed = 1, budget = 50000;
-  double resolution = 0.1;
-  std::vector<double> lcr;
+  double resolution = 0.1, min_distance = 20.0;
+  std::vector<double> lcr, tolerance;
+  NearMeetMode mode = NearMeetMode::kExact;
+  bool resume = false, summary_only = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> std::string {
@@ -100,108 +111,99 @@ int main(int argc, char** argv) {
     else if (a == "--max-expansions") budget = std::stoull(next());
     else if (a == "--resolution") resolution = std::stod(next());
     else if (a == "--lcr") lcr = parse_list(next());
+    else if (a == "--tolerance") tolerance = parse_list(next());
+    else if (a == "--min-distance") min_distance = std::stod(next());
     else if (a == "--csv") csv_path = next();
-    else {
+    else if (a == "--resume") resume = true;
+    else if (a == "--summary-only") summary_only = true;
+    else if (a == "--near-meet") {
+      const auto m = parse_near_meet_mode(next());
+      if (!m) {
+        std::fprintf(stderr, "--near-meet takes exact or paper\n");
+        return 2;
+      }
+      mode = *m;
+    } else {
       std::fprintf(stderr, "unknown option %s\n", a.c_str());
       return 2;
     }
   }
-  if (map_path.empty()) {
-    std::fprintf(stderr, "usage: bigha-bi-compare --map FILE [--model M] [--count N] [--seed S] [--csv F]\n");
+  if (map_path.empty() || csv_path.empty()) {
+    std::fprintf(stderr,
+                 "usage: bigha-bi-compare --map FILE --csv OUT.csv [--resume] [--model M] [--count N] [--seed S]\n"
+                 "       [--near-meet exact|paper] [--max-expansions N] [--lcr ...] [--tolerance A,C,H[,S]]\n");
     return 2;
   }
-  const MapSnapshotPtr map = MapSnapshot::build(load_map(map_path, resolution), map_path);
-  const auto problems = bench::sample_problems(map, model, count, seed);
-  std::ofstream csv;
-  if (!csv_path.empty()) {
-    csv.open(csv_path);
-    csv << "problem,planner,schedule,solved,expansions_first,cost_first,expansions_best_ref,best_cost,expansions,wall_ms\n";
+  if (!tolerance.empty() && (tolerance.size() < 3 || tolerance.size() > 4)) {
+    std::fprintf(stderr, "--tolerance takes ALONG_M,CROSS_M,HEADING_RAD[,SPEED_MPS]\n");
+    return 2;
   }
-  const char* names[3] = {"forward", "backward", "bi"};
-  std::map<std::string, std::vector<double>> first, best_ref, wall_lock, wall_threads;
-  std::vector<double> speedup_first, speedup_best, speedup_first_min, speedup_best_min;
-  int feasible = 0;
-  for (const auto& sp : problems) {
-    PlanProblem p;
-    p.model = model;
-    p.start = sp.start;
-    p.goal = sp.goal;
-    PlanOptions o;
-    o.max_expansions_per_direction = budget;
-    o.lcr = lcr;
-    Run runs[3];
-    for (int k = 0; k < 3; ++k) {
-      o.planner = static_cast<PlannerKind>(k);
+  const std::string mode_name(to_string(mode));
+  if (!summary_only) {
+    const MapSnapshotPtr map = MapSnapshot::build(load_map(map_path, resolution), map_path);
+    std::vector<CompareRow> old = resume ? bench::read_rows(csv_path) : std::vector<CompareRow>{};
+    const std::set<int> done = bench::complete_problems(old, mode_name, 4);
+    std::ofstream csv(csv_path, resume ? std::ios::app : std::ios::trunc);
+    if (!resume || old.empty()) csv << bench::kCompareHeader << '\n';
+    // Problems the planner accepts (free, within the model's limits, e.g. the terrain's slopes).
+    PlanProblem proto;
+    proto.model = model;
+    if (!tolerance.empty()) {
+      proto.tolerance = GoalTolerance{tolerance[0], tolerance[1], tolerance[2], tolerance.size() == 4 ? tolerance[3] : 1e9};
+    }
+    const auto accepted = [&](const std::vector<double>& s) {
+      PlanProblem p = proto;
+      p.start = p.goal = s;
+      return validate_problem(*map, p, PlanOptions{}).empty();
+    };
+    const auto problems = bench::sample_problems(map, model, count, seed, min_distance, Footprint{}, accepted);
+    for (const auto& sp : problems) {
+      std::fprintf(stderr, "\r[%-40s] %d/%zu problems", std::string(40 * (sp.index + 1) / problems.size(), '#').c_str(),
+                   sp.index + 1, problems.size());
+      if (done.count(sp.index)) continue;
+      PlanProblem p = proto;
+      p.start = sp.start;
+      p.goal = sp.goal;
+      PlanOptions o;
+      o.max_expansions_per_direction = budget;
+      o.lcr = lcr;
+      o.near_meet = mode;
       o.schedule = Schedule::kLockstep;
-      runs[k] = run(map, p, o);
-    }
-    // Wall time of the threads schedule (Bi-IGHA* only: that is what the daemon runs).
-    o.planner = PlannerKind::kBidirectional;
-    o.schedule = Schedule::kThreads;
-    const Run threaded = run(map, p, o);
-    const bool any = runs[0].solved || runs[1].solved || runs[2].solved;
-    if (any) ++feasible;
-    // The reference cost: forward IGHA*'s best (the paper's "best IGHA* cost").
-    const double ref = runs[0].solved ? runs[0].best : std::min(runs[1].best, runs[2].best);
-    double e_first[3], e_best[3];
-    for (int k = 0; k < 3; ++k) {
-      e_first[k] = runs[k].solved ? static_cast<double>(runs[k].first) : INFINITY;
-      e_best[k] = expansions_to_cost(runs[k], ref);
-      if (any) {
-        first[names[k]].push_back(e_first[k]);
-        best_ref[names[k]].push_back(e_best[k]);
-        wall_lock[names[k]].push_back(runs[k].wall_ms);
+      o.planner = PlannerKind::kForward;
+      // Forward first: its best cost is the reference of "best-or-equal" for every planner.
+      CompareRow f = run(map, p, o, INFINITY);
+      const double ref = f.best_cost;
+      std::vector<CompareRow> rows = {f};
+      o.planner = PlannerKind::kBackward;
+      rows.push_back(run(map, p, o, ref));
+      o.planner = PlannerKind::kBidirectional;
+      rows.push_back(run(map, p, o, ref));
+      o.schedule = Schedule::kThreads;
+      rows.push_back(run(map, p, o, ref));
+      // Without a forward solution the reference is the best of the others.
+      if (!std::isfinite(ref)) {
+        double best = INFINITY;
+        for (const CompareRow& r : rows) best = std::min(best, r.best_cost);
+        if (std::isfinite(best)) {
+          o.schedule = Schedule::kLockstep;
+          for (int k = 1; k < 3; ++k) {
+            o.planner = k == 1 ? PlannerKind::kBackward : PlannerKind::kBidirectional;
+            rows[k] = run(map, p, o, best);
+          }
+          o.schedule = Schedule::kThreads;
+          rows[3] = run(map, p, o, best);
+        }
       }
-      if (csv.is_open()) {
-        csv << sp.index << ',' << names[k] << ",lockstep," << runs[k].solved << ',' << e_first[k] << ','
-            << runs[k].first_cost << ',' << e_best[k] << ',' << runs[k].best << ',' << runs[k].expansions << ','
-            << runs[k].wall_ms << '\n';
+      for (CompareRow& r : rows) {
+        r.problem = sp.index;
+        csv << bench::to_csv(r) << '\n';
       }
+      csv.flush();
     }
-    if (any) wall_threads["bi"].push_back(threaded.wall_ms);
-    if (csv.is_open()) {
-      csv << sp.index << ",bi,threads," << threaded.solved << ',' << threaded.first << ',' << threaded.first_cost
-          << ",," << threaded.best << ',' << threaded.expansions << ',' << threaded.wall_ms << '\n';
-    }
-    // Speedups; an unsolved baseline counts as the budget (a lower bound of its true count).
-    const double cap = 2.0 * budget;
-    auto capped = [&](double x) { return std::isfinite(x) ? x : cap; };
-    if (any && runs[2].solved) {
-      speedup_first.push_back(capped(e_first[0]) / capped(e_first[2]));
-      speedup_first_min.push_back(std::min(capped(e_first[0]), capped(e_first[1])) / capped(e_first[2]));
-      if (std::isfinite(e_best[2])) {
-        speedup_best.push_back(capped(e_best[0]) / e_best[2]);
-        speedup_best_min.push_back(std::min(capped(e_best[0]), capped(e_best[1])) / e_best[2]);
-      }
-    }
-    std::fprintf(stderr, "\r[%-40s] %d/%zu problems", std::string(40 * (sp.index + 1) / problems.size(), '#').c_str(),
-                 sp.index + 1, problems.size());
+    std::fprintf(stderr, "\n");
+    std::printf("map %s, model %s, %d problems (seed %llu)\n", map_path.c_str(), model.c_str(), count,
+                static_cast<unsigned long long>(seed));
   }
-  std::fprintf(stderr, "\n");
-  std::printf("map %s, model %s, %d problems (seed %llu), %d solved by some planner, budget %llu expansions per direction\n",
-              map_path.c_str(), model.c_str(), count, static_cast<unsigned long long>(seed), feasible,
-              static_cast<unsigned long long>(budget));
-  std::printf("%-9s %14s %14s %14s %14s %12s %8s\n", "planner", "first p50", "first p90", "best p50", "best p90",
-              "lockstep ms", "solved");
-  for (const char* n : names) {
-    int solved = 0;
-    for (double x : first[n]) solved += std::isfinite(x);
-    std::printf("%-9s %14.0f %14.0f %14.0f %14.0f %12.1f %5d/%d\n", n, percentile(first[n], 0.5),
-                percentile(first[n], 0.9), percentile(best_ref[n], 0.5), percentile(best_ref[n], 0.9),
-                percentile(wall_lock[n], 0.5), solved, feasible);
-  }
-  std::printf("bi threads: wall p50 %.1f ms, p90 %.1f ms\n", percentile(wall_threads["bi"], 0.5),
-              percentile(wall_threads["bi"], 0.9));
-  auto frac_gt1 = [](const std::vector<double>& v) {
-    int n = 0;
-    for (double x : v) n += x > 1.0;
-    return v.empty() ? NAN : static_cast<double>(n) / v.size();
-  };
-  std::printf("speedup vs forward:  first median %.2f (p(>1) %.2f), best median %.2f (p(>1) %.2f)\n",
-              percentile(speedup_first, 0.5), frac_gt1(speedup_first), percentile(speedup_best, 0.5),
-              frac_gt1(speedup_best));
-  std::printf("speedup vs min(F,B): first median %.2f (p(>1) %.2f), best median %.2f (p(>1) %.2f)\n",
-              percentile(speedup_first_min, 0.5), frac_gt1(speedup_first_min), percentile(speedup_best_min, 0.5),
-              frac_gt1(speedup_best_min));
+  bench::print_summary(bench::read_rows(csv_path), mode_name, budget);
   return 0;
 }

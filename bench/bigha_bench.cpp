@@ -2,6 +2,11 @@
 // Items per second = expansions per second. Counters: bytes per vertex (all of a direction's
 // structures: pool, queue, cell maps, near-meet index) and vertices.
 //
+// BM_Expand/<Model>/<map>: one forward IGHA* of 20k expansions. BM_Expand/Bi/<Model>/<map>[/paper]:
+// Bi-IGHA* lockstep with 10k expansions per direction (20k in all), near-meet index and joins
+// (connections, exact mode by default) included, so that its time per expansion compares with the
+// forward one's. Counters: join attempts and successes, solutions.
+//
 //   build/release/bench/bigha_bench --benchmark_filter=BM_Expand
 #include <benchmark/benchmark.h>
 
@@ -56,14 +61,15 @@ void expand_forward(benchmark::State& state, const M& model, uint64_t budget) {
 
 template <class M>
 void bi_search(benchmark::State& state, const M& model, uint64_t budget, BiSchedule schedule,
-               std::array<double, M::kDim> lcr) {
+               std::array<double, M::kDim> lcr, NearMeetMode mode = NearMeetMode::kExact) {
   uint64_t expansions = 0;
-  double bytes_per_vertex = 0, first = 0;
+  double bytes_per_vertex = 0, first = 0, attempts = 0, successes = 0, solutions = 0;
   for (auto _ : state) {
     BiIghaConfig<M> cfg;
     cfg.schedule = schedule;
     cfg.max_expansions_per_direction = budget;
     cfg.lcr = lcr;
+    cfg.near_meet = mode;
     BiIgha<M> bi(model, cfg);
     bool found = false;
     bi.set_solution_callback([&](const BiSolutionEvent<M>& e) {
@@ -74,10 +80,16 @@ void bi_search(benchmark::State& state, const M& model, uint64_t budget, BiSched
     expansions += bi.expansions_forward() + bi.expansions_backward();
     const uint64_t v = (bi.forward() ? bi.forward()->num_vertices() : 0) + (bi.backward() ? bi.backward()->num_vertices() : 0);
     bytes_per_vertex = static_cast<double>(bi.bytes()) / std::max<uint64_t>(1, v);
+    attempts = static_cast<double>(bi.joins().attempts);
+    successes = static_cast<double>(bi.joins().successes);
+    solutions = bi.solutions();
   }
   state.SetItemsProcessed(static_cast<int64_t>(expansions));
   state.counters["bytes_per_vertex"] = bytes_per_vertex;
   state.counters["expansions_to_first"] = first;
+  state.counters["join_attempts"] = attempts;
+  state.counters["join_successes"] = successes;
+  state.counters["solutions"] = solutions;
 }
 
 KinematicCar berlin_car() {
@@ -101,6 +113,22 @@ void BM_BiIgha_KinematicCar_Berlin_Threads(benchmark::State& s) {
 }
 void BM_BiIgha_KinodynamicCar_Race2_Lockstep(benchmark::State& s) {
   bi_search(s, race_car(), 20000, BiSchedule::kLockstep, {1.0, 1.0, kPi / 2, 2.5});
+}
+// Per expansion against BM_Expand: 10k per direction, lockstep, exact joins (or the paper's bridges).
+constexpr std::array<double, 3> kLcr3{1.0, 1.0, kPi / 2};
+constexpr std::array<double, 4> kLcr4{1.0, 1.0, kPi / 2, 2.5};
+constexpr std::array<double, 6> kLcr6{1.0, 1.0, kPi / 2, 2.5, 2.5, kPi / 2};
+void BM_ExpandBi_KinematicCar_Berlin(benchmark::State& s) { bi_search(s, berlin_car(), 10000, BiSchedule::kLockstep, kLcr3); }
+void BM_ExpandBi_KinodynamicCar_Race2(benchmark::State& s) { bi_search(s, race_car(), 10000, BiSchedule::kLockstep, kLcr4); }
+void BM_ExpandBi_Hovercraft_Berlin(benchmark::State& s) { bi_search(s, berlin_hovercraft(), 10000, BiSchedule::kLockstep, kLcr6); }
+void BM_ExpandBi_KinematicCar_Berlin_Paper(benchmark::State& s) {
+  bi_search(s, berlin_car(), 10000, BiSchedule::kLockstep, kLcr3, NearMeetMode::kPaper);
+}
+void BM_ExpandBi_KinodynamicCar_Race2_Paper(benchmark::State& s) {
+  bi_search(s, race_car(), 10000, BiSchedule::kLockstep, kLcr4, NearMeetMode::kPaper);
+}
+void BM_ExpandBi_Hovercraft_Berlin_Paper(benchmark::State& s) {
+  bi_search(s, berlin_hovercraft(), 10000, BiSchedule::kLockstep, kLcr6, NearMeetMode::kPaper);
 }
 
 // Queries per second of a collision checker on 4096 seeded random Berlin poses.
@@ -126,6 +154,12 @@ void BM_ExactCollision_Berlin(benchmark::State& s) { collision_queries(s, ExactC
 BENCHMARK(BM_Expand_KinematicCar_Berlin)->Name("BM_Expand/KinematicCar/Berlin")->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Expand_KinodynamicCar_Race2)->Name("BM_Expand/KinodynamicCar/race-2")->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Expand_Hovercraft_Berlin)->Name("BM_Expand/Hovercraft/Berlin")->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ExpandBi_KinematicCar_Berlin)->Name("BM_Expand/Bi/KinematicCar/Berlin")->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ExpandBi_KinodynamicCar_Race2)->Name("BM_Expand/Bi/KinodynamicCar/race-2")->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ExpandBi_Hovercraft_Berlin)->Name("BM_Expand/Bi/Hovercraft/Berlin")->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ExpandBi_KinematicCar_Berlin_Paper)->Name("BM_Expand/Bi/KinematicCar/Berlin/paper")->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ExpandBi_KinodynamicCar_Race2_Paper)->Name("BM_Expand/Bi/KinodynamicCar/race-2/paper")->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ExpandBi_Hovercraft_Berlin_Paper)->Name("BM_Expand/Bi/Hovercraft/Berlin/paper")->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BiIgha_KinematicCar_Berlin_Lockstep)->Name("BM_BiIgha/KinematicCar/Berlin/lockstep")->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BiIgha_KinematicCar_Berlin_Threads)->Name("BM_BiIgha/KinematicCar/Berlin/threads")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_BiIgha_KinodynamicCar_Race2_Lockstep)->Name("BM_BiIgha/KinodynamicCar/race-2/lockstep")->Unit(benchmark::kMillisecond);

@@ -36,6 +36,10 @@ ResultsScan scan_results(const std::string& path) {
       scan.errors.push_back("line " + std::to_string(number) + ": problem is not an integer");
       continue;
     }
+    if (const auto invalid = fields->find("invalid_solutions"); invalid != fields->end() && invalid->second != "0") {
+      scan.errors.push_back("line " + std::to_string(number) + ": " + invalid->second +
+                            " emitted path(s) fail the path validator");
+    }
     const std::string key = run_key(sys->second, problem, plan->second);
     if (!scan.keys.insert(key).second) scan.duplicates.push_back(key);
     scan.valid_lines.push_back(line);

@@ -37,6 +37,7 @@ JsonObject header(const LoadedStudy& study, const SystemData& system, const Prob
       .add("lcr_scale", planner.lcr_volume_scale() > 0 ? planner.lcr_volume_scale() : 1.0)
       .add("lcr", scaled_lcr(*system.spec, planner))
       .add("fixed_level", planner.fixed_level())
+      .add("near_meet", planner.near_meet().empty() ? "exact" : planner.near_meet())
       .add("budget_per_direction", study.study.max_expansions_per_direction())
       .add("edge_cost", system.spec->edge_cost());
   return j;
@@ -49,6 +50,8 @@ std::string igha(const LoadedStudy& study, const SystemData& system, const Probl
   o.schedule = Schedule::kLockstep;  // reproducible counts
   o.max_expansions_per_direction = study.study.max_expansions_per_direction();
   o.hysteresis = planner.hysteresis();
+  o.near_meet = parse_near_meet_mode(planner.near_meet()).value_or(NearMeetMode::kExact);
+  o.validate_solutions = true;  // after the search: not in wall_ms
   if (study.study.num_levels() > 0) o.num_levels = study.study.num_levels();
   switch (planner.kind()) {
     case IGHA_FORWARD: o.planner = bigha::PlannerKind::kForward; break;
@@ -72,8 +75,13 @@ std::string igha(const LoadedStudy& study, const SystemData& system, const Probl
   const PlanResult r = plan(system.maps.at(row.map), problem, o, [&](const PlanSolutionEvent& e) {
     solutions.push_back({static_cast<double>(e.expansions_forward), static_cast<double>(e.expansions_backward), e.cost,
                          static_cast<double>(e.level_forward), static_cast<double>(e.level_backward), e.elapsed_ms,
-                         static_cast<double>(static_cast<int>(e.source))});
+                         static_cast<double>(static_cast<int>(e.source)), e.executable ? 1.0 : 0.0,
+                         static_cast<double>(e.depth.forward), static_cast<double>(e.depth.backward),
+                         static_cast<double>(e.depth.connection), static_cast<double>(e.vertices_forward),
+                         static_cast<double>(e.vertices_backward)});
   });
+  int64_t valid = 0;
+  for (const auto& v : r.validations) valid += v.ok;
   const double inf = std::numeric_limits<double>::infinity();
   JsonObject j = header(study, system, row, planner);
   j.add("status", std::string(to_string(r.status)))
@@ -87,6 +95,10 @@ std::string igha(const LoadedStudy& study, const SystemData& system, const Probl
       .add("wall_ms", r.elapsed_ms)
       .add("levels_f", r.expansions_per_level_forward)
       .add("levels_b", r.expansions_per_level_backward)
+      .add("valid_solutions", valid)
+      .add("invalid_solutions", static_cast<int64_t>(r.validations.size()) - valid)
+      .add("join_attempts", r.joins.attempts)
+      .add("join_successes", r.joins.successes)
       .add("solutions", solutions)
       .add("commit", info.commit)
       .add("host", info.host);

@@ -80,6 +80,8 @@ LoadedStudy load_study(const std::string& path) {
           "planner '" + p.name() + "': names may not hold commas, quotes, backslashes or spaces");
     check(names.insert("planner:" + p.name()).second, path, "planner '" + p.name() + "': duplicate name");
     check(p.lcr_volume_scale() >= 0, path, "planner '" + p.name() + "': 'lcr_volume_scale' must be >= 0");
+    check(p.near_meet().empty() || parse_near_meet_mode(p.near_meet()).has_value(), path,
+          "planner '" + p.name() + "': 'near_meet' must be \"exact\" or \"paper\"");
     if (p.kind() == SST) check(p.time_limit_s() > 0, path, "planner '" + p.name() + "': SST needs 'time_limit_s' > 0");
   }
   return out;
