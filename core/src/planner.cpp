@@ -228,8 +228,8 @@ PlanResult run_search(const M& model, const MapSnapshotPtr& map, const PlanOptio
     r.status = PlanStatus::kStopped;
     r.message = "stopped before a solution was found";
   } else {
-    const bool exhausted = (!bi.forward() || bi.forward()->end_reason() == IghaEnd::kExhausted) &&
-                           (!bi.backward() || bi.backward()->end_reason() == IghaEnd::kExhausted);
+    // An exhausted direction without a solution: nothing is left to find at the finest resolution.
+    const bool exhausted = bi.exhausted();
     r.status = exhausted ? PlanStatus::kExhausted : PlanStatus::kNoPathInBudget;
     r.message = exhausted ? "the search space was exhausted: no path exists at the finest resolution"
                           : "no path found within the expansion or time budget";

@@ -22,6 +22,10 @@ namespace bigha {
 struct ShootingSettings {
   double tolerance = 1e-9;  // largest |residual| accepted (the model's units: m, rad, m/s, rad/s)
   int max_iterations = 8;   // converging solves take 3-5 (quadratic convergence); the rest are not worth it
+  // A solve still this far off after `check_after` iterations is given up: converging ones are
+  // within 1e-3 by then (measured on near-meets of race-2), so it saves the rest of the iterations.
+  int check_after = 3;
+  double still_off = 1e-1;
 };
 
 // residual(q, r) writes the end-state error of parameters q (entries in [-1, 1]) into r and returns
@@ -36,6 +40,7 @@ bool shoot(Residual&& residual, Eigen::Matrix<double, P, 1>& q, const ShootingSe
   double lambda = 1e-4;
   for (int it = 0; it < settings.max_iterations; ++it) {
     if (r.cwiseAbs().maxCoeff() <= settings.tolerance) return true;
+    if (it == settings.check_after && r.cwiseAbs().maxCoeff() > settings.still_off) return false;
     Eigen::Matrix<double, R, P> jac;
     for (int j = 0; j < P; ++j) {
       VecP qj = q;

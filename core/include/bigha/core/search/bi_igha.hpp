@@ -67,10 +67,16 @@ struct BiIghaConfig {
   // Join budget per direction: at most join_budget_base + join_budget_per_expansion * (its expansions)
   // joins tried so far, so that a model whose connections rarely succeed (and cost many rollouts
   // each) cannot spend the search's time on them. Deterministic (counts, not clocks).
-  uint64_t join_budget_base = 64;
-  double join_budget_per_expansion = 0.25;
+  uint64_t join_budget_base = 32;
+  double join_budget_per_expansion = 0.05;
   int goal_samples = 0;                      // extra Backward roots in the goal region
   uint64_t seed = 1;
+  // End the plan when the Forward search has exhausted its search (no vertex that could beat the
+  // incumbent is left at its finest level): a forward IGHA* alone would end there, and the Backward
+  // one would otherwise go on to its own end (up to twice the work of a one-way search). Not the
+  // other way round: a Backward search that ends first (measured on point2d problems of Berlin) can
+  // leave a cheaper path that the Forward one still finds.
+  bool end_when_forward_exhausts = true;
 };
 
 template <SearchModel M>
@@ -115,10 +121,13 @@ class BiIgha {
         if (running(forward_.get())) forward_->step();
         if (running(backward_.get())) backward_->step();
         enforce_total_budget();
+        note_exhaustion(forward_.get());
+        note_exhaustion(backward_.get());
       }
     } else {
       auto loop = [this](Igha<M>* s) {
         while (s->step()) enforce_total_budget();
+        note_exhaustion(s);
       };
       std::thread tb(loop, backward_.get());
       loop(forward_.get());
@@ -129,6 +138,8 @@ class BiIgha {
   }
 
   double best_cost() const { return incumbent_.cost(); }
+  // Whether a direction exhausted its search (the Forward one ends the plan: end_when_forward_exhausts).
+  bool exhausted() const { return exhausted_.load(std::memory_order_relaxed); }
   std::pair<double, Path> best() const { return incumbent_.snapshot(); }
   unsigned solutions() const { return incumbent_.count(); }
   const Igha<M>* forward() const { return forward_.get(); }
@@ -178,6 +189,13 @@ class BiIgha {
 
   const std::atomic<double>& incumbent_cost() const { return incumbent_.cost_atomic(); }
   static bool running(const Igha<M>* s) { return s && !s->finished(); }
+
+  // Called by the direction's own thread once it has finished.
+  void note_exhaustion(const Igha<M>* s) {
+    if (!s || !s->finished() || s->end_reason() != IghaEnd::kExhausted) return;
+    exhausted_.store(true, std::memory_order_relaxed);
+    if (cfg_.end_when_forward_exhausts && s == forward_.get() && backward_) stop_all_.store(true, std::memory_order_relaxed);
+  }
 
   void enforce_total_budget() {
     if (!cfg_.max_expansions_total) return;
@@ -237,11 +255,30 @@ class BiIgha {
   // Joins Forward vertex fid (or the start) to Backward vertex bid; the path, if one exists that
   // could beat `best`. Exact: connect(u, v) then the Backward branch from the connection's end.
   std::optional<Path> join(uint32_t fid, uint32_t bid, double best, Side& side) const {
+    const State v = backward_->state_of(bid);
+    std::vector<uint32_t> targets;  // v, then its first Backward ancestors (exact mode)
+    if constexpr (ConnectingModel<M>) {
+      if (cfg_.near_meet == NearMeetMode::kExact && !cfg_.replay_before_connect && fid != kStart) {
+        // Most exact joins fail in connect: probe it from the tree's single-precision state of u
+        // first, before paying for the Forward branch's re-integration. A state a little further
+        // along v's branch leaves a connection room for what v's own heading and speed would not.
+        const State u_tree = forward_->state_of(fid);
+        const double g_u = forward_->g_of(fid);
+        uint32_t w = bid;
+        for (int up = 0; up <= cfg_.max_join_ancestors && w != kNoVertex; ++up, w = backward_->pool()[w].parent) {
+          // From the first target that connects on, all are kept for the exact attempt.
+          if (!targets.empty() ||
+              model_.connect(u_tree, backward_->state_of(w), Direction::kForward, best - g_u - backward_->g_of(w))) {
+            targets.push_back(w);
+          }
+        }
+        if (targets.empty()) return std::nullopt;
+      }
+    }
     Path p;
     PathBuilder<M> b(model_, p);
     if (!replay_forward(fid, b, p)) return std::nullopt;
     const State u = b.last();
-    const State v = backward_->state_of(bid);
     p.meet_forward = u;
     p.meet_backward = v;
     p.source = fid == kStart ? BiSource::kBackwardGoal : BiSource::kNearMeet;
@@ -260,10 +297,13 @@ class BiIgha {
       b.rewind(at_u);
     }
     if constexpr (ConnectingModel<M>) {
-      // To v, else to v's first ancestors on its Backward branch: a state a little further along
-      // leaves the connection room for what v's own heading and speed would not allow.
-      uint32_t w = bid;
-      for (int up = 0; up <= cfg_.max_join_ancestors && w != kNoVertex; ++up, w = backward_->pool()[w].parent) {
+      if (targets.empty()) {  // not probed (the start, or replay first): every target
+        uint32_t w = bid;
+        for (int up = 0; up <= cfg_.max_join_ancestors && w != kNoVertex; ++up, w = backward_->pool()[w].parent) {
+          targets.push_back(w);
+        }
+      }
+      for (const uint32_t w : targets) {
         // What the connection may cost: the rest of the budget once both branches are paid for (the
         // replayed Backward branch costs what the tree says up to rounding; the final test is exact).
         const double room = best - p.cost - backward_->g_of(w);
@@ -395,7 +435,8 @@ class BiIgha {
   const M& model_;
   BiIghaConfig<M> cfg_;
   Incumbent<Path> incumbent_;
-  std::atomic<bool> stop_all_{false};
+  std::atomic<bool> stop_all_{false};  // the total budget is spent, or a direction is exhausted
+  std::atomic<bool> exhausted_{false};
   std::unique_ptr<Igha<M>> forward_, backward_;
   std::unique_ptr<NearMeetIndex<N>> index_[2];
   Side side_[2];

@@ -1,12 +1,15 @@
 // Spatial hash of one search direction's vertices, for the other direction to find near-meets:
 // pairs (u, v) with |u_i - v_i| < R_LCR_i in every dimension (angles periodic).
 //
-// Up to four dimensions, cells are R_LCR wide and a lookup visits the 3^N cells around the query;
-// beyond, cells are 2 R_LCR wide and it visits the 2^N cells on the query's nearer sides (fewer
-// look-ups, more entries each). Each cell keeps its entries contiguously with their least cost, so
-// a lookup skips whole cells and entries that cannot beat the incumbent. Entries copy the state and
-// cost: a lookup never touches the other direction's vertex pool. One mutex guards the index: its
-// owner inserts while the other direction's thread queries.
+// Only the position (the first two dimensions of every model's state) is hashed: cells are
+// kCellWidth R_LCR wide in x and y, and a lookup visits the cells the query's R_LCR box overlaps
+// (at most kPerDim^2); the other dimensions are tested entry by entry. Hashing heading or speed too
+// would make a lookup visit 3^N cells, nearly all of them (the LCR spans a quarter turn), each a
+// hash probe: measured, that cost more than scanning the few more entries per cell. Each cell keeps
+// its entries contiguously with their least cost, so a lookup skips whole cells and entries that
+// cannot beat the incumbent. Entries copy the state and cost: a lookup never touches the other
+// direction's vertex pool. One mutex guards the index: its owner inserts while the other
+// direction's thread queries.
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -22,6 +25,8 @@ namespace bigha {
 
 template <int N>
 class NearMeetIndex {
+  static_assert(N >= 2, "the first two dimensions are the position");
+
  public:
   struct Entry {
     std::array<float, N> state;
@@ -31,22 +36,17 @@ class NearMeetIndex {
 
   NearMeetIndex(const std::array<double, N>& lcr, const std::array<bool, N>& periodic)
       : lcr_(lcr), periodic_(periodic) {
-    const double width = N <= 4 ? 1.0 : 2.0;  // cell edge in units of R_LCR
     for (int i = 0; i < N; ++i) {
       if (!(lcr[i] > 0) || !std::isfinite(lcr[i])) throw std::invalid_argument("LCR values must be positive");
-      if (periodic[i]) {
-        // An integer number of cells around the circle, each at least `width` R_LCR wide.
-        periodic_cells_[i] = std::max(1, static_cast<int>(std::floor(kTwoPi / (width * lcr[i]))));
-        cell_[i] = kTwoPi / periodic_cells_[i];
-      } else {
-        periodic_cells_[i] = 0;
-        cell_[i] = width * lcr[i];
-      }
+    }
+    for (int i = 0; i < 2; ++i) {
+      if (periodic[i]) throw std::invalid_argument("near-meet index: the position dimensions cannot be periodic");
+      inv_cell_[i] = 1.0 / (kCellWidth * lcr[i]);
     }
   }
 
   void insert(const std::array<double, N>& s, double g, uint32_t id) {
-    const CellKey<N> key = key_of(s);
+    const CellKey<2> key = key_of(s[0], s[1]);
     Entry e;
     for (int i = 0; i < N; ++i) e.state[i] = static_cast<float>(s[i]);
     e.id = id;
@@ -65,45 +65,23 @@ class NearMeetIndex {
   // g_query is below `bound` (entries that could not beat the incumbent are skipped).
   template <class F>
   void for_each_near(const std::array<double, N>& s, double g_query, double bound, F&& f) const {
-    constexpr int kPerDim = N <= 4 ? 3 : 2;
-    std::array<std::array<int32_t, kPerDim>, N> options{};
-    std::array<int, N> count{};
-    for (int i = 0; i < N; ++i) {
-      const double x = (periodic_[i] ? s[i] + kPi : s[i]) / cell_[i];
-      const double fl = std::floor(x);
-      const int32_t own = static_cast<int32_t>(fl);
-      int32_t cand[3];
-      int n = 0;
-      cand[n++] = own;
-      if constexpr (kPerDim == 3) {
-        cand[n++] = own - 1;
-        cand[n++] = own + 1;
-      } else {
-        cand[n++] = own + ((x - fl) < 0.5 ? -1 : 1);
-      }
-      for (int k = 0; k < n; ++k) {
-        int32_t c = periodic_[i] ? wrap_cell(cand[k], periodic_cells_[i]) : cand[k];
-        bool seen = false;  // a circle of fewer cells than neighbours
-        for (int j = 0; j < count[i]; ++j) seen |= options[i][j] == c;
-        if (!seen) options[i][count[i]++] = c;
-      }
+    // The cells the box s +- R_LCR overlaps, per position dimension.
+    int32_t lo[2], hi[2];
+    for (int i = 0; i < 2; ++i) {
+      lo[i] = static_cast<int32_t>(std::floor((s[i] - lcr_[i]) * inv_cell_[i]));
+      hi[i] = static_cast<int32_t>(std::floor((s[i] + lcr_[i]) * inv_cell_[i]));
     }
     std::lock_guard<std::mutex> lock(mutex_);
-    std::array<int, N> digit{};
-    while (true) {
-      CellKey<N> key;
-      for (int i = 0; i < N; ++i) key[i] = options[i][digit[i]];
-      if (const uint32_t* b = cells_.find(key)) {
+    for (int32_t cx = lo[0]; cx <= hi[0]; ++cx) {
+      for (int32_t cy = lo[1]; cy <= hi[1]; ++cy) {
+        const uint32_t* b = cells_.find(CellKey<2>{cx, cy});
+        if (!b) continue;
         const Bucket& bucket = buckets_[*b];
-        if (g_query + bucket.min_g < bound) {
-          for (const Entry& e : bucket.entries) {
-            if (g_query + e.g < bound && within(s, e.state)) f(e);
-          }
+        if (!(g_query + bucket.min_g < bound)) continue;
+        for (const Entry& e : bucket.entries) {
+          if (g_query + e.g < bound && within(s, e.state)) f(e);
         }
       }
-      int i = 0;
-      while (i < N && ++digit[i] == count[i]) digit[i++] = 0;
-      if (i == N) break;
     }
   }
 
@@ -128,26 +106,20 @@ class NearMeetIndex {
   }
 
  private:
+  static constexpr double kCellWidth = 1.0;  // cell edge in units of R_LCR
   struct Bucket {
     double min_g = std::numeric_limits<double>::infinity();
     std::vector<Entry> entries;
   };
-  static int32_t wrap_cell(int32_t k, int n) { return ((k % n) + n) % n; }
-  CellKey<N> key_of(const std::array<double, N>& s) const {
-    CellKey<N> k;
-    for (int i = 0; i < N; ++i) {
-      k[i] = static_cast<int32_t>(std::floor((periodic_[i] ? s[i] + kPi : s[i]) / cell_[i]));
-      if (periodic_[i]) k[i] = wrap_cell(k[i], periodic_cells_[i]);
-    }
-    return k;
+  CellKey<2> key_of(double x, double y) const {
+    return {static_cast<int32_t>(std::floor(x * inv_cell_[0])), static_cast<int32_t>(std::floor(y * inv_cell_[1]))};
   }
 
   std::array<double, N> lcr_;
   std::array<bool, N> periodic_;
-  std::array<double, N> cell_{};
-  std::array<int, N> periodic_cells_{};
+  double inv_cell_[2] = {1, 1};
   mutable std::mutex mutex_;
-  CellMap<N> cells_;
+  CellMap<2> cells_;
   std::vector<Bucket> buckets_;
   std::size_t size_ = 0;
 };
