@@ -50,6 +50,7 @@ std::optional<Connection<KinematicCar::State, KinematicCar::Steer>> KinematicCar
       const Steer step{t == 'L' ? curvature : (t == 'R' ? -curvature : 0.0), l / n, speed};
       for (int k = 0; k < n; ++k) {
         const State next = steer_step(c.states.back(), step, Direction::kForward);
+        ++connect_work_steps;
         if (!steer_feasible(c.states.back(), step, next)) {
           free = false;
           break;

@@ -165,8 +165,8 @@ PlanResult run_search(const M& model, const MapSnapshotPtr& map, const PlanOptio
   cfg.replay_before_connect = o.replay_before_connect;
   cfg.max_join_attempts_per_vertex = o.max_join_attempts_per_vertex;
   cfg.max_join_ancestors = o.max_join_ancestors;
-  cfg.join_budget_base = o.join_budget_base;
-  cfg.join_budget_per_expansion = o.join_budget_per_expansion;
+  cfg.join_work_share = o.join_work_share;
+  cfg.join_work_base_expansions = o.join_work_base_expansions;
   cfg.goal_samples = o.goal_samples;
   cfg.seed = o.seed;
 
@@ -332,8 +332,9 @@ std::string validate_without_model(const MapSnapshot& map, const PlanProblem& p,
   if (o.max_join_attempts_per_vertex < 1 || o.max_join_attempts_per_vertex > 1000)
     return "max_join_attempts_per_vertex must be in 1..1000";
   if (o.max_join_ancestors < 0 || o.max_join_ancestors > 100) return "max_join_ancestors must be in 0..100";
-  if (!(o.join_budget_per_expansion >= 0) || !std::isfinite(o.join_budget_per_expansion))
-    return "join_budget_per_expansion must be a finite number >= 0 (joins per expansion)";
+  if (!(o.join_work_share >= 0) || !std::isfinite(o.join_work_share) || !(o.join_work_base_expansions >= 0) ||
+      !std::isfinite(o.join_work_base_expansions))
+    return "join_work_share and join_work_base_expansions must be finite numbers >= 0";
   if (o.goal_samples < 0 || o.goal_samples > 254) return "goal_samples must be in 0..254";
   return {};
 }

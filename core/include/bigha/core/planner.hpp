@@ -66,8 +66,8 @@ struct PlanOptions {
   bool replay_before_connect = false;        // exact mode: try the Backward branch's controls from u before connect
   int max_join_attempts_per_vertex = 4;      // near-meet joins tried per generated vertex
   int max_join_ancestors = 3;                // exact joins also try this many of v's Backward ancestors
-  uint64_t join_budget_base = 32;            // joins per direction: at most base + per_expansion * its expansions
-  double join_budget_per_expansion = 0.05;
+  double join_work_share = 0.5;              // joins may integrate this share of the expansions' states (bi_igha.hpp)
+  double join_work_base_expansions = 1000;   // plus this many expansions' worth
   bool validate_solutions = false;           // check every emitted path (PlanResult::validations), after the search
   int goal_samples = 0;                      // extra Backward roots sampled in the goal region
   uint64_t seed = 1;

@@ -30,6 +30,11 @@
 
 namespace bigha {
 
+// Integration steps spent in connect() on this thread (rollouts of a shooting solve, steps of a
+// Reeds-Shepp path or segment checked), for the search's join budget: a deterministic measure of
+// how much work joins take next to the expansions' own integration steps.
+inline thread_local uint64_t connect_work_steps = 0;
+
 template <class State, class Steer>
 struct Connection {
   std::vector<State> states;  // real-time order, both ends included

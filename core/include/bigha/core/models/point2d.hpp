@@ -181,6 +181,7 @@ class Point2D {
     const State& from = dir == Direction::kForward ? u : v;
     const State& to = dir == Direction::kForward ? v : u;
     const int n = std::max(1, static_cast<int>(std::ceil(length / params_.step_m)));
+    connect_work_steps += static_cast<uint64_t>(n);
     Connection<State, Steer> c;
     c.states.push_back(from);
     for (int k = 1; k <= n; ++k) {

@@ -146,7 +146,10 @@ std::optional<Connection<typename M::State, typename M::Steer>> shoot_connection
     if (!(plan.t_lo < plan.t_hi)) continue;
     ShootParams q;
     initial(plan, std::clamp(guess, plan.t_lo, plan.t_hi), q);
-    auto of_plan = [&](const ShootParams& x, Eigen::Matrix<double, R, 1>& r) { return residual(plan, x, r); };
+    auto of_plan = [&](const ShootParams& x, Eigen::Matrix<double, R, 1>& r) {
+      connect_work_steps += static_cast<uint64_t>(plan.steps);
+      return residual(plan, x, r);
+    };
     if (!shoot<R, kShootUnknowns>(of_plan, q)) continue;
 
     Connection<typename M::State, typename M::Steer> c;
@@ -159,6 +162,7 @@ std::optional<Connection<typename M::State, typename M::Steer>> shoot_connection
       const typename M::Steer step = make_steer(a, b, h);
       const typename M::State next = model.steer_step(c.states.back(), step, Direction::kForward);
       ok = model.steer_feasible(c.states.back(), step, next);
+      ++connect_work_steps;
       c.states.push_back(next);
       c.steers.push_back(step);
     }

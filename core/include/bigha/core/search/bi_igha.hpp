@@ -64,11 +64,14 @@ struct BiIghaConfig {
   bool replay_before_connect = false;
   int max_join_attempts_per_vertex = 4;      // joins tried per generated vertex (the cheapest-ranked first)
   int max_join_ancestors = 3;                // exact mode: also connect to this many of v's Backward ancestors
-  // Join budget per direction: at most join_budget_base + join_budget_per_expansion * (its expansions)
-  // joins tried so far, so that a model whose connections rarely succeed (and cost many rollouts
-  // each) cannot spend the search's time on them. Deterministic (counts, not clocks).
-  uint64_t join_budget_base = 32;
-  double join_budget_per_expansion = 0.05;
+  // Join budget per direction, in integration steps (connect_work_steps, connection.hpp): a join is
+  // tried only while this direction's joins have integrated fewer states than join_work_share times
+  // its expansions' own (controls x steps per edge each), plus join_work_base_expansions
+  // expansions' worth to begin with. A model whose connections rarely succeed and cost many
+  // rollouts (the hovercraft) cannot spend the search's time on them; one whose connections are
+  // cheap and mostly succeed (Reeds-Shepp) is hardly limited. Deterministic: counts, not clocks.
+  double join_work_share = 0.5;
+  double join_work_base_expansions = 1000;
   int goal_samples = 0;                      // extra Backward roots in the goal region
   uint64_t seed = 1;
   // End the plan when the Forward search has exhausted its search (no vertex that could beat the
@@ -106,6 +109,10 @@ class BiIgha {
       forward_->set_generated_hook(&BiIgha::on_generated_forward, this);
       backward_->set_generated_hook(&BiIgha::on_generated_backward, this);
     }
+    // Integration states per expansion: every control's edge, as many states as an edge from the start has.
+    std::vector<State> samples;
+    model_.edge_samples(model_.start(), 0, Direction::kForward, samples);
+    steps_per_expansion_ = static_cast<double>(model_.num_controls()) * static_cast<double>(std::max<std::size_t>(1, samples.size()));
     if (forward_) forward_->set_target_hook([this](uint32_t id) { return on_forward_target(id); });
     if (backward_) backward_->set_target_hook([this](uint32_t id) { return on_backward_target(id); });
   }
@@ -184,6 +191,7 @@ class BiIgha {
     };
     std::vector<Candidate> buffer;
     std::atomic<uint64_t> candidates{0}, attempts{0}, successes{0}, cached{0}, by_replay{0}, over_budget{0};
+    uint64_t work = 0;  // integration steps of this direction's joins (connect_work_steps)
     void bump(std::atomic<uint64_t>& c) { c.store(c.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed); }
   };
 
@@ -347,20 +355,27 @@ class BiIgha {
       side.bump(side.cached);
       return false;
     }
-    const double budget = static_cast<double>(cfg_.join_budget_base) + cfg_.join_budget_per_expansion * own.expansions();
-    if (static_cast<double>(side.attempts.load(std::memory_order_relaxed)) >= budget) {
+    if (!join_budget_left(side, own)) {
       side.bump(side.over_budget);
       return false;
     }
     side.bump(side.attempts);
     const double best = incumbent_.cost();
+    const uint64_t work_before = connect_work_steps;
     std::optional<Path> p = join(fid, bid, best, side);
+    side.work += connect_work_steps - work_before;
     if (p) side.bump(side.successes);
     if (!p || !(p->cost < best)) {
       side.failed.insert(key);
       return false;
     }
     return offer(std::move(*p));
+  }
+
+  bool join_budget_left(const Side& side, const Igha<M>& own) const {
+    const double budget =
+        (cfg_.join_work_base_expansions + cfg_.join_work_share * static_cast<double>(own.expansions())) * steps_per_expansion_;
+    return static_cast<double>(side.work) < budget;
   }
 
   bool on_forward_target(uint32_t id) {
@@ -406,6 +421,10 @@ class BiIgha {
     const State s = own.state_of(id);
     const double g = own.g_of(id);
     index_[me]->insert(s, g, id);
+    if (!join_budget_left(side, own)) {  // nothing could be tried: save the look-up
+      side.bump(side.over_budget);
+      return;
+    }
     const double best = incumbent_.cost();
     auto& cands = side.buffer;
     cands.clear();
@@ -416,11 +435,15 @@ class BiIgha {
       if (rank < best) cands.push_back({rank, e.id});
     });
     if (cands.empty()) return;
-    std::sort(cands.begin(), cands.end(), [](const auto& a, const auto& b) {
-      return a.rank != b.rank ? a.rank < b.rank : a.id < b.id;
-    });
+    // Only the first few are ever tried: order those (a look-up can return hundreds of candidates,
+    // e.g. the hovercraft's near rest), then the rest only if every one of them was a cached failure.
+    const auto by_rank = [](const auto& a, const auto& b) { return a.rank != b.rank ? a.rank < b.rank : a.id < b.id; };
+    const std::size_t head = std::min<std::size_t>(cands.size(), 4 * static_cast<std::size_t>(cfg_.max_join_attempts_per_vertex));
+    std::partial_sort(cands.begin(), cands.begin() + static_cast<std::ptrdiff_t>(head), cands.end(), by_rank);
     int tried = 0;
-    for (const auto& c : cands) {
+    for (std::size_t k = 0; k < cands.size(); ++k) {
+      if (k == head) std::sort(cands.begin() + static_cast<std::ptrdiff_t>(head), cands.end(), by_rank);
+      const auto& c = cands[k];
       if (!(c.rank < incumbent_.cost()) || tried >= cfg_.max_join_attempts_per_vertex) return;
       uint32_t fid = d == Direction::kForward ? id : c.id;
       const uint32_t bid = d == Direction::kForward ? c.id : id;
@@ -441,6 +464,7 @@ class BiIgha {
   std::unique_ptr<NearMeetIndex<N>> index_[2];
   Side side_[2];
   std::vector<State> backward_roots_;
+  double steps_per_expansion_ = 1;
   SolutionCallback on_solution_;
   uint32_t sequence_ = 0;  // changed under the incumbent's lock only
   std::chrono::steady_clock::time_point t0_;

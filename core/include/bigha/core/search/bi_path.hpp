@@ -71,6 +71,7 @@ class PathBuilder {
     if (!(cost < std::numeric_limits<double>::infinity())) return false;
     samples_.clear();
     model_.edge_samples(last(), control, Direction::kForward, samples_);
+    connect_work_steps += 2 * samples_.size();  // propagate and edge_samples: a join's work too
     const uint32_t first = last_index();
     double t = p_.times_s.back();
     for (const State& s : samples_) {
