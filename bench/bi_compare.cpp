@@ -6,7 +6,10 @@
 //
 //   bigha-bi-compare --map FILE --model kinematic_car --count 50 --seed 1 [--max-expansions 50000]
 //                    [--near-meet exact|paper] [--lcr 1,1,1.5708] [--tolerance A,C,H[,S]]
-//                    [--min-distance M] [--csv out.csv [--resume]] [--summary-only]
+//                    [--min-distance M] [--replay-first] [--csv out.csv [--resume]] [--summary-only]
+//
+// --replay-first: exact joins first try the Backward branch's controls from u itself (no connection),
+// to measure which way of joining pays off per model.
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -94,7 +97,7 @@ int main(int argc, char** argv) {
   double resolution = 0.1, min_distance = 20.0;
   std::vector<double> lcr, tolerance;
   NearMeetMode mode = NearMeetMode::kExact;
-  bool resume = false, summary_only = false;
+  bool resume = false, summary_only = false, replay_first = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> std::string {
@@ -116,6 +119,7 @@ int main(int argc, char** argv) {
     else if (a == "--csv") csv_path = next();
     else if (a == "--resume") resume = true;
     else if (a == "--summary-only") summary_only = true;
+    else if (a == "--replay-first") replay_first = true;
     else if (a == "--near-meet") {
       const auto m = parse_near_meet_mode(next());
       if (!m) {
@@ -168,6 +172,7 @@ int main(int argc, char** argv) {
       o.max_expansions_per_direction = budget;
       o.lcr = lcr;
       o.near_meet = mode;
+      o.replay_before_connect = replay_first;
       o.schedule = Schedule::kLockstep;
       o.planner = PlannerKind::kForward;
       // Forward first: its best cost is the reference of "best-or-equal" for every planner.

@@ -75,6 +75,37 @@ TEST(ClosedLoopVehicle, ModelEdgesAreRecognisedAndFollowedExactly) {
   for (int k = 0; k < 4; ++k) EXPECT_NEAR(v.state()[k], at[k], 1e-6);
 }
 
+// An exact connection's steps hold controls between the model's discrete ones: recognised as
+// connection steps (not bridges) and driven exactly, also inside a step.
+TEST(ClosedLoopVehicle, ConnectionStepsAreRecognisedAndFollowedExactly) {
+  const MapSnapshotPtr map = flat_map();
+  const KinodynamicCar car = car_on(map);
+  const KinodynamicCar::State u{10, 20, 0.1, 3.0};
+  KinodynamicCar::State v = u;
+  for (int i = 0; i < 8; ++i) v = car.steer_step(v, {0.07, 1.3, 0.05}, Direction::kForward);
+  const auto c = car.connect(u, v, Direction::kForward, 1e9);
+  ASSERT_TRUE(c.has_value());
+  std::vector<std::vector<double>> path;
+  std::vector<double> times = {0.0};
+  for (std::size_t i = 0; i < c->states.size(); ++i) {
+    path.push_back({c->states[i][0], c->states[i][1], c->states[i][2], c->states[i][3]});
+    if (i > 0) times.push_back(times.back() + c->steers[i - 1].dt_s);
+  }
+  const Trajectory t = classify_path(car, path, times);
+  for (std::size_t i = 1; i < t.control.size(); ++i) {
+    ASSERT_EQ(t.control[i], Trajectory::kConnection) << "segment " << i;
+    EXPECT_NEAR(t.curvature[i], c->steers[i - 1].curvature, 1e-9);
+    EXPECT_NEAR(t.accel[i], c->steers[i - 1].accel_mps2, 1e-9);
+  }
+  EXPECT_EQ(first_undrivable_bridge_s(car, t), INFINITY);
+  Vehicle veh(car, t.states.front(), BridgePolicy::kDrivable);
+  veh.follow(t);
+  const double tau = 0.6 * c->steers[0].dt_s;
+  ASSERT_EQ(veh.advance(tau).violation, Violation::kNone);
+  const CarState expected = integrate(t.states[0], c->steers[0].curvature, c->steers[0].accel_mps2, tau);
+  for (int k = 0; k < 4; ++k) EXPECT_NEAR(veh.state()[k], expected[k], 1e-12);
+}
+
 TEST(ClosedLoopVehicle, BridgesAreFoundAndUndrivableOnesRefusedUnderTheDrivablePolicy) {
   const MapSnapshotPtr map = flat_map();
   const KinodynamicCar car = car_on(map);
