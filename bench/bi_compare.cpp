@@ -6,10 +6,12 @@
 //
 //   bigha-bi-compare --map FILE --model kinematic_car --count 50 --seed 1 [--max-expansions 50000]
 //                    [--near-meet exact|paper] [--lcr 1,1,1.5708] [--tolerance A,C,H[,S]]
-//                    [--min-distance M] [--replay-first] [--csv out.csv [--resume]] [--summary-only]
+//                    [--min-distance M] [--replay-first | --connect-first] [--csv out.csv [--resume]]
+//                    [--summary-only]
 //
-// --replay-first: exact joins first try the Backward branch's controls from u itself (no connection),
-// to measure which way of joining pays off per model.
+// --replay-first / --connect-first: exact joins first try the Backward branch's controls from u
+// itself (no connection), or connect first, whatever the model's default; to measure which way of
+// joining pays off per model.
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -97,7 +99,8 @@ int main(int argc, char** argv) {
   double resolution = 0.1, min_distance = 20.0;
   std::vector<double> lcr, tolerance;
   NearMeetMode mode = NearMeetMode::kExact;
-  bool resume = false, summary_only = false, replay_first = false;
+  bool resume = false, summary_only = false;
+  std::optional<bool> replay_first;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> std::string {
@@ -120,6 +123,7 @@ int main(int argc, char** argv) {
     else if (a == "--resume") resume = true;
     else if (a == "--summary-only") summary_only = true;
     else if (a == "--replay-first") replay_first = true;
+    else if (a == "--connect-first") replay_first = false;
     else if (a == "--near-meet") {
       const auto m = parse_near_meet_mode(next());
       if (!m) {

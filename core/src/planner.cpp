@@ -162,7 +162,7 @@ PlanResult run_search(const M& model, const MapSnapshotPtr& map, const PlanOptio
   cfg.max_expansions_total = o.max_expansions_total;
   for (std::size_t i = 0; i < M::kDim; ++i) cfg.lcr[i] = lcr[i];
   cfg.near_meet = o.near_meet;
-  cfg.replay_before_connect = o.replay_before_connect;
+  if (o.replay_before_connect) cfg.replay_before_connect = *o.replay_before_connect;
   cfg.max_join_attempts_per_vertex = o.max_join_attempts_per_vertex;
   cfg.max_join_ancestors = o.max_join_ancestors;
   cfg.join_work_share = o.join_work_share;

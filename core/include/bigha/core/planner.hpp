@@ -63,7 +63,9 @@ struct PlanOptions {
   std::vector<double> level0_cell;           // empty = the model's default
   std::vector<double> lcr;                   // local controllability radius per dimension; empty = model default
   NearMeetMode near_meet = NearMeetMode::kExact;  // kPaper: the paper's straight bridges (not executable)
-  bool replay_before_connect = false;        // exact mode: try the Backward branch's controls from u before connect
+  // Exact mode: try the Backward branch's controls from u before connect; empty = the model's choice
+  // (the hovercraft replays first, the others connect first).
+  std::optional<bool> replay_before_connect;
   int max_join_attempts_per_vertex = 4;      // near-meet joins tried per generated vertex
   int max_join_ancestors = 3;                // exact joins also try this many of v's Backward ancestors
   double join_work_share = 0.5;              // joins may integrate this share of the expansions' states (bi_igha.hpp)

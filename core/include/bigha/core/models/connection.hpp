@@ -77,6 +77,17 @@ bool anchor_at_end(const M& model, C& c, const typename M::State& u) {
   return true;
 }
 
+// Whether Bi-IGHA*'s exact joins first try the Backward branch's own controls from u (control replay,
+// no connection) before connect: a model says so with `static constexpr bool kJoinByReplayFirst`.
+template <class M>
+constexpr bool join_by_replay_first() {
+  if constexpr (requires { M::kJoinByReplayFirst; }) {
+    return M::kJoinByReplayFirst;
+  } else {
+    return false;
+  }
+}
+
 // A model with exact connections.
 template <class M>
 concept ConnectingModel = SearchModel<M> && requires(const M& m, const typename M::State& s, const typename M::Steer& u,

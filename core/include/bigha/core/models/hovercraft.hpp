@@ -32,6 +32,10 @@
 // rad/s) of v in every dimension, else it fails. Checked like edges (limits and footprint at every
 // state) plus the footprint swept between states at half a cell (within a step the pose moves only
 // in the drift, linearly in time). Cost: its duration.
+//
+// Joins replay first (kJoinByReplayFirst): driving v's Backward branch with its own controls from u
+// reaches the goal region far more often than shooting from u to v succeeds (race-2, 12 problems:
+// first solutions after a median 6.3k expansions against 26k, 4 joins per plan against 2).
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -73,6 +77,7 @@ class Hovercraft {
   static constexpr std::size_t kDim = 6;
   static constexpr std::string_view kName = "hovercraft";
   static constexpr std::array<bool, 6> kPeriodic = {false, false, true, false, false, false};
+  static constexpr bool kJoinByReplayFirst = true;  // see the header comment
 
   // One step of a connection: body-frame thrust (m/s^2) and yaw torque (rad/s^2) held for dt_s.
   struct Steer {

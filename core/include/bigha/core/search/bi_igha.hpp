@@ -27,6 +27,7 @@
 #include <unordered_set>
 #include <vector>
 
+#include "bigha/core/models/connection.hpp"
 #include "bigha/core/models/model.hpp"
 #include "bigha/core/search/bi_path.hpp"
 #include "bigha/core/search/igha.hpp"
@@ -60,8 +61,9 @@ struct BiIghaConfig {
   std::array<double, N> lcr{};               // near-meet radius per dimension
   NearMeetMode near_meet = NearMeetMode::kExact;
   // Exact mode: first try to join by replaying the Backward branch's controls from u itself (no
-  // connection; works when the gap is small against the goal region), then connect.
-  bool replay_before_connect = false;
+  // connection; works when the gap is small against the goal region), then connect. The model's
+  // choice by default (join_by_replay_first, connection.hpp).
+  bool replay_before_connect = join_by_replay_first<M>();
   int max_join_attempts_per_vertex = 4;      // joins tried per generated vertex (the cheapest-ranked first)
   int max_join_ancestors = 3;                // exact mode: also connect to this many of v's Backward ancestors
   // Join budget per direction, in integration steps (connect_work_steps, connection.hpp): a join is
