@@ -50,6 +50,7 @@ find_package(yaml-cpp REQUIRED)  # target yaml-cpp (0.7: not namespaced); map.ya
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)  # PkgConfig::CAIRO: PNG pictures and their text
 find_package(Threads REQUIRED)
+find_package(nlohmann_json 3.11 REQUIRED)  # bigha plan --path-out
 find_package(GTest REQUIRED)
 
 enable_testing()

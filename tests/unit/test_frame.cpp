@@ -176,16 +176,17 @@ TEST(Frame, WorldCellWorldRoundTrip) {
 }
 
 // The IGHA* authors' Berlin_0_1024 cases (shared/data/README.md), converted once from their image frame
-// (y' = 102.4 m - y, theta' = -theta). Best costs measured on main 1ba5ad4, before the change of frame,
-// with `bigha plan --tolerance 2,2,0.2` (lockstep, 50000 expansions per direction): 93.614266 and
-// 65.860857 m.
+// (y' = 102.4 m - y, theta' = -theta). Best costs measured in the image frame, before the change of
+// frame, with `bigha plan --tolerance 2,2,0.2` (lockstep, 50000 expansions per direction) on the issue-11
+// branch (commit 64cccce: drivable paths with true costs): 95.000000 and 67.396598 m. (On main 1ba5ad4,
+// whose bridges were charged a lower bound, they were 93.614266 and 65.860857 m.)
 struct AuthorsCase {
   std::vector<double> image_start, image_goal, start, goal;
   double cost_before_m;
 };
 const AuthorsCase kBerlinCases[] = {
-    {{94.5, 19.5, 2.828}, {38.7, 81.6, 0.632}, {94.5, 82.9, -2.828}, {38.7, 20.8, -0.632}, 93.614266},
-    {{17.6, 72.0, 0.940}, {40.3, 16.9, 1.091}, {17.6, 30.4, -0.940}, {40.3, 85.5, -1.091}, 65.860857},
+    {{94.5, 19.5, 2.828}, {38.7, 81.6, 0.632}, {94.5, 82.9, -2.828}, {38.7, 20.8, -0.632}, 95.000000},
+    {{17.6, 72.0, 0.940}, {40.3, 16.9, 1.091}, {17.6, 30.4, -0.940}, {40.3, 85.5, -1.091}, 67.396598},
 };
 
 double berlin_cost(const MapSnapshotPtr& map, const std::vector<double>& start, const std::vector<double>& goal) {
@@ -214,12 +215,13 @@ TEST(Frame, ConvertedAuthorsBerlinCasesKeepTheirBestCost) {
     SCOPED_TRACE(c.cost_before_m);
     // The same physical problem in both frames: the same best cost. Not to the bit: the search's
     // cells (4 m at level 0, counted from y = 0) do not mirror onto themselves across 102.4 m, so
-    // the anytime search takes another course (measured: 95.000 and 65.401 m, +1.5% and -0.7%).
+    // the anytime search takes another course (measured: 95.000 and 67.500 m, 0.0% and +0.15%). The
+    // image-frame run on the flipped grid is the old computation itself: it must match to the digit.
     const double image = berlin_cost(image_frame, c.image_start, c.image_goal);
     const double converted = berlin_cost(berlin, c.start, c.goal);
     std::printf("authors' Berlin case: before %.6f m, image frame now %.6f m, converted (REP 103) %.6f m\n",
                 c.cost_before_m, image, converted);
-    EXPECT_NEAR(image, c.cost_before_m, 0.02 * c.cost_before_m);
+    EXPECT_NEAR(image, c.cost_before_m, 1e-5);
     EXPECT_NEAR(converted, c.cost_before_m, 0.02 * c.cost_before_m);
   }
 }
