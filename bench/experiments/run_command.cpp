@@ -49,14 +49,20 @@ int run_command(const CommonArgs& args, const std::string& out_path, int jobs, b
 
   std::vector<Job> pending;
   std::size_t total = 0;
-  for (const SystemData& s : systems)
-    for (const ProblemRow& p : s.problems)
+  std::size_t most_problems = 0;
+  for (const SystemData& s : systems) most_problems = std::max(most_problems, s.problems.size());
+  // Problem-major order, the systems interleaved: every planner of a problem runs close together, SST
+  // runs (which take their whole time limit) are spread evenly, so the time estimate stays honest, and
+  // a study stopped part-way holds the first k problems of every system, all planners complete.
+  for (std::size_t k = 0; k < most_problems; ++k)
+    for (const SystemData& s : systems) {
+      if (k >= s.problems.size()) continue;
+      const ProblemRow& p = s.problems[k];
       for (const Planner& pl : study.study.planners()) {
         ++total;
         if (!done.keys.count(run_key(s.spec->name(), p.index, pl.name()))) pending.push_back({&s, &p, &pl});
       }
-  // Problem-major order: every planner of a problem runs close together, and SST runs (which take
-  // their whole time limit) are spread evenly, so the time estimate stays honest.
+    }
   std::printf("study %s: %zu runs, %zu already in %s, %zu to do on %d thread(s)\n", study.study.name().c_str(), total,
               total - pending.size(), out_path.c_str(), pending.size(), jobs);
   std::fflush(stdout);

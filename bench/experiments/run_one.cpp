@@ -37,7 +37,7 @@ JsonObject header(const LoadedStudy& study, const SystemData& system, const Prob
       .add("lcr_scale", planner.lcr_volume_scale() > 0 ? planner.lcr_volume_scale() : 1.0)
       .add("lcr", scaled_lcr(*system.spec, planner))
       .add("fixed_level", planner.fixed_level())
-      .add("near_meet", planner.near_meet().empty() ? "exact" : planner.near_meet())
+      .add("near_meet", near_meet_label(planner))
       .add("budget_per_direction", study.study.max_expansions_per_direction())
       .add("edge_cost", system.spec->edge_cost());
   return j;

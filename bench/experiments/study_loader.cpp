@@ -82,9 +82,18 @@ LoadedStudy load_study(const std::string& path) {
     check(p.lcr_volume_scale() >= 0, path, "planner '" + p.name() + "': 'lcr_volume_scale' must be >= 0");
     check(p.near_meet().empty() || parse_near_meet_mode(p.near_meet()).has_value(), path,
           "planner '" + p.name() + "': 'near_meet' must be \"exact\" or \"paper\"");
+    check(p.near_meet().empty() || uses_near_meet(p.kind()), path,
+          "planner '" + p.name() + "': 'near_meet' applies only to BI_IGHA and IGHA_BACKWARD (its joins to the start)");
     if (p.kind() == SST) check(p.time_limit_s() > 0, path, "planner '" + p.name() + "': SST needs 'time_limit_s' > 0");
   }
   return out;
+}
+
+bool uses_near_meet(PlannerKind kind) { return kind == BI_IGHA || kind == IGHA_BACKWARD; }
+
+std::string near_meet_label(const Planner& planner) {
+  if (!uses_near_meet(planner.kind())) return "none";
+  return planner.near_meet().empty() ? "exact" : planner.near_meet();
 }
 
 std::vector<double> scaled_lcr(const System& system, const Planner& planner) {

@@ -26,4 +26,10 @@ LoadedStudy load_study(const std::string& path);
 // gives no base LCR (the planner's default).
 std::vector<double> scaled_lcr(const System& system, const Planner& planner);
 
+// Planners whose result depends on the near-meet rule: Bi-IGHA*, and backward IGHA*, which joins the
+// exact start from its tree the same way (a connection in exact mode, a bridge in paper mode).
+bool uses_near_meet(PlannerKind kind);
+// The near-meet mode a result line names: "exact" or "paper", "none" for the planners it does not touch.
+std::string near_meet_label(const Planner& planner);
+
 }  // namespace bigha::experiments
