@@ -23,12 +23,25 @@ if(TARGET bigha_sst)
 endif()
 bigha_warnings(bigha-experiments)
 
-# CI smoke test: the first 10 problems of every system, small budgets, then a completeness check.
+# The measures and figures are Python (scripts/plot_results.py) on Debian's numpy and matplotlib, so
+# the system interpreter, not whatever python3 comes first on PATH.
+find_program(BIGHA_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+
+# CI smoke test: the first 5 problems of every system in both near-meet modes, small budgets, a
+# completeness check, then the measures, every figure and the H1-H5 table from the results.
 add_test(NAME experiments_smoke
          COMMAND ${CMAKE_COMMAND}
            -DRUNNER=$<TARGET_FILE:bigha-experiments>
            -DSTUDY=${CMAKE_CURRENT_SOURCE_DIR}/studies/smoke.pbtxt
            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/smoke_results.jsonl
            -DDATA_DIR=${BIGHA_DATA_DIR}
+           -DPYTHON=${BIGHA_SYSTEM_PYTHON}
+           -DPLOT=${CMAKE_SOURCE_DIR}/scripts/plot_results.py
+           -DMISSIONS=${CMAKE_CURRENT_SOURCE_DIR}/smoke_missions.jsonl
+           -DFIGURES=${CMAKE_CURRENT_BINARY_DIR}/smoke_figures
            -P ${CMAKE_CURRENT_SOURCE_DIR}/smoke_test.cmake)
-set_tests_properties(experiments_smoke PROPERTIES LABELS experiments TIMEOUT 60)
+set_tests_properties(experiments_smoke PROPERTIES LABELS experiments TIMEOUT 90)
+
+# The paper's definitions on hand-computed cases (scripts/results_measures.py).
+add_test(NAME results_measures COMMAND ${BIGHA_SYSTEM_PYTHON} ${CMAKE_SOURCE_DIR}/scripts/test_results_measures.py)
+set_tests_properties(results_measures PROPERTIES LABELS experiments TIMEOUT 30)
