@@ -81,7 +81,7 @@ def fig7_p_speedup(study, mode, out):
                     colour = (FIRST if which == "first" else BEST)[0 if h < 0 else 1]
                     x = li + (k - len(bars) * len(HYSTERESES) / 2 + 0.5) * width
                     if not math.isnan(p):
-                        ax.bar(x, p, width, yerr=[[p - lo], [hi - p]], capsize=1.5, color=colour,
+                        ax.bar(x, p, width, yerr=[[max(0.0, p - lo)], [max(0.0, hi - p)]], capsize=1.5, color=colour,
                                hatch="" if ref == "for" else "//", edgecolor="white", lw=0)
                     k += 1
         ax.axhline(0.5, color="grey", lw=0.8, ls="--")
@@ -89,9 +89,8 @@ def fig7_p_speedup(study, mode, out):
         ax.set_xticklabels([label for _, label in LCRS])
         ax.set_ylim(0, 1)
         ax.set_title(f"{system}: p(Speedup > 1), 95% CI (n = {study.summary(system, mode, -1, 1.0)['n']})", fontsize=9)
-        ax.text(0.01, 0.02, "per LCR: For. (plain) then Min (hatched); red first, blue best; dark H=inf, light H=250",
-                transform=ax.transAxes, fontsize=5)
-    fig.suptitle(f"near-meet mode {mode}", fontsize=10)
+    fig.suptitle(f"near-meet mode {mode}. Per LCR: For. (plain) then Min (hatched); red first, blue best; "
+                 "dark H=inf, light H=250", fontsize=9)
     return _save(fig, out, f"fig7_p_speedup_{mode}.png")
 
 
@@ -121,18 +120,25 @@ def fig8_mu(study, mode, out):
 
 
 def _curves(problems, run_of, xs, x_of):
-    """Success share and mean cost / best known at each x, over the feasible problems."""
+    """Success share at each x over the feasible problems, and the mean cost / best known at each x
+    over a fixed set. Paper: "Mean cost is computed for problems succeeding in the first 50 %": the
+    first half of the feasible problems to get a solution (fewer if the planner solved fewer), from
+    the x where all of them have one."""
+    firsts = []
+    for p in problems:
+        r = run_of(p)
+        if m.solved(r):
+            firsts.append((x_of(r, r["solutions"][0]), p, r))
+    firsts.sort(key=lambda t: t[0])
+    half = firsts[:max(1, math.ceil(0.5 * len(problems)))] if firsts else []
     succ, cost = [], []
     for x in xs:
-        k, ratios = 0, []
-        for p in problems:
-            r = run_of(p)
-            sols = [s for s in (r or {}).get("solutions", []) if x_of(r, s) <= x]
-            if sols:
-                k += 1
-                ratios.append(sols[-1][m.COST] / p.best_known())
-        succ.append(k / len(problems))
-        cost.append(np.mean(ratios) if ratios else np.nan)
+        succ.append(sum(f <= x for f, _, _ in firsts) / len(problems))
+        if half and half[-1][0] <= x:
+            ratios = [[s for s in r["solutions"] if x_of(r, s) <= x][-1][m.COST] / p.best_known() for _, p, r in half]
+            cost.append(np.mean(ratios))
+        else:
+            cost.append(np.nan)
     return succ, cost
 
 
