@@ -45,3 +45,10 @@ set_tests_properties(experiments_smoke PROPERTIES LABELS experiments TIMEOUT 90)
 # The paper's definitions on hand-computed cases (scripts/results_measures.py).
 add_test(NAME results_measures COMMAND ${BIGHA_SYSTEM_PYTHON} ${CMAKE_SOURCE_DIR}/scripts/test_results_measures.py)
 set_tests_properties(results_measures PROPERTIES LABELS experiments TIMEOUT 30)
+
+# Result lines name the near-meet mode only for the planners it changes: the loader refuses the rest.
+add_test(NAME experiments_rejects_mode_on_forward
+         COMMAND bigha-experiments check --study ${CMAKE_CURRENT_SOURCE_DIR}/testdata/near_meet_on_forward.pbtxt
+                 --results /dev/null)
+set_tests_properties(experiments_rejects_mode_on_forward PROPERTIES LABELS experiments TIMEOUT 10
+                     PASS_REGULAR_EXPRESSION "forward_Hinf': 'near_meet' applies only to BI_IGHA and IGHA_BACKWARD")
