@@ -149,9 +149,12 @@ def success_table(study):
             "|---|---|---|---|---|---|---|"]
     for system in study.systems:
         feas = [p for p in study.of(system) if p.feasible()]
-        names = []
+        names = []  # (planner, mode, kind) in the order the file has them
         for p in feas:
-            names += [(r["planner"], r.get("near_meet", "exact"), r["kind"]) for r in p.runs if (r["planner"], r.get("near_meet", "exact"), r["kind"]) not in names]
+            for r in p.runs:
+                key = (r["planner"], r.get("near_meet", "exact"), r["kind"])
+                if key not in names:
+                    names.append(key)
         for name, mode, kind in names:
             rs = [(p, next((r for r in p.runs if r["planner"] == name), None)) for p in feas]
             rs = [(p, r) for p, r in rs if r]
