@@ -81,7 +81,11 @@ std::string igha(const LoadedStudy& study, const SystemData& system, const Probl
                          static_cast<double>(e.vertices_backward)});
   });
   int64_t valid = 0;
-  for (const auto& v : r.validations) valid += v.ok;
+  std::string first_invalid;  // the validator's message for the first failing path, to diagnose it
+  for (const auto& v : r.validations) {
+    valid += v.ok;
+    if (!v.ok && first_invalid.empty()) first_invalid = v.message;
+  }
   const double inf = std::numeric_limits<double>::infinity();
   JsonObject j = header(study, system, row, planner);
   j.add("status", std::string(to_string(r.status)))
@@ -97,6 +101,7 @@ std::string igha(const LoadedStudy& study, const SystemData& system, const Probl
       .add("levels_b", r.expansions_per_level_backward)
       .add("valid_solutions", valid)
       .add("invalid_solutions", static_cast<int64_t>(r.validations.size()) - valid)
+      .add("first_invalid", first_invalid)
       .add("join_attempts", r.joins.attempts)
       .add("join_successes", r.joins.successes)
       .add("solutions", solutions)
