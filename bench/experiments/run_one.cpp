@@ -81,10 +81,11 @@ std::string igha(const LoadedStudy& study, const SystemData& system, const Probl
                          static_cast<double>(e.vertices_backward)});
   });
   int64_t valid = 0;
-  std::string first_invalid;  // the validator's message for the first failing path, to diagnose it
-  for (const auto& v : r.validations) {
+  std::string first_invalid;  // which emitted path failed first, and why, to diagnose it from the line
+  for (std::size_t k = 0; k < r.validations.size(); ++k) {
+    const auto& v = r.validations[k];
     valid += v.ok;
-    if (!v.ok && first_invalid.empty()) first_invalid = v.message;
+    if (!v.ok && first_invalid.empty()) first_invalid = "solution " + std::to_string(k) + ": " + v.message;
   }
   const double inf = std::numeric_limits<double>::infinity();
   JsonObject j = header(study, system, row, planner);

@@ -6,8 +6,8 @@
 // first_cost, best_cost, exp_f, exp_b (expansions per direction; for SST, propagations in exp_f),
 // vertices, wall_ms, levels_f / levels_b (expansions per level), near_meet (exact | paper),
 // valid_solutions / invalid_solutions (emitted paths passing or failing validate_solution; paper
-// mode: all but its bridges; `check` refuses a results file with a failing one), first_invalid (the
-// validator's message for the first failing path, empty when none),
+// mode: all but its bridges; `check` refuses a results file with a failing one), first_invalid ("solution
+// K: " and the validator's message for the first failing path, K counting from 0; empty when none),
 // join_attempts, join_successes, solutions (one row per improving solution: [exp_f, exp_b, cost,
 // level_f, level_b, elapsed_ms, source, executable, depth_f, depth_b, depth_connection, vertices_f,
 // vertices_b]; source 0 forward goal, 1 backward goal, 2 near-meet, 3 SST; SST rows stop at source),
