@@ -52,3 +52,9 @@ add_test(NAME experiments_rejects_mode_on_forward
                  --results /dev/null)
 set_tests_properties(experiments_rejects_mode_on_forward PROPERTIES LABELS experiments TIMEOUT 10
                      PASS_REGULAR_EXPRESSION "forward_Hinf': 'near_meet' applies only to BI_IGHA and IGHA_BACKWARD")
+
+# Every state a paper-mode bridge puts on a path is valid (testdata/paper_bridge_r3.pbtxt says which
+# problem once failed): run problems 0-5, then check refuses any invalid solution.
+add_test(NAME experiments_paper_bridge_states_valid
+         COMMAND sh -c "$<TARGET_FILE:bigha-experiments> run --study ${CMAKE_CURRENT_SOURCE_DIR}/testdata/paper_bridge_r3.pbtxt --out ${CMAKE_CURRENT_BINARY_DIR}/paper_bridge.jsonl --fresh --max-problems 6 --data-dir ${BIGHA_DATA_DIR} && $<TARGET_FILE:bigha-experiments> check --study ${CMAKE_CURRENT_SOURCE_DIR}/testdata/paper_bridge_r3.pbtxt --results ${CMAKE_CURRENT_BINARY_DIR}/paper_bridge.jsonl --max-problems 6")
+set_tests_properties(experiments_paper_bridge_states_valid PROPERTIES LABELS experiments TIMEOUT 60)

@@ -294,8 +294,7 @@ class BiIgha {
     p.source = fid == kStart ? BiSource::kBackwardGoal : BiSource::kNearMeet;
     if (u == v) return replay_backward(bid, b, p) ? std::optional<Path>(std::move(p)) : std::nullopt;
     if (cfg_.near_meet == NearMeetMode::kPaper) {
-      if (!bridge_free(u, v)) return std::nullopt;
-      b.append_bridge(v);
+      if (!bridge_free(u, v) || !b.append_bridge(v)) return std::nullopt;
       return replay_backward(bid, b, p) ? std::optional<Path>(std::move(p)) : std::nullopt;
     }
     const auto at_u = b.mark();

@@ -98,8 +98,12 @@ class PathBuilder {
   }
 
   // The paper mode's straight bridge to `to`: interpolated states at most 0.25 m apart, charged the
-  // model's lower bound, timed by the model's bridge duration. Makes the path non-executable.
-  void append_bridge(const State& to) {
+  // model's lower bound, timed by the model's bridge duration. Makes the path non-executable. False
+  // (and nothing appended) when one of those states is not valid: the sweep test of the bridge
+  // (straight_line_free) samples other poses along it, and a pose between its samples can touch an
+  // obstacle (measured: R3 problem 5 of the paper200 study).
+  bool append_bridge(const State& to) {
+    const Mark before = mark();
     const State from = last();
     const double length = std::hypot(to[0] - from[0], to[1] - from[1]);
     const int n = std::clamp(static_cast<int>(std::ceil(length / 0.25)), 1, 10000);
@@ -113,11 +117,16 @@ class PathBuilder {
         s[i] = M::kPeriodic[i] ? wrap_angle(from[i] + f * angle_diff(to[i], from[i])) : from[i] + f * (to[i] - from[i]);
       }
       if (k == n) s = to;
+      if (!model_.is_valid(s)) {
+        rewind(before);
+        return false;
+      }
       p_.states.push_back(s);
       p_.times_s.push_back(t0 + f * duration);
     }
     add_piece(PieceKind::kBridge, -1, first, model_.cost_lower_bound(from, to));
     p_.executable = false;
+    return true;
   }
 
  private:
