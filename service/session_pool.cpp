@@ -337,6 +337,11 @@ void SessionPool::run(const std::shared_ptr<Session>& session) {
         e.message = "the search space is exhausted: no path exists at the finest level for this model and footprint" +
                     (result.message.empty() ? "" : std::string(": ") + result.message);
         break;
+      case PlanStatus::kVertexCap:  // the memory part of the budget (limits.max_memory_mb)
+        e.status = wire::ABORTED;
+        e.code = wire::NO_PATH_IN_BUDGET;
+        e.message = result.message + "; the daemon's memory budget (limits.max_memory_mb) sets this cap";
+        break;
       case PlanStatus::kInvalidInput:
         e.status = wire::ABORTED;
         e.code = wire::INVALID_REQUEST;

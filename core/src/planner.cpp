@@ -36,6 +36,7 @@ std::string_view to_string(PlanStatus s) {
     case PlanStatus::kExhausted: return "exhausted";
     case PlanStatus::kStopped: return "stopped";
     case PlanStatus::kInvalidInput: return "invalid_input";
+    case PlanStatus::kVertexCap: return "vertex_cap";
   }
   return "?";
 }
@@ -152,6 +153,7 @@ PlanResult run_search(const M& model, const PlanOptions& o,
   }
   cfg.max_expansions_per_direction = o.max_expansions_per_direction;
   cfg.max_expansions_total = o.max_expansions_total;
+  cfg.max_vertices_total = o.max_vertices;
   for (std::size_t i = 0; i < M::kDim; ++i) cfg.lcr[i] = lcr[i];
   cfg.bridge_points = o.bridge_interpolation_points;
   cfg.goal_samples = o.goal_samples;
@@ -184,8 +186,12 @@ PlanResult run_search(const M& model, const PlanOptions& o,
                                                              : r.expansions_per_level_backward;
     per_level = s->expansions_per_level();
   }
+  auto hit_cap = [](const Igha<M>* s) { return s && s->end_reason() == IghaEnd::kVertexCap; };
+  const bool capped = hit_cap(bi.forward()) || hit_cap(bi.backward());
+  const std::string cap_text = "the search reached its cap of " + std::to_string(o.max_vertices) + " vertices (memory)";
   if (solved) {
     r.status = PlanStatus::kSolved;
+    if (capped) r.message = cap_text + "; the best solution found is final";
     const auto [cost, path] = bi.best();
     PlanSolutionEvent best;
     best.sequence = r.solutions - 1;
@@ -198,6 +204,9 @@ PlanResult run_search(const M& model, const PlanOptions& o,
       r.near_meet.emplace_back(path.meet_forward.begin(), path.meet_forward.end());
       r.near_meet.emplace_back(path.meet_backward.begin(), path.meet_backward.end());
     }
+  } else if (capped) {
+    r.status = PlanStatus::kVertexCap;
+    r.message = cap_text + " before it found a path";
   } else if (stop && stop->load()) {
     r.status = PlanStatus::kStopped;
     r.message = "stopped before a solution was found";

@@ -52,6 +52,9 @@ struct PlanOptions {
   uint64_t max_expansions_per_direction = 50000;  // 0 = unlimited
   uint64_t max_expansions_total = 0;         // both directions together; 0 = unlimited
   double deadline_ms = 0;                    // wall-clock budget of the search; 0 = none
+  // Vertices both directions may store together (0 = unlimited): the plan's memory cap. Reaching it
+  // ends the search with kVertexCap, or kSolved with a message when it had found a solution.
+  uint64_t max_vertices = 0;
   int hysteresis = -1;                       // pops before dropping a level; -1 = infinity (never drop)
   int num_levels = 5;
   double division_factor = 2.0;
@@ -74,7 +77,7 @@ struct PlanSolutionEvent {
   double elapsed_ms = 0;                     // since the search started
 };
 
-enum class PlanStatus : uint8_t { kSolved, kNoPathInBudget, kExhausted, kStopped, kInvalidInput };
+enum class PlanStatus : uint8_t { kSolved, kNoPathInBudget, kExhausted, kStopped, kInvalidInput, kVertexCap };
 std::string_view to_string(PlanStatus s);
 
 struct TreeVertex {

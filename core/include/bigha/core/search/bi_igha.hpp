@@ -55,6 +55,7 @@ struct BiIghaConfig {
   IghaConfig search;                         // levels, hysteresis, variant, deadline, stop (both directions)
   uint64_t max_expansions_per_direction = 0; // 0 = unlimited
   uint64_t max_expansions_total = 0;         // both directions together; 0 = unlimited
+  uint64_t max_vertices_total = 0;           // both directions together, split evenly; 0 = unlimited
   std::array<double, N> lcr{};               // near-meet radius per dimension
   int bridge_points = 5;                     // interior states checked along every bridge
   int goal_samples = 0;                      // extra Backward roots in the goal region
@@ -73,6 +74,9 @@ class BiIgha {
     cfg_.search.halt = &stop_all_;  // set when the total budget is spent
     IghaConfig fc = cfg_.search, bc = cfg_.search;
     fc.max_expansions = bc.max_expansions = cfg_.max_expansions_per_direction;
+    // Each direction owns its share, so that the cap needs no counter shared between the threads.
+    const uint64_t directions = cfg_.planner == BiPlanner::kBidirectional ? 2 : 1;
+    fc.max_vertices = bc.max_vertices = cfg_.max_vertices_total == 0 ? 0 : std::max<uint64_t>(cfg_.max_vertices_total / directions, 1);
     if (cfg_.planner != BiPlanner::kBackward)
       forward_ = std::make_unique<Igha<M>>(model_, Direction::kForward, fc, &incumbent_cost());
     if (cfg_.planner != BiPlanner::kForward)

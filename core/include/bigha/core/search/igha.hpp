@@ -46,13 +46,16 @@ struct IghaConfig {
   // the finest: states closer than that are not worth telling apart, and the tree stays finite.
   bool dedupe = true;
   uint64_t max_expansions = 0;        // 0 = unlimited
+  // Vertices this direction may store (0 = unlimited): a memory cap. The search ends with kVertexCap
+  // before the expansion that would pass it (one expansion may add its successors beyond it).
+  uint64_t max_vertices = 0;
   std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
   const std::atomic<bool>* stop = nullptr;  // the caller's stop request
   const std::atomic<bool>* halt = nullptr;  // a second one, for a driver's own reasons (total budget)
   bool record_expansions = false;     // keep the order of expansions (tests)
 };
 
-enum class IghaEnd : uint8_t { kRunning, kExhausted, kBudget, kDeadline, kStopped, kExternal };
+enum class IghaEnd : uint8_t { kRunning, kExhausted, kBudget, kDeadline, kStopped, kExternal, kVertexCap };
 
 struct SolutionRecord {
   double cost;
@@ -115,6 +118,7 @@ class Igha {
     if (stopping()) return finish(IghaEnd::kStopped);
     if (cfg_.max_expansions && expansions_.load(std::memory_order_relaxed) >= cfg_.max_expansions)
       return finish(IghaEnd::kBudget);
+    if (cfg_.max_vertices && pool_.size() >= cfg_.max_vertices) return finish(IghaEnd::kVertexCap);
     if ((++steps_ & 31) == 0 && std::chrono::steady_clock::now() >= cfg_.deadline) return finish(IghaEnd::kDeadline);
 
     uint32_t id = kNoVertex;
