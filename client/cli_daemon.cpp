@@ -64,6 +64,12 @@ int domain_from(const std::string& text) {
   return static_cast<int>(v);
 }
 
+// An empty --security would silently mean "plain mode": refused, as bighad and `bigha plan` do.
+const std::string& security_folder(const std::string& value) {
+  if (value.empty()) throw UsageError("--security needs a folder (the one with cert.pem, key.pem and the CAs)");
+  return value;
+}
+
 std::string pool_from_env() {
   const char* env = std::getenv("BIGHA_POOL");
   return env != nullptr && *env != '\0' ? env : "default";
@@ -220,7 +226,7 @@ int run_map_publish(const std::vector<std::string>& words) {
     else if (w == "--domain-id") domain_id = domain_from(value());
     else if (w == "--pool") pool = value();
     else if (w == "--timeout") timeout_s = parse_seconds("--timeout", value());
-    else if (w == "--security") security_dir = value();
+    else if (w == "--security") security_dir = security_folder(value());
     else if (w == "--help" || w == "-h") throw UsageError(kMapPublishUsage);
     else if (!w.empty() && w[0] == '-') throw UsageError("unknown option '" + w + "'\n" + kMapPublishUsage);
     else if (file.empty()) file = w;
@@ -283,7 +289,7 @@ int run_status(const std::vector<std::string>& words) {
     else if (w == "--pool") options.pool = value();
     else if (w == "--timeout") timeout_s = parse_seconds("--timeout", value());
     else if (w == "--json") json = true;
-    else if (w == "--security") options.security_dir = value();
+    else if (w == "--security") options.security_dir = security_folder(value());
     else if (w == "--help" || w == "-h") throw UsageError(kStatusUsage);
     else throw UsageError("unknown option '" + w + "'\n" + kStatusUsage);
   }
@@ -295,25 +301,33 @@ int run_status(const std::vector<std::string>& words) {
                  options.pool.c_str(), timeout_s);
     return kExitNoDaemon;
   }
+  auto mb = [](uint64_t bytes) { return static_cast<double>(bytes) / (1024.0 * 1024.0); };
   for (const auto& d : daemons) {
     if (json) {
       std::printf("{\"daemon\":\"%s\",\"pool\":\"%s\",\"uptime_s\":%.1f,\"slots\":%u,\"active\":%u,\"queued\":%u,"
-                  "\"requests_total\":%llu,\"expansions_per_s\":%.1f,\"maps\":[",
+                  "\"requests_total\":%llu,\"expansions_per_s\":%.1f,\"memory_budget_mb\":%.1f,\"memory_charged_mb\":%.1f,"
+                  "\"maps_charged_mb\":%.1f,\"samples_refused\":%llu,\"maps\":[",
                   json_escape(d.name).c_str(), json_escape(d.pool).c_str(), d.uptime_s, d.slots, d.active_requests,
-                  d.queued_requests, static_cast<unsigned long long>(d.requests_total), d.expansions_per_s);
+                  d.queued_requests, static_cast<unsigned long long>(d.requests_total), d.expansions_per_s,
+                  mb(d.memory_budget_bytes), mb(d.memory_charged_bytes), mb(d.maps_charged_bytes),
+                  static_cast<unsigned long long>(d.samples_refused));
       for (std::size_t i = 0; i < d.maps.size(); ++i) {
-        std::printf("%s{\"id\":\"%s\",\"version\":%llu,\"width\":%u,\"height\":%u}", i ? "," : "",
-                    json_escape(d.maps[i].id).c_str(), static_cast<unsigned long long>(d.maps[i].version),
-                    d.maps[i].width, d.maps[i].height);
+        std::printf("%s{\"id\":\"%s\",\"epoch\":%u,\"version\":%llu,\"width\":%u,\"height\":%u,\"owner\":\"%s\"}",
+                    i ? "," : "", json_escape(d.maps[i].id).c_str(), d.maps[i].epoch,
+                    static_cast<unsigned long long>(d.maps[i].version), d.maps[i].width, d.maps[i].height,
+                    json_escape(d.maps[i].owner).c_str());
       }
       std::printf("]}\n");
     } else {
       std::printf("%s (pool %s): up %.0f s, %u/%u slots busy, %u queued, %llu requests, %.0f expansions/s\n",
                   d.name.c_str(), d.pool.c_str(), d.uptime_s, d.active_requests, d.slots, d.queued_requests,
                   static_cast<unsigned long long>(d.requests_total), d.expansions_per_s);
+      std::printf("  memory %.0f of %.0f MB charged (maps %.0f MB); %llu samples refused, %llu solutions dropped\n",
+                  mb(d.memory_charged_bytes), mb(d.memory_budget_bytes), mb(d.maps_charged_bytes),
+                  static_cast<unsigned long long>(d.samples_refused), static_cast<unsigned long long>(d.solutions_dropped));
       for (const auto& m : d.maps) {
-        std::printf("  map %-16s version %-6llu %u x %u cells\n", m.id.c_str(), static_cast<unsigned long long>(m.version),
-                    m.width, m.height);
+        std::printf("  map %-16s epoch %u version %-6llu %u x %u cells, owner %s\n", m.id.c_str(), m.epoch,
+                    static_cast<unsigned long long>(m.version), m.width, m.height, m.owner.c_str());
       }
     }
   }

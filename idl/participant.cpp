@@ -2,7 +2,9 @@
 
 #include "bigha/wire/client_filter.hpp"
 
+#include <algorithm>
 #include <charconv>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <memory>
@@ -120,11 +122,13 @@ ParticipantPtr create_participant(const ParticipantConfig& config) {
   qos.transport().send_socket_buffer_size = config.udp_buffer_bytes;
   qos.transport().listen_socket_buffer_size = config.udp_buffer_bytes;
 
-  // Discovery on a single machine is cheap: announce every second (default 3 s) so that a peer whose
-  // first announcements were missed is found quickly, and drop dead peers after 10 s (default 20 s).
+  // Discovery on a single machine is cheap: announce often (Fast DDS's default is every 3 s for a
+  // 20 s lease) so that a peer whose first announcements were missed is found quickly, and so that
+  // the lease survives a few announcements lost on a loaded host.
+  check_lease_s(config.lease_s, "the participant lease");
   auto& discovery = qos.wire_protocol().builtin.discovery_config;
-  discovery.leaseDuration_announcementperiod = eprosima::fastrtps::Duration_t(1, 0);
-  discovery.leaseDuration = eprosima::fastrtps::Duration_t(10, 0);
+  discovery.leaseDuration_announcementperiod = eprosima::fastrtps::Duration_t(std::min(1.0, config.lease_s / 8));
+  discovery.leaseDuration = eprosima::fastrtps::Duration_t(config.lease_s);
   discovery.initial_announcements.count = 10;
   discovery.initial_announcements.period = eprosima::fastrtps::Duration_t(0, 50000000);
 
@@ -135,7 +139,9 @@ ParticipantPtr create_participant(const ParticipantConfig& config) {
     add_security_properties(qos, security_dir);
     SecurityErrorCapture::instance().arm();
   }
-  dds::DomainParticipant* participant = factory->create_participant(config.domain_id, qos);
+  dds::DomainParticipant* participant = factory->create_participant(
+      config.domain_id, qos, config.listener,
+      config.listener ? dds::StatusMask::none() : dds::StatusMask::all());
   if (secure) {
     const std::vector<std::string> reasons = SecurityErrorCapture::instance().disarm(participant == nullptr);
     if (participant == nullptr) {
@@ -153,6 +159,13 @@ ParticipantPtr create_participant(const ParticipantConfig& config) {
   ParticipantPtr owned(participant);
   register_client_filter(participant);
   return owned;
+}
+
+void check_lease_s(double lease_s, const std::string& what) {
+  // (Duration_t(seconds) splits into seconds and nanoseconds; Fast DDS 2.9 loops for ever on 1e9 ns.)
+  if (!std::isfinite(lease_s) || lease_s < 1.0 || lease_s > 3600.0) {
+    throw std::invalid_argument(what + " must be 1..3600 seconds, got " + std::to_string(lease_s));
+  }
 }
 
 int parse_domain_id(const std::string& text) {

@@ -8,6 +8,7 @@
 #include <openssl/x509.h>
 #include <openssl/x509_vfy.h>
 
+#include <cstdio>
 #include <fstream>
 #include <memory>
 #include <stdexcept>
@@ -136,6 +137,10 @@ std::string compact_name(const std::string& name) {
 namespace detail {
 
 fs::path checked_security_dir(const std::string& security_dir) {
+  if (security_dir.empty()) {
+    throw std::runtime_error("secure mode (--security DIR / security_dir): the folder is empty; name the folder that holds "
+                             "identity_ca.pem, permissions_ca.pem, governance.p7s, permissions.p7s, cert.pem and key.pem");
+  }
   Folder f{security_dir, fs::absolute(security_dir).lexically_normal()};
   if (!f.dir.has_filename()) f.dir = f.dir.parent_path();
   for (const char* file : kSecurityFiles) {
@@ -146,6 +151,14 @@ fs::path checked_security_dir(const std::string& security_dir) {
              "; the folder must hold identity_ca.pem, permissions_ca.pem, governance.p7s, permissions.p7s, cert.pem "
              "and key.pem (scripts/make_security_ca.sh makes a test set)");
     }
+  }
+  // As ssh does with its keys: a private key others may read is no longer private.
+  const fs::perms mode = fs::status(f.dir / "key.pem").permissions();
+  if ((mode & (fs::perms::group_all | fs::perms::others_all)) != fs::perms::none) {
+    char octal[8];
+    std::snprintf(octal, sizeof(octal), "%03o", static_cast<unsigned>(mode) & 0777u);
+    f.fail(f.path("key.pem") + " may be read or written by other users (mode " + octal +
+           "); a private key must be its owner's only: chmod 600 " + f.path("key.pem"));
   }
   check_identity(f);
   X509Ptr permissions_ca = f.certificate("permissions_ca.pem");

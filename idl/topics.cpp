@@ -7,68 +7,116 @@ namespace dds = eprosima::fastdds::dds;
 std::string pool_partition(std::string_view pool) { return "bigha.pool." + std::string(pool); }
 
 namespace {
+constexpr std::string_view kIdentityInfix = ".id.";
+constexpr std::size_t kMaxSubjectInPartition = 200;
+}  // namespace
+
+bool subject_fits_partition(std::string_view subject) {
+  return !subject.empty() && subject.size() <= kMaxSubjectInPartition &&
+         subject.find_first_of("*?[]\\") == std::string_view::npos;
+}
+
+std::string identity_partition(std::string_view pool, std::string_view subject) {
+  return pool_partition(pool) + std::string(kIdentityInfix) + std::string(subject);
+}
+
+std::string identity_partitions_pattern(std::string_view pool) { return identity_partition(pool, "*"); }
+
+std::optional<std::string> subject_of_partition(std::string_view pool, std::string_view partition) {
+  const std::string prefix = pool_partition(pool) + std::string(kIdentityInfix);
+  if (partition.size() <= prefix.size() || partition.substr(0, prefix.size()) != prefix) return std::nullopt;
+  std::string subject(partition.substr(prefix.size()));
+  if (!subject_fits_partition(subject)) return std::nullopt;
+  return subject;
+}
+
+namespace {
 
 // Two kinds of topics:
-//  - state, keyed by a small set of ids (maps, daemons): KEEP_LAST per key, transient local, so a
+//  - state, keyed by a small set of ids (maps, daemons): KEEP_LAST 1 per key, transient local, so a
 //    late joiner gets the last sample of every key;
-//  - events of requests (requests, cancels, solutions, statuses): unkeyed, KEEP_ALL with a bounded
-//    history. A volatile reliable writer drops a sample once every matched reader acknowledged it,
-//    so in steady state the histories hold only the samples in flight; the bound caps the memory if
-//    a reader stalls (the writer then blocks up to max_blocking_time, and the write fails). Nothing is
-//    kept per request, so memory does not grow with the number of requests served.
+//  - events of requests (requests, cancels, solutions, statuses), unkeyed: nothing is kept per
+//    request, so memory does not grow with the number of requests served. A volatile reliable
+//    writer drops a sample once every matched reader acknowledged it, so its history holds only
+//    the samples in flight.
+// The daemon's answers are KEEP_LAST: a reader that stops acknowledging (one that never takes its
+// samples) makes the writer drop that reader's oldest unacknowledged samples instead of blocking
+// every write for max_blocking_time and starving the other readers (measured with KEEP_ALL: writes
+// blocked 100 ms each and the other readers got 257 of 2000 samples; KEEP_LAST: no block, all 2000).
+// The depth bounds the writer's memory with such a reader and must cover everything written to the
+// healthy readers within one acknowledgement round trip (heartbeats every 100 ms).
+// The clients' requests, cancels and maps are KEEP_ALL (bounded): a daemon takes its samples at once.
 struct TopicQos {
   bool transient_local = false;
   bool keep_all = false;
   int depth = 1;          // KEEP_LAST
-  int max_samples = 0;    // KEEP_ALL: samples held at most (0 = unlimited)
+  int max_samples = 0;    // KEEP_ALL: samples held at most
 };
 
-TopicQos topic_qos(TopicKind kind) {
+TopicQos writer_side(TopicKind kind, bool per_identity) {
+  // Secure mode: one answer writer per identity, whose only readers are that identity's (a few
+  // requests at a time), so shallow histories bound the memory per identity.
+  if (per_identity && kind == TopicKind::kPlanSolution) return {false, false, 2, 0};
+  if (per_identity && kind == TopicKind::kPlanStatus) return {false, false, 64, 0};
   switch (kind) {
     // A burst of 1,000 requests in one second must fit: the excess is rejected by the daemon, not lost.
     case TopicKind::kPlanRequest: return {false, true, 0, 4096};
     case TopicKind::kPlanCancel: return {false, true, 0, 1024};
     case TopicKind::kMapUpdate: return {true, false, 1, 0};
-    // Solutions can be large (paths); each request publishes a few, and clients take them at once.
-    case TopicKind::kPlanSolution: return {false, true, 0, 1024};
+    // Solutions can be large (paths up to limits.max_path_states states, 6 MB): a few per slot in flight.
+    case TopicKind::kPlanSolution: return {false, false, 16, 0};
     // ACCEPTED, EXECUTING and the terminal status of every request; a burst of rejections must fit.
-    case TopicKind::kPlanStatus: return {false, true, 0, 8192};
+    case TopicKind::kPlanStatus: return {false, false, 4096, 0};
     case TopicKind::kDaemonStatus: return {true, false, 1, 0};
   }
   return {};
 }
 
+TopicQos reader_side(TopicKind kind) {
+  switch (kind) {
+    case TopicKind::kPlanRequest: return {false, true, 0, 4096};
+    case TopicKind::kPlanCancel: return {false, true, 0, 1024};
+    case TopicKind::kMapUpdate: return {true, false, 1, 0};
+    case TopicKind::kPlanSolution: return {false, true, 0, 256};
+    case TopicKind::kPlanStatus: return {false, true, 0, 4096};
+    case TopicKind::kDaemonStatus: return {true, false, 1, 0};
+  }
+  return {};
+}
+
+bool keyed(TopicKind kind) { return kind == TopicKind::kMapUpdate || kind == TopicKind::kDaemonStatus; }
+
 template <class Qos>
-void apply(Qos& qos, TopicKind kind) {
-  const TopicQos t = topic_qos(kind);
+void apply(Qos& qos, const TopicQos& t, bool is_keyed, int32_t max_instances) {
   qos.reliability().kind = dds::RELIABLE_RELIABILITY_QOS;
   qos.durability().kind = t.transient_local ? dds::TRANSIENT_LOCAL_DURABILITY_QOS : dds::VOLATILE_DURABILITY_QOS;
+  // Liveliness, deadline and ownership stay the DDS defaults (AUTOMATIC, infinite): any writer with
+  // default QoS matches. Dead clients are found by their participant's lease (participant.hpp).
+  // Same-host data sharing would put each writer's whole history in /dev/shm at the type's largest
+  // size (80 MB for a map update): transports only.
+  qos.data_sharing().off();
   if (t.keep_all) {
     qos.history().kind = dds::KEEP_ALL_HISTORY_QOS;
     qos.resource_limits().max_samples = t.max_samples;
     qos.resource_limits().max_instances = 1;
     qos.resource_limits().max_samples_per_instance = t.max_samples;
-    qos.resource_limits().allocated_samples = 64;
+    qos.resource_limits().allocated_samples = 16;
   } else {
-    // Keyed state topics: a few keys (map ids, daemon names), one sample each. 0 = unlimited.
     qos.history().kind = dds::KEEP_LAST_HISTORY_QOS;
     qos.history().depth = t.depth;
-    qos.resource_limits().max_samples = 0;
-    qos.resource_limits().max_instances = 0;
-    qos.resource_limits().max_samples_per_instance = 0;
+    if (is_keyed) {
+      qos.resource_limits().max_instances = max_instances;
+      qos.resource_limits().max_samples_per_instance = t.depth;
+      qos.resource_limits().max_samples = max_instances * t.depth;
+    } else {
+      qos.resource_limits().max_instances = 1;
+      qos.resource_limits().max_samples_per_instance = t.depth;
+      qos.resource_limits().max_samples = t.depth;
+    }
+    qos.resource_limits().allocated_samples = 1;
   }
+  qos.resource_limits().extra_samples = 1;
 }
-
-}  // namespace
-
-// Requests: the daemon must notice a client that died in the middle of a request (SIGKILL leaves no
-// goodbye, and the participant lease is 10 s). The client asserts its request writer's liveliness
-// every 250 ms (bigha::Client does); a daemon's request reader sees it lapse after 1 s and ends that
-// writer's requests. MANUAL_BY_TOPIC, not AUTOMATIC: in Fast DDS 2.9 any live AUTOMATIC writer of a
-// reader keeps every other AUTOMATIC writer of it alive (eProsima/Fast-DDS#4373, fixed in 2.10+ by
-// #4501), so a killed client would go unnoticed while another client runs.
-// (Duration_t(seconds, nanoseconds) needs nanoseconds < 1e9: Fast DDS 2.9 loops for ever on 1e9.)
-constexpr double kRequestLivelinessLeaseS = 1.0;
 
 // A reliable reader drops the samples of a writer it has not matched yet (or, in secure mode, whose
 // keys it has not received yet); the writer resends them after its next heartbeat. Fast DDS's default
@@ -77,31 +125,47 @@ constexpr double kRequestLivelinessLeaseS = 1.0;
 // samples are unacknowledged, so a short period costs nothing in steady state.
 const eprosima::fastrtps::Duration_t kHeartbeatPeriod(0, 100000000);
 
-dds::DataWriterQos writer_qos(TopicKind kind) {
+}  // namespace
+
+dds::DataWriterQos writer_qos(TopicKind kind, bool per_identity) {
   dds::DataWriterQos qos = dds::DataWriterQos();
-  apply(qos, kind);
-  if (kind == TopicKind::kPlanRequest) {
-    qos.liveliness().kind = dds::MANUAL_BY_TOPIC_LIVELINESS_QOS;
-    qos.liveliness().lease_duration = eprosima::fastrtps::Duration_t(kRequestLivelinessLeaseS);
-    qos.liveliness().announcement_period = eprosima::fastrtps::Duration_t(kRequestLivelinessAssertS);
+  // A writer's instances are the keys it writes itself (a client's map ids, a daemon's name).
+  apply(qos, writer_side(kind, per_identity), keyed(kind), 0);
+  if (keyed(kind)) {
+    qos.resource_limits().max_instances = 0;
+    qos.resource_limits().max_samples = 0;
   }
   qos.reliable_writer_qos().times.heartbeatPeriod = kHeartbeatPeriod;
+  // A KEEP_ALL writer whose history is full waits this long for acknowledgements, then the write fails.
+  qos.reliability().max_blocking_time = eprosima::fastrtps::Duration_t(0, 100000000);
   // The clients' content filter (client_filter.hpp) is evaluated where samples arrive, not by the
   // writer: Fast DDS 2.9's writer-side filtering made the daemon's memory grow without bound under
   // the soak (+6.7% in 30 s, against +2.7% with reader-side filtering).
   qos.writer_resource_limits().reader_filters_allocation = eprosima::fastrtps::ResourceLimitedContainerConfig(0, 0, 0);
-  // Keep the default PREALLOCATED_WITH_REALLOC memory policy: the samples hold unbounded sequences.
+  // Allocations of the size each sample needs, reused: the bounded types' largest sizes (a map
+  // update's 80 MB) would make a preallocating history reserve that much per sample.
+  qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_REUSABLE_MEMORY_MODE;
   return qos;
 }
 
-dds::DataReaderQos reader_qos(TopicKind kind) {
+dds::DataReaderQos reader_qos(TopicKind kind, const ReaderLimits& limits) {
   dds::DataReaderQos qos = dds::DataReaderQos();
-  apply(qos, kind);
-  if (kind == TopicKind::kPlanRequest) {
-    qos.liveliness().kind = dds::MANUAL_BY_TOPIC_LIVELINESS_QOS;
-    qos.liveliness().lease_duration = eprosima::fastrtps::Duration_t(kRequestLivelinessLeaseS);
-  }
+  apply(qos, reader_side(kind), keyed(kind), limits.max_instances);
+  // Preallocated at the (guarded) type's largest size: Fast DDS refuses a larger sample as it
+  // arrives, before storing it, and never allocates more than max_samples of them. The buffers are
+  // zero pages until written, so a sample costs the memory it fills, not the bound.
+  qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_MEMORY_MODE;
   return qos;
+}
+
+int32_t writer_max_samples(TopicKind kind, bool per_identity) {
+  const TopicQos t = writer_side(kind, per_identity);
+  return (t.keep_all ? t.max_samples : t.depth) + 1;
+}
+
+int32_t reader_max_samples(TopicKind kind, const ReaderLimits& limits) {
+  const TopicQos t = reader_side(kind);
+  return (t.keep_all ? t.max_samples : (keyed(kind) ? limits.max_instances * t.depth : t.depth)) + 1;
 }
 
 }  // namespace bigha::wire

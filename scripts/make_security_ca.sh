@@ -6,7 +6,9 @@
 # for the roles
 #   daemon   bighad: reads requests, cancels and maps; writes solutions, statuses and its daemon status
 #   planner  a planning client: writes requests and cancels; reads solutions, statuses, daemon statuses
+#   planner2 a second planner (another subject): it must never see or touch the first one's requests
 #   mapper   a map publisher: writes maps; reads daemon statuses (publish_map waits for the daemons there)
+#   mapper2  a second map publisher: it must not take over the first one's maps
 #   rogue    an outsider with a complete PKI of its own: a certificate of another, unrelated CA that
 #            also signs its copy of the governance and a permissions document granting it every bigha
 #            topic. It starts and may create every endpoint locally, but the real participants refuse
@@ -26,7 +28,7 @@ if [ $# -ne 1 ] || [ -z "$1" ]; then
   exit 2
 fi
 OUT=$1
-ROLES=(daemon planner mapper rogue)
+ROLES=(daemon planner planner2 mapper mapper2 rogue)
 FILES=(identity_ca.pem permissions_ca.pem governance.p7s permissions.p7s cert.pem key.pem)
 SCRIPT_HASH=$(sha256sum "${BASH_SOURCE[0]}" | cut -d' ' -f1)
 
@@ -83,7 +85,7 @@ subjectKeyIdentifier = hash
 authorityKeyIdentifier = keyid, issuer
 EOF
 
-DAYS=7300  # 20 years
+DAYS=365  # test material: a year, then make it again
 new_key() { ossl genpkey -algorithm EC -pkeyopt ec_paramgen_curve:prime256v1 -out "$1"; }
 new_ca() {  # NAME SUBJECT
   new_key "$CA/$1.key"
@@ -106,7 +108,9 @@ new_ca permissions_ca "/O=bigha test/CN=bigha test permissions CA"
 new_ca rogue_ca "/O=rogue/CN=unrelated identity CA"
 new_cert daemon "/O=bigha test/CN=daemon" identity_ca
 new_cert planner "/O=bigha test/CN=planner" identity_ca
+new_cert planner2 "/O=bigha test/CN=planner2" identity_ca
 new_cert mapper "/O=bigha test/CN=mapper" identity_ca
+new_cert mapper2 "/O=bigha test/CN=mapper2" identity_ca
 new_cert rogue "/O=bigha test/CN=rogue" rogue_ca
 
 # Every topic of the wire protocol (idl/include/bigha/wire/topics.hpp): access control on reads and
@@ -151,36 +155,63 @@ EOF
 EOF
 } >"$CA/governance.xml"
 
-# One grant per subject. Every bigha endpoint is in a pool's partition (bigha.pool.<pool>), and Fast
-# DDS checks an endpoint's partitions against the grant (a criteria without <partitions> allows only
-# the default, empty partition), so each criteria allows the pattern bigha.pool.*.
-criteria() {  # publish|subscribe TOPIC...
-  local kind=$1 t
-  shift
+# One grant per subject. Every bigha endpoint is in a pool's partition (bigha.pool.<pool>), and a
+# client's requests, cancels and maps and the daemon's answers to it in the partition of its
+# subject (bigha.pool.<pool>.id.<subject>, idl/include/bigha/wire/topics.hpp): the daemon learns who
+# sent a sample from that partition, and only the subject's own grant lets a reader of its answers
+# match, so these grants name each subject's own partition and no other. Fast DDS checks an
+# endpoint's partitions against every criteria of the first allow_rule that lists its topic, so each
+# (topics, partitions) pair is an allow_rule of its own.
+NOT_BEFORE=$(date -u -d '-1 day' +%Y-%m-%dT%H:%M:%S)
+NOT_AFTER=$(date -u -d "+$DAYS days" +%Y-%m-%dT%H:%M:%S)
+rule() {  # publish|subscribe PARTITION TOPIC...
+  local kind=$1 partition=$2 t
+  shift 2
+  echo "      <allow_rule>"
+  echo "        <domains><id_range><min>0</min><max>232</max></id_range></domains>"
   echo "        <$kind>"
   echo "          <topics>"
   for t in "$@"; do echo "            <topic>bigha/$t</topic>"; done
   echo "          </topics>"
-  echo "          <partitions><partition>bigha.pool.*</partition></partitions>"
+  echo "          <partitions><partition>$partition</partition></partitions>"
   echo "        </$kind>"
+  echo "      </allow_rule>"
 }
-grant() {  # NAME SUBJECT PUBLISH_TOPICS SUBSCRIBE_TOPICS (space-separated lists)
-  cat <<EOF
-    <grant name="$1">
-      <subject_name>$2</subject_name>
-      <validity><not_before>2020-01-01T00:00:00</not_before><not_after>2040-01-01T00:00:00</not_after></validity>
-      <allow_rule>
-        <domains><id_range><min>0</min><max>232</max></id_range></domains>
-EOF
-  # shellcheck disable=SC2086  # the topic lists are meant to split
-  criteria publish $3
-  # shellcheck disable=SC2086
-  criteria subscribe $4
-  cat <<EOF
-      </allow_rule>
-      <default>DENY</default>
-    </grant>
-EOF
+grant_open() {  # NAME SUBJECT
+  echo "    <grant name=\"$1\">"
+  echo "      <subject_name>$2</subject_name>"
+  echo "      <validity><not_before>$NOT_BEFORE</not_before><not_after>$NOT_AFTER</not_after></validity>"
+}
+grant_close() {
+  echo "      <default>DENY</default>"
+  echo "    </grant>"
+}
+# The daemon: every partition of every pool (its readers subscribe bigha.pool.<pool>.id.*).
+daemon_grant() {  # NAME SUBJECT
+  grant_open "$1" "$2"
+  rule publish 'bigha.pool.*' plan_solution plan_status daemon_status
+  rule subscribe 'bigha.pool.*' plan_request plan_cancel map_update daemon_status
+  grant_close
+}
+planner_grant() {  # NAME SUBJECT
+  grant_open "$1" "$2"
+  rule publish "bigha.pool.*.id.$2" plan_request plan_cancel
+  rule subscribe "bigha.pool.*.id.$2" plan_solution plan_status
+  rule subscribe 'bigha.pool.*' daemon_status
+  grant_close
+}
+mapper_grant() {  # NAME SUBJECT
+  grant_open "$1" "$2"
+  rule publish "bigha.pool.*.id.$2" map_update
+  rule subscribe 'bigha.pool.*' daemon_status
+  grant_close
+}
+# The outsider grants itself everything, everywhere.
+rogue_grant() {  # NAME SUBJECT
+  grant_open "$1" "$2"
+  rule publish '*' "${TOPICS[@]}"
+  rule subscribe '*' "${TOPICS[@]}"
+  grant_close
 }
 {
   cat <<'EOF'
@@ -189,11 +220,11 @@ EOF
      xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_permissions.xsd">
   <permissions>
 EOF
-  grant daemon "$(subject_of "$OUT/daemon/cert.pem")" \
-    "plan_solution plan_status daemon_status" "plan_request plan_cancel map_update daemon_status"
-  grant planner "$(subject_of "$OUT/planner/cert.pem")" \
-    "plan_request plan_cancel" "plan_solution plan_status daemon_status"
-  grant mapper "$(subject_of "$OUT/mapper/cert.pem")" "map_update" "daemon_status"
+  daemon_grant daemon "$(subject_of "$OUT/daemon/cert.pem")"
+  planner_grant planner "$(subject_of "$OUT/planner/cert.pem")"
+  planner_grant planner2 "$(subject_of "$OUT/planner2/cert.pem")"
+  mapper_grant mapper "$(subject_of "$OUT/mapper/cert.pem")"
+  mapper_grant mapper2 "$(subject_of "$OUT/mapper2/cert.pem")"
   cat <<'EOF'
   </permissions>
 </dds>
@@ -202,20 +233,20 @@ EOF
 # The outsider's own permissions: the same document shape, one grant for itself on every topic.
 {
   sed -n '1,/<permissions>/p' "$CA/permissions.xml"
-  grant rogue "$(subject_of "$OUT/rogue/cert.pem")" "${TOPICS[*]}" "${TOPICS[*]}"
+  rogue_grant rogue "$(subject_of "$OUT/rogue/cert.pem")"
   sed -n '/<\/permissions>/,$p' "$CA/permissions.xml"
 } >"$CA/rogue_permissions.xml"
 
 sign() {  # DOCUMENT.xml SIGNING_CA OUT.p7s
   ossl smime -sign -text -in "$CA/$1" -signer "$CA/$2.pem" -inkey "$CA/$2.key" -out "$3"
 }
-for role in daemon planner mapper; do
+for role in daemon planner planner2 mapper mapper2; do
   cp "$CA/identity_ca.pem" "$OUT/$role/identity_ca.pem"
   cp "$CA/permissions_ca.pem" "$OUT/$role/permissions_ca.pem"
 done
 sign governance.xml permissions_ca "$OUT/daemon/governance.p7s"
 sign permissions.xml permissions_ca "$OUT/daemon/permissions.p7s"
-for role in planner mapper; do cp "$OUT/daemon/governance.p7s" "$OUT/daemon/permissions.p7s" "$OUT/$role/"; done
+for role in planner planner2 mapper mapper2; do cp "$OUT/daemon/governance.p7s" "$OUT/daemon/permissions.p7s" "$OUT/$role/"; done
 cp "$CA/rogue_ca.pem" "$OUT/rogue/identity_ca.pem"
 cp "$CA/rogue_ca.pem" "$OUT/rogue/permissions_ca.pem"
 sign governance.xml rogue_ca "$OUT/rogue/governance.p7s"

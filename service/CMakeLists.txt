@@ -20,8 +20,12 @@ add_library(bigha_service STATIC
   client_rate_limiter.cpp
   config_loader.cpp
   daemon.cpp
+  daemon_endpoints.cpp
   map_store.cpp
+  memory_budget.cpp
+  peer_registry.cpp
   pool_membership.cpp
+  reply_outbox.cpp
   request_validation.cpp
   session_pool.cpp
   signals.cpp

@@ -7,6 +7,10 @@
 #include <sstream>
 
 #include <google/protobuf/io/tokenizer.h>
+
+#include "bigha/wire/bigha.h"
+#include "bigha/wire/participant.hpp"
+#include "memory_budget.hpp"
 #include <google/protobuf/text_format.h>
 #include <spdlog/spdlog.h>
 
@@ -33,6 +37,15 @@ class FirstErrorCollector : public google::protobuf::io::ErrorCollector {
 
 [[noreturn]] void fail(const std::string& source, const std::string& field, const std::string& what) {
   throw ConfigError(source + ": field '" + field + "': " + what);
+}
+
+template <class T>
+void require_at_most(const std::string& source, const std::string& field, T value, T maximum) {
+  if (value > maximum) {
+    std::ostringstream out;
+    out << "must be at most " << maximum << " (the wire's bound, idl/bigha.idl), got " << value;
+    fail(source, field, out.str());
+  }
 }
 
 template <class T>
@@ -63,8 +76,11 @@ void validate_config(const DaemonConfig& c, const std::string& source) {
   if (!c.has_limits()) fail(source, "limits", "is required");
   const Limits& l = c.limits();
   require_at_least<uint64_t>(source, "limits.max_map_cells", l.max_map_cells(), 1000000, "a 1000 x 1000 map");
+  require_at_most<uint64_t>(source, "limits.max_map_cells", l.max_map_cells(), BIGHA_MAX_MAP_CELLS);
   require_at_least<uint32_t>(source, "limits.max_maps", l.max_maps(), 1);
+  require_at_most<uint32_t>(source, "limits.max_maps", l.max_maps(), BIGHA_MAX_MAPS_LISTED);
   require_at_least<uint32_t>(source, "limits.max_path_states", l.max_path_states(), 2);
+  require_at_most<uint32_t>(source, "limits.max_path_states", l.max_path_states(), BIGHA_MAX_PATH_STATES);
   require_at_least<uint64_t>(source, "limits.max_expansions", l.max_expansions(), 1);
   require_positive_finite(source, "limits.max_deadline_ms", l.max_deadline_ms());
   require_at_least<uint32_t>(source, "limits.max_id_length", l.max_id_length(), 8);
@@ -110,6 +126,31 @@ void validate_config(const DaemonConfig& c, const std::string& source) {
     }
   }
   require_positive_finite(source, "status_period_s", c.status_period_s());
+  if (c.participant_lease_s() != 0) {
+    try {
+      wire::check_lease_s(c.participant_lease_s(), "the participant lease");
+    } catch (const std::invalid_argument& e) {
+      fail(source, "participant_lease_s", e.what());
+    }
+  }
+  if (!std::isfinite(l.reply_match_timeout_s()) || l.reply_match_timeout_s() < 0 || l.reply_match_timeout_s() > 60) {
+    fail(source, "limits.reply_match_timeout_s", "must be in 0..60 seconds (0 = 2), got " + std::to_string(l.reply_match_timeout_s()));
+  }
+  for (int i = 0; i < c.map_owners_size(); ++i) {
+    const std::string field = "map_owners[" + std::to_string(i) + "]";
+    if (c.map_owners(i).map_id().empty() || c.map_owners(i).owner().empty()) fail(source, field, "needs a map_id and an owner");
+    for (const BuiltinMap& m : c.builtin_maps()) {
+      if (m.id() == c.map_owners(i).map_id()) fail(source, field + ".map_id", "'" + m.id() + "' is a built-in map (read-only)");
+    }
+  }
+  // The memory budget must hold its reserves, one largest map and the slots' plans.
+  DaemonConfig with_defaults = c;
+  apply_default_limits(with_defaults);
+  try {
+    (void)plan_memory(with_defaults, /*secure=*/false);
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(source + ": " + e.what());
+  }
   static const std::set<std::string> kLevels = {"trace", "debug", "info", "warn", "error", "critical", "off"};
   if (!c.log_level().empty() && !kLevels.count(c.log_level())) {
     fail(source, "log_level", "must be one of trace, debug, info, warn, error, critical, off; got \"" + c.log_level() + "\"");
@@ -122,6 +163,10 @@ void apply_default_limits(DaemonConfig& config) {
   if (l.max_request_burst_per_client() == 0) l.set_max_request_burst_per_client(kDefaultRequestBurstPerClient);
   if (l.max_queued_per_client() == 0) l.set_max_queued_per_client(kDefaultQueuedPerClient);
   if (l.max_running_per_client() == 0) l.set_max_running_per_client(std::max<uint32_t>(config.slots(), 2) - 1);
+  if (l.max_memory_mb() == 0) l.set_max_memory_mb(kDefaultMaxMemoryMb);
+  if (l.max_maps_per_owner() == 0) l.set_max_maps_per_owner(std::max<uint32_t>(l.max_maps() / 4, 1));
+  if (l.reply_match_timeout_s() == 0) l.set_reply_match_timeout_s(kDefaultReplyMatchTimeoutS);
+  if (config.participant_lease_s() == 0) config.set_participant_lease_s(kDefaultDaemonLeaseS);
 }
 
 DaemonConfig parse_config(std::string_view text, const std::string& source) {

@@ -33,6 +33,8 @@ void validate_config(const DaemonConfig& config, const std::string& source);
 inline constexpr double kDefaultRequestsPerSPerClient = 50.0;
 inline constexpr uint32_t kDefaultRequestBurstPerClient = 25;
 inline constexpr uint32_t kDefaultQueuedPerClient = 4;
+inline constexpr double kDefaultReplyMatchTimeoutS = 2.0;
+inline constexpr double kDefaultDaemonLeaseS = 10.0;
 // Sets those fields (parse_config calls it after validate_config).
 void apply_default_limits(DaemonConfig& config);
 

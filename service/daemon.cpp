@@ -3,141 +3,71 @@
 #include <algorithm>
 #include <chrono>
 #include <map>
-#include <set>
 #include <sstream>
 #include <stdexcept>
 
-#include <fastdds/dds/core/status/SubscriptionMatchedStatus.hpp>
-#include <fastdds/dds/domain/DomainParticipant.hpp>
-#include <fastdds/dds/publisher/DataWriter.hpp>
-#include <fastdds/dds/publisher/Publisher.hpp>
-#include <fastdds/dds/publisher/qos/PublisherQos.hpp>
-#include <fastdds/dds/subscriber/DataReader.hpp>
-#include <fastdds/dds/subscriber/DataReaderListener.hpp>
-#include <fastdds/dds/subscriber/SampleInfo.hpp>
-#include <fastdds/dds/subscriber/Subscriber.hpp>
-#include <fastdds/dds/subscriber/qos/SubscriberQos.hpp>
-#include <fastdds/dds/topic/Topic.hpp>
-#include <fastdds/dds/topic/TypeSupport.hpp>
 #include <spdlog/spdlog.h>
 
-#include "bigha/wire/bighaPubSubTypes.h"
-#include "bigha/wire/participant.hpp"
+#include "bigha/wire/bigha.h"
+#include "bigha/wire/identity.hpp"
 #include "bigha/wire/topics.hpp"
 #include "builtin_maps.hpp"
 #include "client_rate_limiter.hpp"
 #include "config_loader.hpp"
+#include "daemon_endpoints.hpp"
 #include "map_store.hpp"
+#include "memory_budget.hpp"
+#include "peer_registry.hpp"
 #include "pool_membership.hpp"
+#include "reply_outbox.hpp"
 #include "request_validation.hpp"
 #include "session_pool.hpp"
 #include "wire_convert.hpp"
 
 namespace bigha::service {
 
-namespace dds = eprosima::fastdds::dds;
 using Clock = std::chrono::steady_clock;
+using Info = EndpointsCallbacks::Info;
 
 namespace {
 
-// Calls `on_sample` for every valid sample a reader holds, on the DDS listener thread.
-template <class Sample>
-class TakeListener : public dds::DataReaderListener {
- public:
-  explicit TakeListener(std::function<void(Sample&&)> on_sample) : on_sample_(std::move(on_sample)) {}
-  void on_data_available(dds::DataReader* reader) override {
-    Sample sample;
-    dds::SampleInfo info;
-    while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
-      if (!info.valid_data) continue;
-      try {
-        on_sample_(std::move(sample));
-      } catch (const std::exception& e) {
-        spdlog::error("{}: {}", reader->get_topicdescription()->get_name(), e.what());
-      }
-      sample = Sample();
-    }
-  }
+DaemonOptions with_default_limits(DaemonOptions o) {
+  apply_default_limits(o.config);
+  return o;
+}
 
- private:
-  std::function<void(Sample&&)> on_sample_;
-};
-
-// The request reader's listener: every request with the writer it came from, and the writers that
-// went away (liveliness lapsed: the client died; unmatched: the client left).
-class RequestListener : public dds::DataReaderListener {
- public:
-  RequestListener(std::function<void(wire::PlanRequest&&, const dds::InstanceHandle_t&)> on_request,
-                  std::function<void(const dds::InstanceHandle_t&, const char*)> on_writer_gone)
-      : on_request_(std::move(on_request)), on_writer_gone_(std::move(on_writer_gone)) {}
-  void on_data_available(dds::DataReader* reader) override {
-    wire::PlanRequest sample;
-    dds::SampleInfo info;
-    while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
-      if (!info.valid_data) continue;
-      try {
-        on_request_(std::move(sample), info.publication_handle);
-      } catch (const std::exception& e) {
-        spdlog::error("{}: {}", reader->get_topicdescription()->get_name(), e.what());
-      }
-      sample = wire::PlanRequest();
-    }
-  }
-  void on_liveliness_changed(dds::DataReader*, const dds::LivelinessChangedStatus& status) override {
-    spdlog::debug("request writers: {} alive ({:+}), {} not alive ({:+})", status.alive_count, status.alive_count_change,
-                  status.not_alive_count, status.not_alive_count_change);
-    if (status.not_alive_count_change > 0) on_writer_gone_(status.last_publication_handle, "its DDS liveliness lapsed");
-  }
-  void on_subscription_matched(dds::DataReader*, const dds::SubscriptionMatchedStatus& status) override {
-    spdlog::debug("request writers matched: {} ({:+})", status.current_count, status.current_count_change);
-    if (status.current_count_change < 0) on_writer_gone_(status.last_publication_handle, "it left the DDS domain");
-  }
-
- private:
-  std::function<void(wire::PlanRequest&&, const dds::InstanceHandle_t&)> on_request_;
-  std::function<void(const dds::InstanceHandle_t&, const char*)> on_writer_gone_;
-};
-
-// Fast CDR throws when a sample does not fit its buffers; report that as a failed write.
-bool write_sample(dds::DataWriter* writer, void* sample) {
-  try {
-    return writer->write(sample);
-  } catch (const std::exception& e) {
-    spdlog::error("{}: {}", writer->get_topic()->get_name(), e.what());
-    return false;
-  }
+MapStoreLimits map_limits(const DaemonConfig& c, const MemoryBudget& memory) {
+  MapStoreLimits l;
+  l.max_maps = c.limits().max_maps();
+  l.max_map_cells = c.limits().max_map_cells();
+  l.max_maps_per_owner = c.limits().max_maps_per_owner();
+  l.max_charged_bytes = memory.maps_bytes;
+  l.max_queued_bytes = memory.intake_queue_bytes;
+  for (const MapOwner& o : c.map_owners()) l.reserved_owners[o.map_id()] = o.owner();
+  return l;
 }
 
 }  // namespace
 
-struct Daemon::Impl : SessionSink {
+struct Daemon::Impl : SessionSink, ReplyWriters {
   DaemonOptions options;
   const std::string name;
+  const bool secure;
   const Clock::time_point started = Clock::now();
+  const MemoryBudget memory;
 
+  std::shared_ptr<wire::RefusalLog> wire_refusals = std::make_shared<wire::RefusalLog>();  // samples beyond a bound
+  wire::RefusalLog refusals;  // requests, cancels and claims refused for who sent them
   MapStore maps;
   PoolMembership membership;
   ClientRateLimiter rate_limiter;
+  PeerRegistry peers;
+  std::unique_ptr<ReplyOutbox> outbox;
   std::unique_ptr<SessionPool> pool;
-
-  wire::ParticipantPtr participant;
-  std::string security_subject;  // secure mode: the subject of the daemon's certificate
-  dds::Publisher* publisher = nullptr;
-  dds::Subscriber* subscriber = nullptr;
-  dds::DataWriter* solution_writer = nullptr;
-  dds::DataWriter* status_writer = nullptr;
-  dds::DataWriter* daemon_status_writer = nullptr;
-  std::vector<dds::DataReader*> readers;
-  std::vector<std::unique_ptr<dds::DataReaderListener>> listeners;
-
-  // Requests not yet ended, by the request writer (one per client) they came from, so that the
-  // requests of a client that died or left are ended at once instead of running to their budget.
-  std::mutex writers_mutex;
-  std::map<dds::InstanceHandle_t, std::set<std::string>> requests_by_writer;
-  std::map<std::string, dds::InstanceHandle_t> writer_of_request;
+  std::unique_ptr<DaemonEndpoints> endpoints;  // made last: its listeners use everything above
 
   std::mutex rate_log_mutex;
-  std::map<std::string, uint64_t> rate_limited;  // refused by the rate limit since the last summary, per client
+  std::map<std::string, uint64_t> rate_limited;  // refused by the rate limit since the last summary, per identity
 
   std::mutex status_mutex;
   std::condition_variable status_cv;
@@ -146,19 +76,21 @@ struct Daemon::Impl : SessionSink {
   std::thread status_thread;
   std::once_flag shutdown_once;
 
-  static DaemonOptions with_default_limits(DaemonOptions o) {
-    apply_default_limits(o.config);
-    return o;
-  }
-
   explicit Impl(DaemonOptions opts)
       : options(with_default_limits(std::move(opts))),
         name(options.config.name()),
-        maps(options.config.limits().max_maps(), options.config.limits().max_map_cells()),
+        secure(!options.security_dir.empty()),
+        memory(plan_memory(options.config, secure)),
+        maps(map_limits(options.config, memory)),
         membership(options.config.name(), options.config.status_period_s()),
         rate_limiter(options.config.limits().max_requests_per_s_per_client(),
-                     options.config.limits().max_request_burst_per_client()) {
+                     options.config.limits().max_request_burst_per_client()),
+        peers(secure, options.config.pool()) {
     for (auto& snapshot : load_builtin_maps(options.config, options.config_dir)) maps.install(std::move(snapshot));
+    ReplyOutbox::Options outbox_options;
+    outbox_options.match_timeout = std::chrono::milliseconds(
+        static_cast<int64_t>(1000 * options.config.limits().reply_match_timeout_s()));
+    outbox = std::make_unique<ReplyOutbox>(*this, outbox_options, [this](const ReplyRoute& r) { on_unmatched(r); });
     pool = std::make_unique<SessionPool>(options.config.slots(), options.config.queue_bound(), *this, PlanFunction{},
                                          options.config.limits().max_queued_per_client(),
                                          options.config.limits().max_running_per_client());
@@ -166,191 +98,160 @@ struct Daemon::Impl : SessionSink {
       const MapSnapshotPtr current = maps.get(map_id);
       return current ? current->version : 0;
     });
-    join_domain();
     maps.set_on_installed([this](const MapInfo&) { request_status_now(); });
     maps.set_on_rejected([this](const MapRejection&) { request_status_now(); });
+    endpoints = std::make_unique<DaemonEndpoints>(endpoints_config(), callbacks(), peers, wire_refusals);
     status_thread = std::thread([this] { status_loop(); });
-    spdlog::info("bighad '{}' serving pool '{}' on DDS domain {}: {} slot(s), queue bound {}, {} map(s)", name,
-                 options.config.pool(), options.domain_id, options.config.slots(), options.config.queue_bound(),
-                 maps.list().size());
+    spdlog::info("bighad '{}' serving pool '{}' on DDS domain {}: {} slot(s), queue bound {}, {} map(s); memory {} MB: "
+                 "{} MB reserved, {} MB for map samples in flight, {} MB per plan, {} MB for maps",
+                 name, options.config.pool(), options.domain_id, options.config.slots(), options.config.queue_bound(),
+                 maps.list().size(), memory.total_bytes / kMiB, memory.reserve_bytes / kMiB, memory.intake_bytes / kMiB,
+                 memory.plan_bytes / kMiB, memory.maps_bytes / kMiB);
   }
 
   ~Impl() override { shutdown("the daemon is shutting down"); }
 
-  template <class PubSubType>
-  dds::Topic* make_topic(const char* topic_name) {
-    dds::TypeSupport type(new PubSubType());
-    if (type.register_type(participant.get()) != ReturnCode_t::RETCODE_OK) {
-      throw std::runtime_error(std::string("cannot register the type of ") + topic_name);
+  EndpointsConfig endpoints_config() const {
+    EndpointsConfig c;
+    c.domain_id = options.domain_id;
+    c.name = name;
+    c.pool = options.config.pool();
+    c.udp_interface = options.udp_interface;
+    c.security_dir = options.security_dir;
+    c.lease_s = options.config.participant_lease_s();
+    c.max_map_cells = static_cast<uint32_t>(options.config.limits().max_map_cells());
+    c.max_maps = options.config.limits().max_maps();
+    return c;
+  }
+
+  EndpointsCallbacks callbacks() {
+    EndpointsCallbacks cb;
+    cb.on_request = [this](wire::PlanRequest&& r, const Info& info) { on_request(r, info); };
+    cb.on_cancel = [this](wire::PlanCancel&& c, const Info& info) { on_cancel(c, info); };
+    cb.on_map = [this](wire::MapUpdate&& m, const Info& info) { on_map(std::move(m), info); };
+    cb.on_daemon_status = [this](wire::DaemonStatus&& s, const Info& info) { on_daemon_status(s, info); };
+    cb.on_participant_gone = [this](const wire::GuidPrefix& p, const std::string& why, const std::vector<std::string>& lost) {
+      on_participant_gone(p, why, lost);
+    };
+    cb.on_match_change = [this] { outbox->wake(); };
+    cb.on_incompatible_writer = [this](const std::string& topic, const std::string& policy) {
+      refusals.refused(topic, "a writer's QoS cannot match this daemon's reader (" + policy + "; docs/WIRE.md lists the QoS)");
+      spdlog::warn("{}: a writer with incompatible {} QoS was found; it cannot match (docs/WIRE.md)", topic, policy);
+    };
+    cb.on_error = [](const std::string& topic, const std::string& what) { spdlog::error("{}: {}", topic, what); };
+    return cb;
+  }
+
+  // ---- input (DDS listener threads): never a DDS write here, answers go to the outbox ----------
+
+  std::optional<ReplyRoute> sender(const Info& info, const std::string& request_id, const char* topic) {
+    std::string why;
+    auto route = peers.route_of(info.publication_handle, request_id, &why);
+    if (!route) {
+      refusals.refused(topic, "sample refused: " + why, wire::participant_identity(wire::participant_of(info.publication_handle)));
+      spdlog::warn("{}: a sample from {} refused: {}", topic, wire::participant_identity(wire::participant_of(info.publication_handle)), why);
     }
-    dds::Topic* topic = participant->create_topic(topic_name, type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
-    if (topic == nullptr) throw std::runtime_error(std::string("cannot create topic ") + topic_name);
-    return topic;
+    return route;
   }
 
-  // In secure mode Fast DDS refuses the endpoints the permissions do not grant.
-  std::runtime_error refused(const char* what, dds::Topic* topic) const {
-    std::string message = std::string("cannot create a ") + what + " of " + topic->get_name();
-    if (!security_subject.empty()) {
-      message += ": the DDS Security permissions of certificate '" + security_subject + "' do not grant it (" +
-                 options.security_dir + "/permissions.p7s must hold the daemon's grant)";
-    }
-    return std::runtime_error(message);
-  }
-
-  dds::DataWriter* make_writer(dds::Topic* topic, wire::TopicKind kind) {
-    dds::DataWriter* w = publisher->create_datawriter(topic, wire::writer_qos(kind));
-    if (w == nullptr) throw refused("writer", topic);
-    return w;
-  }
-
-  void add_reader(dds::Topic* topic, wire::TopicKind kind, std::unique_ptr<dds::DataReaderListener> listener,
-                  const dds::StatusMask& mask) {
-    dds::DataReader* r = subscriber->create_datareader(topic, wire::reader_qos(kind), listener.get(), mask);
-    if (r == nullptr) throw refused("reader", topic);
-    readers.push_back(r);
-    listeners.push_back(std::move(listener));
-  }
-
-  template <class Sample>
-  void make_reader(dds::Topic* topic, wire::TopicKind kind, std::function<void(Sample&&)> on_sample) {
-    add_reader(topic, kind, std::make_unique<TakeListener<Sample>>(std::move(on_sample)), dds::StatusMask::all());
-  }
-
-  void join_domain() {
-    wire::ParticipantConfig pc;
-    pc.domain_id = options.domain_id;
-    pc.name = "bighad/" + name;
-    if (!options.udp_interface.empty()) pc.udp_interface = options.udp_interface;
-    pc.security_dir = options.security_dir;
-    participant = wire::create_participant(pc);
-    if (!options.security_dir.empty()) {
-      security_subject = wire::security_subject(options.security_dir);
-      spdlog::info("secure mode (DDS Security: authenticated, access-controlled, encrypted) as '{}', files in {}",
-                   security_subject, options.security_dir);
-    }
-
-    dds::PublisherQos pub_qos = dds::PUBLISHER_QOS_DEFAULT;
-    pub_qos.partition().push_back(wire::pool_partition(options.config.pool()).c_str());
-    publisher = participant->create_publisher(pub_qos);
-    dds::SubscriberQos sub_qos = dds::SUBSCRIBER_QOS_DEFAULT;
-    sub_qos.partition().push_back(wire::pool_partition(options.config.pool()).c_str());
-    subscriber = participant->create_subscriber(sub_qos);
-    if (publisher == nullptr || subscriber == nullptr) throw std::runtime_error("cannot create a DDS publisher or subscriber");
-
-    dds::Topic* request_topic = make_topic<wire::PlanRequestPubSubType>(wire::kPlanRequestTopic);
-    dds::Topic* cancel_topic = make_topic<wire::PlanCancelPubSubType>(wire::kPlanCancelTopic);
-    dds::Topic* map_topic = make_topic<wire::MapUpdatePubSubType>(wire::kMapUpdateTopic);
-    dds::Topic* solution_topic = make_topic<wire::PlanSolutionPubSubType>(wire::kPlanSolutionTopic);
-    dds::Topic* status_topic = make_topic<wire::PlanStatusPubSubType>(wire::kPlanStatusTopic);
-    dds::Topic* daemon_topic = make_topic<wire::DaemonStatusPubSubType>(wire::kDaemonStatusTopic);
-
-    solution_writer = make_writer(solution_topic, wire::TopicKind::kPlanSolution);
-    status_writer = make_writer(status_topic, wire::TopicKind::kPlanStatus);
-    daemon_status_writer = make_writer(daemon_topic, wire::TopicKind::kDaemonStatus);
-
-    add_reader(request_topic, wire::TopicKind::kPlanRequest,
-               std::make_unique<RequestListener>(
-                   [this](wire::PlanRequest&& r, const dds::InstanceHandle_t& writer) { on_request(r, writer); },
-                   [this](const dds::InstanceHandle_t& writer, const char* why) { on_writer_gone(writer, why); }),
-               dds::StatusMask::all());
-    make_reader<wire::PlanCancel>(cancel_topic, wire::TopicKind::kPlanCancel, [this](wire::PlanCancel&& c) {
-      if (!pool->cancel(c.request_id(), c.client_id())) {
-        spdlog::debug("cancel of request {}: not active here", c.request_id());
-      }
-    });
-    make_reader<wire::MapUpdate>(map_topic, wire::TopicKind::kMapUpdate, [this](wire::MapUpdate&& m) {
-      spdlog::debug("map '{}' version {} received ({})", m.map_id(), m.version(), m.kind() == wire::MAP_PATCH ? "patch" : "full");
-      maps.submit(to_map_update(std::move(m)));
-    });
-    make_reader<wire::DaemonStatus>(daemon_topic, wire::TopicKind::kDaemonStatus,
-                                    [this](wire::DaemonStatus&& s) { membership.heard_from(s.daemon()); });
-  }
-
-  void on_request(const wire::PlanRequest& r, const dds::InstanceHandle_t& writer) {
-    if (!membership.should_take(r.target_daemon())) return;
+  void on_request(const wire::PlanRequest& r, const Info& info) {
+    if (!membership.should_take(r.target_daemon().to_string())) return;
+    auto route = sender(info, r.request_id().to_string(), wire::kPlanRequestTopic);
+    if (!route) return;
     const auto received = Clock::now();
-    // First, before any other work: a flooding client costs one table lookup per request.
-    if (!rate_limiter.admit(r.client_id(), received)) {
+    // First, before any other work: a flooding identity costs one table lookup per request.
+    if (!rate_limiter.admit(route->identity, received)) {
       std::ostringstream why;
-      why << "client '" << r.client_id() << "' sends more than limits.max_requests_per_s_per_client = "
+      why << "'" << route->identity << "' sends more than limits.max_requests_per_s_per_client = "
           << rate_limiter.rate_per_s() << " requests/s (burst " << rate_limiter.burst()
           << "); slow down, or supersede requests with `replaces`";
       // Logged as a summary by the status thread: a flood must not flood the log too.
-      pool->reject(r.request_id(), r.client_id(), wire::OVER_CAPACITY, why.str(), /*log=*/false);
-      {
-        std::lock_guard lock(rate_log_mutex);
-        // Bounded: ids beyond the first 64 of a period are counted together.
-        ++rate_limited[rate_limited.size() < 64 || rate_limited.count(r.client_id()) ? r.client_id() : "<other clients>"];
-      }
+      pool->reject(*route, wire::OVER_CAPACITY, why.str(), /*log=*/false);
+      std::lock_guard lock(rate_log_mutex);
+      // Bounded: identities beyond the first 64 of a period are counted together.
+      ++rate_limited[rate_limited.size() < 64 || rate_limited.count(route->identity) ? route->identity : "<others>"];
       return;
     }
     auto checked = validate_request(r, maps, options.config);
     if (auto* rejection = std::get_if<Rejection>(&checked)) {
-      pool->reject(r.request_id(), r.client_id(), rejection->code, rejection->message);
+      pool->reject(*route, rejection->code, rejection->message);
       return;
     }
     PoolJob job;
-    job.request_id = r.request_id();
-    job.client_id = r.client_id();
-    job.replaces = r.replaces();
+    job.route = std::move(*route);
+    job.replaces = r.replaces().to_string();
     job.request = std::move(std::get<ValidatedRequest>(checked));
+    job.request.options.max_vertices = vertex_cap(memory, job.request.problem.model);
     job.received = received;
-    {
-      std::lock_guard lock(writers_mutex);
-      if (!writer_of_request.count(r.request_id())) {
-        writer_of_request[r.request_id()] = writer;
-        requests_by_writer[writer].insert(r.request_id());
-      }
-    }
-    pool->submit(std::move(job));
-  }
-
-  // A client's request writer is gone: end its requests (CANCELED), freeing their slots.
-  void on_writer_gone(const dds::InstanceHandle_t& writer, const char* why) {
-    std::set<std::string> ids;
-    {
-      std::lock_guard lock(writers_mutex);
-      auto it = requests_by_writer.find(writer);
-      if (it == requests_by_writer.end()) return;
-      ids = std::move(it->second);
-      requests_by_writer.erase(it);
-      for (const auto& id : ids) writer_of_request.erase(id);
-    }
-    for (const auto& id : ids) {
-      if (pool->cancel(id, "", std::string("the client that sent it is gone (") + why + "); ended by the daemon")) {
-        spdlog::warn("request {}: canceled, its client is gone ({})", id, why);
-      }
+    const ReplyRoute route_copy = job.route;
+    if (!pool->submit(std::move(job))) {
+      refusals.refused(wire::kPlanRequestTopic,
+                       "request '" + route_copy.request_id + "' ignored: you already have an active request of this id",
+                       route_copy.identity);
     }
   }
 
-  void forget_request(const std::string& id) {
-    std::lock_guard lock(writers_mutex);
-    auto it = writer_of_request.find(id);
-    if (it == writer_of_request.end()) return;
-    auto w = requests_by_writer.find(it->second);
-    if (w != requests_by_writer.end()) {
-      w->second.erase(id);
-      if (w->second.empty()) requests_by_writer.erase(w);
+  void on_cancel(const wire::PlanCancel& c, const Info& info) {
+    auto route = sender(info, c.request_id().to_string(), wire::kPlanCancelTopic);
+    if (!route || pool->cancel(route->identity, route->request_id)) return;
+    if (pool->active_for_another(route->identity, route->request_id)) {
+      refusals.refused(wire::kPlanCancelTopic, "cancel of request '" + route->request_id + "' refused: it is another identity's",
+                       route->identity);
+      spdlog::warn("cancel of request {} from {} refused: the request is another identity's", route->request_id, route->identity);
+    } else {
+      spdlog::debug("cancel of request {} from {}: no such active request", route->request_id, route->identity);
     }
-    writer_of_request.erase(it);
   }
 
-  // SessionSink: called from listener, pool and search threads.
-  void on_status(const StatusEvent& event) override {
-    wire::PlanStatus sample = to_wire_status(name, event);
-    if (!write_sample(status_writer, &sample)) spdlog::error("request {}: the status could not be written", event.request_id);
-    // A REJECTED for a duplicate id must not forget the running request of that id.
-    const bool terminal = event.status != wire::ACCEPTED && event.status != wire::EXECUTING;
-    if (terminal && !(event.status == wire::REJECTED && event.code == wire::INVALID_REQUEST)) forget_request(event.request_id);
+  void on_map(wire::MapUpdate&& m, const Info& info) {
+    auto route = sender(info, "", wire::kMapUpdateTopic);
+    if (!route) return;
+    spdlog::debug("map '{}' epoch {} version {} from {} ({})", m.map_id().c_str(), m.epoch(), m.version(), route->identity,
+                  m.kind() == wire::MAP_PATCH ? "patch" : "full");
+    maps.submit(to_map_update(std::move(m), route->identity));
   }
 
-  void on_solution(const std::string& request_id, const std::string& client_id, uint32_t sequence, uint64_t map_version,
-                   const PlanSolutionEvent& solution) override {
-    wire::PlanSolution sample = to_wire_solution(name, request_id, client_id, sequence, map_version, solution,
-                                                 options.config.limits().max_path_states());
-    if (!write_sample(solution_writer, &sample)) spdlog::error("request {}: solution {} could not be written", request_id, sequence);
+  void on_daemon_status(const wire::DaemonStatus& s, const Info& info) {
+    const std::string writer = wire::participant_identity(wire::participant_of(info.publication_handle));
+    if (membership.heard_from(s.daemon().to_string(), writer)) return;
+    const std::string who = std::string(s.daemon().c_str()) == name ? "this daemon's own name" : "daemon name '" + std::string(s.daemon()) + "'";
+    refusals.refused(wire::kDaemonStatusTopic, who + " is claimed by a second participant; its statuses are ignored", writer);
+    spdlog::error("{} is claimed by a second participant {}; its statuses are ignored", who, writer);
   }
+
+  // A participant left or its lease expired: its requests end at once instead of running to their budget.
+  void on_participant_gone(const wire::GuidPrefix& participant, const std::string& why, const std::vector<std::string>& lost) {
+    const std::string identity = wire::participant_identity(participant);
+    const std::size_t n = pool->cancel_from(participant, "the client that sent it is gone (" + why + "); ended by the daemon");
+    if (n > 0) spdlog::warn("{}: its client is gone ({}): {} request(s) canceled", identity, why, n);
+    if (!secure) maps.release_owner(identity);
+    for (const auto& gone : lost) outbox->post([this, gone] { endpoints->release_identity(gone); });
+  }
+
+  void on_unmatched(const ReplyRoute& r) {
+    std::ostringstream why;
+    why << "no plan_status reader of the requesting participant (" << r.requester << ") matched this daemon's writer within "
+        << options.config.limits().reply_match_timeout_s() << " s, so no answer could reach it; make the readers before "
+        << "sending requests (docs/WIRE.md)";
+    spdlog::warn("request {} of {}: {}", r.request_id, r.identity, why.str());
+    pool->cancel(r.identity, r.request_id, why.str());
+  }
+
+  // ---- answers: SessionSink (pool and search threads) into the outbox ----------------------------
+
+  void on_status(const StatusEvent& event) override { outbox->status(event.route, to_wire_status(name, event)); }
+
+  void on_solution(const ReplyRoute& route, uint32_t sequence, uint64_t map_version, const PlanSolutionEvent& solution) override {
+    outbox->solution(route, to_wire_solution(name, route, sequence, map_version, solution, options.config.limits().max_path_states()));
+  }
+
+  // ReplyWriters: the outbox's thread writes through the endpoints (absent only while starting).
+  bool status_matched(const ReplyRoute& r) override { return endpoints && endpoints->status_matched(r); }
+  bool solution_matched(const ReplyRoute& r) override { return endpoints && endpoints->solution_matched(r); }
+  bool write_status(const ReplyRoute& r, wire::PlanStatus& s) override { return endpoints && endpoints->write_status(r, s); }
+  bool write_solution(const ReplyRoute& r, wire::PlanSolution& s) override { return endpoints && endpoints->write_solution(r, s); }
+
+  // ---- the daemon's status (its own thread) ------------------------------------------------------
 
   void request_status_now() {
     {
@@ -358,6 +259,10 @@ struct Daemon::Impl : SessionSink {
       status_now = true;
     }
     status_cv.notify_all();
+  }
+
+  uint64_t charged_bytes(const PoolStats& stats, uint64_t maps_bytes) const {
+    return memory.reserve_bytes + memory.intake_bytes + maps_bytes + uint64_t{stats.active} * memory.plan_bytes;
   }
 
   void publish_daemon_status(double expansions_per_s) {
@@ -371,11 +276,14 @@ struct Daemon::Impl : SessionSink {
     s.queued_requests(stats.queued);
     s.requests_total(stats.requests_total);
     for (const auto& m : maps.list()) {
+      if (s.maps().size() >= BIGHA_MAX_MAPS_LISTED) break;
       wire::MapVersion v;
       v.map_id(m.id);
+      v.epoch(m.epoch);
       v.version(m.version);
       v.width(static_cast<uint32_t>(m.width));
       v.height(static_cast<uint32_t>(m.height));
+      v.owner(bounded_text(m.owner, BIGHA_MAX_IDENTITY_LENGTH));
       s.maps().push_back(std::move(v));
     }
     s.expansions_per_s(expansions_per_s);
@@ -383,26 +291,46 @@ struct Daemon::Impl : SessionSink {
     for (const auto& r : maps.recent_rejections()) {
       wire::MapRejection w;
       w.map_id(r.map_id);
+      w.epoch(r.epoch);
       w.version(r.version);
-      w.reason(r.reason.substr(0, 400));
+      w.publisher(bounded_text(r.publisher, BIGHA_MAX_IDENTITY_LENGTH));
+      w.reason(bounded_text(r.reason, BIGHA_MAX_MESSAGE_LENGTH));
       s.map_rejections().push_back(std::move(w));
     }
-    write_sample(daemon_status_writer, &s);
+    const uint64_t maps_bytes = maps.charged_bytes();
+    s.memory_budget_bytes(memory.total_bytes);
+    s.memory_charged_bytes(charged_bytes(stats, maps_bytes));
+    s.maps_charged_bytes(maps_bytes);
+    s.samples_refused(wire_refusals->count());
+    s.solutions_dropped(outbox->solutions_dropped());
+    s.max_map_cells(options.config.limits().max_map_cells());
+    // The most recent refusals of both logs, oldest first.
+    std::vector<wire::RefusalLog::Entry> recent = wire_refusals->recent();
+    for (auto& e : refusals.recent()) recent.push_back(std::move(e));
+    const std::size_t first = recent.size() > BIGHA_MAX_REFUSALS_LISTED ? recent.size() - BIGHA_MAX_REFUSALS_LISTED : 0;
+    for (std::size_t i = first; i < recent.size(); ++i) {
+      wire::PeerRefusal w;
+      w.peer(bounded_text(recent[i].peer, BIGHA_MAX_IDENTITY_LENGTH));
+      w.topic(bounded_text(recent[i].what, BIGHA_MAX_ID_LENGTH));
+      w.reason(bounded_text(recent[i].reason, BIGHA_MAX_MESSAGE_LENGTH));
+      s.refusals().push_back(std::move(w));
+    }
+    if (!endpoints->write_daemon_status(s)) spdlog::error("the daemon status could not be written");
   }
 
-  // Publishes the daemon's status every period and at once after a map was installed.
   void log_rate_limited() {
     std::map<std::string, uint64_t> counts;
     {
       std::lock_guard lock(rate_log_mutex);
       counts.swap(rate_limited);
     }
-    for (const auto& [client, n] : counts) {
-      spdlog::warn("client '{}': {} request(s) REJECTED (OVER_CAPACITY) by limits.max_requests_per_s_per_client = {}/s",
-                   client, n, rate_limiter.rate_per_s());
+    for (const auto& [identity, n] : counts) {
+      spdlog::warn("{}: {} request(s) REJECTED (OVER_CAPACITY) by limits.max_requests_per_s_per_client = {}/s", identity, n,
+                   rate_limiter.rate_per_s());
     }
   }
 
+  // Publishes the daemon's status every period and at once after a map was installed or refused.
   void status_loop() {
     const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.config.status_period_s()));
     const auto tick = std::min<Clock::duration>(period, std::chrono::milliseconds(250));
@@ -423,7 +351,11 @@ struct Daemon::Impl : SessionSink {
           last_expansions = total;
           last_time = now;
         }
-        publish_daemon_status(expansions_per_s);
+        try {
+          publish_daemon_status(expansions_per_s);
+        } catch (const std::exception& e) {
+          spdlog::error("daemon status: {}", e.what());
+        }
       }
       log_rate_limited();
       lock.lock();
@@ -435,7 +367,7 @@ struct Daemon::Impl : SessionSink {
     std::call_once(shutdown_once, [&] {
       spdlog::info("bighad '{}' shutting down: {}", name, message);
       // Stop taking input first, so nothing new starts while running requests are aborted.
-      for (auto* r : readers) r->set_listener(nullptr);
+      endpoints->stop_input();
       maps.stop();
       pool->shutdown(message);
       {
@@ -445,10 +377,10 @@ struct Daemon::Impl : SessionSink {
       status_cv.notify_all();
       if (status_thread.joinable()) status_thread.join();
       // Let the final statuses reach the clients before the writers go away.
-      const eprosima::fastrtps::Duration_t ack_timeout(1, 0);
-      status_writer->wait_for_acknowledgments(ack_timeout);
-      solution_writer->wait_for_acknowledgments(ack_timeout);
-      participant.reset();
+      outbox->drain(std::chrono::seconds(1));
+      endpoints->wait_for_acknowledgments(1.0);
+      outbox->stop();
+      endpoints->close();
       spdlog::info("bighad '{}' stopped", name);
     });
   }

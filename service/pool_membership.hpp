@@ -20,8 +20,12 @@ namespace bigha::service {
 class PoolMembership {
  public:
   PoolMembership(std::string self, double status_period_s);
-  // A daemon_status sample from `daemon` (ourselves included) arrived now.
-  void heard_from(const std::string& daemon);
+  // A daemon_status sample from `daemon` (ourselves included), written by the participant
+  // `participant`, arrived now. A name belongs to the participant that claimed it first while that
+  // one stays live: returns false (and ignores the sample) when another participant claims it.
+  // Names not heard of for six status periods are forgotten, and at most kMaxNames are kept.
+  bool heard_from(const std::string& daemon, const std::string& participant);
+  static constexpr std::size_t kMaxNames = 256;
   // A daemon's status writer is gone.
   void lost(const std::string& daemon);
   // Whether this daemon takes a request addressed to target_daemon.
@@ -33,7 +37,12 @@ class PoolMembership {
   const std::string self_;
   const Clock::duration alive_for_;
   std::mutex mutex_;
-  std::map<std::string, Clock::time_point> last_heard_;
+  struct Heard {
+    Clock::time_point at;
+    std::string participant;
+  };
+  void prune_locked(Clock::time_point now);
+  std::map<std::string, Heard> last_heard_;
 };
 
 }  // namespace bigha::service

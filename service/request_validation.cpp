@@ -1,5 +1,6 @@
 #include "request_validation.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -46,20 +47,23 @@ bool pose_free(const FastCollisionChecker& checker, const std::string& model, co
 std::variant<ValidatedRequest, Rejection> validate_request(const wire::PlanRequest& r, const MapStore& maps,
                                                           const DaemonConfig& config) {
   const Limits& limits = config.limits();
-  if (auto bad = check_id("request_id", r.request_id(), limits.max_id_length(), true)) return *bad;
-  if (auto bad = check_id("client_id", r.client_id(), limits.max_id_length(), false)) return *bad;
-  if (auto bad = check_id("map_id", r.map_id(), limits.max_id_length(), true)) return *bad;
-  if (auto bad = check_id("replaces", r.replaces(), limits.max_id_length(), false)) return *bad;
-  if (r.replaces() == r.request_id()) return reject(wire::INVALID_REQUEST, "a request cannot replace itself");
+  const std::string request_id = r.request_id().to_string(), map_id = r.map_id().to_string(), model = r.model().to_string(),
+                    replaces = r.replaces().to_string();
+  // The wire already bounds every id (bigha.idl); a configuration may only lower the bound.
+  const uint32_t max_id = std::min<uint32_t>(limits.max_id_length(), BIGHA_MAX_ID_LENGTH);
+  if (auto bad = check_id("request_id", request_id, max_id, true)) return *bad;
+  if (auto bad = check_id("map_id", map_id, max_id, true)) return *bad;
+  if (auto bad = check_id("replaces", replaces, max_id, false)) return *bad;
+  if (replaces == request_id) return reject(wire::INVALID_REQUEST, "a request cannot replace itself");
 
-  const int dim = model_state_dim(r.model());
+  const int dim = model_state_dim(model);
   if (dim <= 0) {
     std::string known;
     for (const auto& name : model_names()) known += (known.empty() ? "" : ", ") + name;
-    return reject(wire::UNKNOWN_MODEL, "unknown model '" + r.model() + "'; known models: " + known);
+    return reject(wire::UNKNOWN_MODEL, "unknown model '" + model + "'; known models: " + known);
   }
   if (static_cast<int>(r.start().size()) != dim || static_cast<int>(r.goal().size()) != dim) {
-    return reject(wire::INVALID_REQUEST, "model " + r.model() + " needs states of " + std::to_string(dim) +
+    return reject(wire::INVALID_REQUEST, "model " + model + " needs states of " + std::to_string(dim) +
                                              " numbers; start has " + std::to_string(r.start().size()) + ", goal has " +
                                              std::to_string(r.goal().size()));
   }
@@ -68,7 +72,7 @@ std::variant<ValidatedRequest, Rejection> validate_request(const wire::PlanReque
 
   ValidatedRequest out;
   PlanProblem& p = out.problem;
-  p.model = r.model();
+  p.model = model;
   p.start = r.start();
   p.goal = r.goal();
   const auto& tol = r.tolerance();
@@ -127,21 +131,21 @@ std::variant<ValidatedRequest, Rejection> validate_request(const wire::PlanReque
     return reject(wire::INVALID_REQUEST, "the request has no budget: give max expansions or a deadline");
   }
 
-  out.map = maps.get(r.map_id());
+  out.map = maps.get(map_id);
   if (!out.map) {
     std::string held;
     for (const auto& m : maps.list()) held += (held.empty() ? "" : ", ") + m.id;
-    return reject(wire::UNKNOWN_MAP, "this daemon holds no map '" + r.map_id() + "' (it holds: " +
+    return reject(wire::UNKNOWN_MAP, "this daemon holds no map '" + map_id + "' (it holds: " +
                                          (held.empty() ? "none" : held) + "); publish it first with `bigha map publish`");
   }
   if (out.map->version < r.min_map_version()) {
-    return reject(wire::STALE_MAP, "map '" + r.map_id() + "' is at version " + std::to_string(out.map->version) +
+    return reject(wire::STALE_MAP, "map '" + map_id + "' is at version " + std::to_string(out.map->version) +
                                        ", older than the requested minimum " + std::to_string(r.min_map_version()));
   }
   const GridMap& grid = out.map->grid;
   auto where = [&](const std::vector<double>& s) {
     std::ostringstream m;
-    m << state_text(s) << " lies outside map '" << r.map_id() << "' (x in [" << grid.origin_x_m << ", "
+    m << state_text(s) << " lies outside map '" << map_id << "' (x in [" << grid.origin_x_m << ", "
       << grid.origin_x_m + grid.width_m() << "), y in [" << grid.origin_y_m << ", " << grid.origin_y_m + grid.height_m()
       << ") metres)";
     return m.str();
@@ -151,11 +155,11 @@ std::variant<ValidatedRequest, Rejection> validate_request(const wire::PlanReque
   const FastCollisionChecker checker(out.map, p.footprint);
   if (!pose_free(checker, p.model, p.start)) {
     return reject(wire::START_IN_COLLISION, "start " + state_text(p.start) + ": the vehicle footprint touches an obstacle of map '" +
-                                                r.map_id() + "' version " + std::to_string(out.map->version));
+                                                map_id + "' version " + std::to_string(out.map->version));
   }
   if (!pose_free(checker, p.model, p.goal)) {
     return reject(wire::GOAL_IN_COLLISION, "goal " + state_text(p.goal) + ": the vehicle footprint touches an obstacle of map '" +
-                                               r.map_id() + "' version " + std::to_string(out.map->version));
+                                               map_id + "' version " + std::to_string(out.map->version));
   }
   if (std::string message = validate_problem(*out.map, p, o); !message.empty()) {
     return reject(wire::INVALID_REQUEST, message);

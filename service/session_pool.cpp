@@ -42,23 +42,22 @@ SessionPool::SessionPool(uint32_t slots, uint32_t queue_bound, SessionSink& sink
 
 SessionPool::~SessionPool() { shutdown("the daemon is shutting down"); }
 
-void SessionPool::publish_status(Session& s, wire::StatusKind status) {
+void SessionPool::publish_status(Session& s, wire::StatusKind status, std::string message) {
   StatusEvent e;
-  e.request_id = s.job.request_id;
-  e.client_id = s.job.client_id;
+  e.route = s.job.route;
   e.status = status;
+  e.message = std::move(message);
   e.map_version = s.job.request.map ? s.job.request.map->version : 0;
   if (s.job.request.map) e.map_id = s.job.request.map->id;
   std::lock_guard lock(s.mutex);
   if (s.terminal) return;
-  spdlog::info("request {} {} (client {}, map '{}' v{})", e.request_id, status_name(status), e.client_id,
-               s.job.request.map ? s.job.request.map->id : "", e.map_version);
+  spdlog::info("request {} {} ({}, map '{}' v{}){}{}", e.route.request_id, status_name(status), e.route.identity,
+               s.job.request.map ? s.job.request.map->id : "", e.map_version, e.message.empty() ? "" : ": ", e.message);
   sink_.on_status(e);
 }
 
 bool SessionPool::finish(Session& s, StatusEvent e) {
-  e.request_id = s.job.request_id;
-  e.client_id = s.job.client_id;
+  e.route = s.job.route;
   e.map_version = s.job.request.map ? s.job.request.map->version : 0;
   if (s.job.request.map) e.map_id = s.job.request.map->id;
   e.total_ms = ms_since(s.job.received);
@@ -77,76 +76,81 @@ bool SessionPool::finish(Session& s, StatusEvent e) {
   e.solutions = s.published;
   if (e.best_cost == 0) e.best_cost = s.best_cost;
   if (e.code == wire::ERROR_NONE) {
-    spdlog::info("request {} {} after {:.1f} ms: {} solution(s), best cost {:.3f}{}{}", e.request_id,
+    spdlog::info("request {} {} after {:.1f} ms: {} solution(s), best cost {:.3f}{}{}", e.route.request_id,
                  status_name(e.status), e.total_ms, e.solutions, e.best_cost, e.message.empty() ? "" : "; ",
                  e.message);
   } else {
-    spdlog::info("request {} {} (error {}) after {:.1f} ms: {}", e.request_id, status_name(e.status),
+    spdlog::info("request {} {} (error {}) after {:.1f} ms: {}", e.route.request_id, status_name(e.status),
                  static_cast<int>(e.code), e.total_ms, e.message);
   }
   sink_.on_status(e);
   return true;
 }
 
-void SessionPool::reject(const std::string& request_id, const std::string& client_id, wire::ErrorCode code,
-                         std::string message, bool log) {
+void SessionPool::reject(const ReplyRoute& route, wire::ErrorCode code, std::string message, bool log) {
   {
     std::lock_guard lock(mutex_);
     ++requests_total_;
   }
   StatusEvent e;
-  e.request_id = request_id;
-  e.client_id = client_id;
+  e.route = route;
   e.status = wire::REJECTED;
   e.code = code;
   e.message = std::move(message);
-  if (log) spdlog::info("request {} REJECTED (error {}): {}", request_id, static_cast<int>(code), e.message);
+  if (log) spdlog::info("request {} REJECTED ({}, error {}): {}", route.request_id, route.identity, static_cast<int>(code), e.message);
   sink_.on_status(e);
 }
 
-void SessionPool::submit(PoolJob job) {
+bool SessionPool::submit(PoolJob job) {
   auto session = std::make_shared<Session>();
   session->job = std::move(job);
-  const std::string id = session->job.request_id;
+  const ReplyRoute& route = session->job.route;
+  const std::string& id = route.request_id;
+  const std::string& client = route.identity;
   std::shared_ptr<Session> replaced;
+  std::string accepted_note;
   {
     std::unique_lock lock(mutex_);
     if (stopping_) {
       lock.unlock();
-      reject(id, session->job.client_id, wire::INTERNAL,
-             "the daemon is shutting down");
-      return;
+      reject(route, wire::INTERNAL, "the daemon is shutting down");
+      return true;
     }
-    if (active_.count(id)) {
+    if (active_.count({client, id})) {
+      ++duplicates_;
       lock.unlock();
-      reject(id, session->job.client_id, wire::INVALID_REQUEST, "request id '" + id + "' is already in use");
-      return;
+      spdlog::warn("request {} of {} ignored: that identity already has an active request of this id", id, client);
+      return false;
     }
     if (!session->job.replaces.empty()) {
-      auto it = active_.find(session->job.replaces);
-      if (it != active_.end() && it->second->job.client_id == session->job.client_id) replaced = it->second;
+      auto it = active_.find({client, session->job.replaces});
+      if (it != active_.end()) {
+        replaced = it->second;
+      } else {
+        accepted_note = "replaces names no active request '" + session->job.replaces + "' of yours; planned as a new request";
+      }
     }
     // Queued jobs a worker has not picked up yet count against the slots first, then the queue.
     if (!replaced && running_ + queue_.size() >= static_cast<std::size_t>(slots_) + queue_bound_) {
       lock.unlock();
-      reject(id, session->job.client_id, wire::OVER_CAPACITY,
+      reject(route, wire::OVER_CAPACITY,
              "all " + std::to_string(slots_) + " planning slots are busy and " + std::to_string(queue_bound_) +
                  " requests are queued; retry later or raise slots / queue_bound in the daemon's configuration");
-      return;
+      return true;
     }
-    if (!replaced && queued_of_client_locked(session->job.client_id) >= max_queued_per_client_) {
+    if (!replaced && queued_of_client_locked(client) >= max_queued_per_client_) {
       lock.unlock();
-      reject(id, session->job.client_id, wire::OVER_CAPACITY,
-             "client '" + session->job.client_id + "' already has " + std::to_string(max_queued_per_client_) +
+      reject(route, wire::OVER_CAPACITY,
+             "'" + client + "' already has " + std::to_string(max_queued_per_client_) +
                  " requests waiting for a slot (limits.max_queued_per_client); send `replaces` to supersede one, "
                  "or wait for them");
-      return;
+      return true;
     }
     ++requests_total_;
-    active_[id] = session;
+    active_[{client, id}] = session;
     if (replaced) {
       // The old request's slot (or queue place) goes to its replacement: ahead of the queue.
-      active_.erase(replaced->job.request_id);
+      active_.erase({client, replaced->job.route.request_id});
       for (auto q = queue_.begin(); q != queue_.end(); ++q) {
         if (*q == replaced) {
           queue_.erase(q);
@@ -158,7 +162,7 @@ void SessionPool::submit(PoolJob job) {
       queue_.push_back(session);
     }
     // ACCEPTED goes out before a worker can publish EXECUTING.
-    publish_status(*session, wire::ACCEPTED);
+    publish_status(*session, wire::ACCEPTED, accepted_note);
   }
   if (replaced) {
     replaced->stop.store(true);
@@ -168,16 +172,25 @@ void SessionPool::submit(PoolJob job) {
     finish(*replaced, e);
   }
   cv_.notify_one();
+  return true;
 }
 
-bool SessionPool::cancel(const std::string& request_id, const std::string& client_id, const std::string& message) {
+bool SessionPool::cancel(const std::string& identity, const std::string& request_id, const std::string& message) {
   std::shared_ptr<Session> session;
   {
     std::lock_guard lock(mutex_);
-    auto it = active_.find(request_id);
+    auto it = active_.find({identity, request_id});
     if (it == active_.end()) return false;
-    if (!client_id.empty() && !it->second->job.client_id.empty() && it->second->job.client_id != client_id) return false;
     session = it->second;
+  }
+  return cancel_session(session, message);
+}
+
+bool SessionPool::cancel_session(const std::shared_ptr<Session>& session, const std::string& message) {
+  {
+    std::lock_guard lock(mutex_);
+    auto it = active_.find({session->job.route.identity, session->job.route.request_id});
+    if (it == active_.end() || it->second != session) return false;
     active_.erase(it);
     for (auto q = queue_.begin(); q != queue_.end(); ++q) {
       if (*q == session) {
@@ -185,7 +198,7 @@ bool SessionPool::cancel(const std::string& request_id, const std::string& clien
         break;
       }
     }
-    const std::string& client = session->job.client_id;
+    const std::string& client = session->job.route.identity;
     if (!running_by_client_.count(client) && queued_of_client_locked(client) == 0) last_start_of_client_.erase(client);
   }
   session->stop.store(true);
@@ -194,6 +207,34 @@ bool SessionPool::cancel(const std::string& request_id, const std::string& clien
   e.message = message;
   finish(*session, e);
   return true;
+}
+
+bool SessionPool::active_for_another(const std::string& identity, const std::string& request_id) const {
+  std::lock_guard lock(mutex_);
+  for (const auto& [key, session] : active_) {
+    if (key.second == request_id && key.first != identity) return true;
+  }
+  return false;
+}
+
+std::size_t SessionPool::cancel_from(const wire::GuidPrefix& participant, const std::string& message) {
+  std::vector<std::shared_ptr<Session>> sessions;
+  {
+    std::lock_guard lock(mutex_);
+    for (const auto& [key, session] : active_) {
+      if (session->job.route.participant == participant) sessions.push_back(session);
+    }
+  }
+  std::size_t n = 0;
+  for (const auto& s : sessions) n += cancel_session(s, message) ? 1 : 0;
+  return n;
+}
+
+std::size_t SessionPool::active_from(const wire::GuidPrefix& participant) const {
+  std::lock_guard lock(mutex_);
+  std::size_t n = 0;
+  for (const auto& [key, session] : active_) n += session->job.route.participant == participant ? 1 : 0;
+  return n;
 }
 
 void SessionPool::shutdown(const std::string& message) {
@@ -228,13 +269,14 @@ PoolStats SessionPool::stats() const {
   s.active = running_;
   s.queued = static_cast<uint32_t>(queue_.size());
   s.requests_total = requests_total_;
+  s.duplicates = duplicates_;
   s.expansions_total = expansions_total_.load();
   return s;
 }
 
-uint32_t SessionPool::queued_of_client_locked(const std::string& client_id) const {
+uint32_t SessionPool::queued_of_client_locked(const std::string& identity) const {
   uint32_t n = 0;
-  for (const auto& q : queue_) n += q->job.client_id == client_id ? 1 : 0;
+  for (const auto& q : queue_) n += q->job.route.identity == identity ? 1 : 0;
   return n;
 }
 
@@ -244,7 +286,7 @@ std::shared_ptr<SessionPool::Session> SessionPool::take_next_locked() {
   auto best = queue_.end();
   std::pair<uint32_t, uint64_t> best_key{UINT32_MAX, UINT64_MAX};
   for (auto q = queue_.begin(); q != queue_.end(); ++q) {
-    const std::string& client = (*q)->job.client_id;
+    const std::string& client = (*q)->job.route.identity;
     auto r = running_by_client_.find(client);
     auto l = last_start_of_client_.find(client);
     const std::pair<uint32_t, uint64_t> key{r == running_by_client_.end() ? 0 : r->second,
@@ -257,7 +299,7 @@ std::shared_ptr<SessionPool::Session> SessionPool::take_next_locked() {
   if (best == queue_.end()) return nullptr;
   std::shared_ptr<Session> session = *best;
   queue_.erase(best);
-  last_start_of_client_[session->job.client_id] = ++starts_;
+  last_start_of_client_[session->job.route.identity] = ++starts_;
   return session;
 }
 
@@ -267,7 +309,7 @@ void SessionPool::worker_loop() {
     std::shared_ptr<Session> session;
     cv_.wait(lock, [&] { return stopping_ || (!queue_.empty() && (session = take_next_locked()) != nullptr); });
     if (stopping_) return;  // checked first in the predicate: nothing was taken
-    const std::string client = session->job.client_id;
+    const std::string client = session->job.route.identity;
     ++running_;
     ++running_by_client_[client];
     lock.unlock();
@@ -281,7 +323,7 @@ void SessionPool::worker_loop() {
     }
     // This client's waiting jobs may have become eligible for another worker.
     if (!queue_.empty()) cv_.notify_all();
-    auto it = active_.find(session->job.request_id);
+    auto it = active_.find({client, session->job.route.request_id});
     if (it != active_.end() && it->second == session) active_.erase(it);
   }
 }
@@ -295,7 +337,7 @@ void SessionPool::run(const std::shared_ptr<Session>& session) {
     std::lock_guard lock(s.mutex);
     if (s.terminal) return;
     s.best_cost = event.cost;
-    sink_.on_solution(s.job.request_id, s.job.client_id, s.published, map_version, event);
+    sink_.on_solution(s.job.route, s.published, map_version, event);
     ++s.published;
   };
   StatusEvent e;

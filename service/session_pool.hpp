@@ -19,20 +19,21 @@
 
 #include "bigha/core/planner.hpp"
 #include "bigha/wire/bigha.h"
+#include "reply_route.hpp"
 #include "request_validation.hpp"
 
 namespace bigha::service {
 
 struct StatusEvent {
-  std::string request_id;
-  std::string client_id;
+  ReplyRoute route;    // the request and where its answers go
   std::string map_id;  // the map the request plans on (empty when rejected before validation)
   wire::StatusKind status = wire::ACCEPTED;
   wire::ErrorCode code = wire::ERROR_NONE;
   std::string message;
   uint64_t map_version = 0;
   // Final statistics (terminal statuses only).
-  uint32_t solutions = 0;  // solutions published for this request
+  uint32_t solutions = 0;  // solutions found for this request
+  uint32_t solutions_dropped = 0;  // of those, dropped by the outbox (filled in where it drops them)
   double best_cost = 0;
   uint64_t expansions_forward = 0, expansions_backward = 0, vertices = 0;
   double planning_ms = 0, total_ms = 0;
@@ -44,8 +45,8 @@ class SessionSink {
  public:
   virtual ~SessionSink() = default;
   virtual void on_status(const StatusEvent& event) = 0;
-  virtual void on_solution(const std::string& request_id, const std::string& client_id, uint32_t sequence,
-                           uint64_t map_version, const PlanSolutionEvent& solution) = 0;
+  virtual void on_solution(const ReplyRoute& route, uint32_t sequence, uint64_t map_version,
+                           const PlanSolutionEvent& solution) = 0;
 };
 
 // The planning call, replaceable in tests.
@@ -54,9 +55,8 @@ using PlanFunction = std::function<PlanResult(const MapSnapshotPtr&, const PlanP
                                               const std::atomic<bool>*)>;
 
 struct PoolJob {
-  std::string request_id;
-  std::string client_id;
-  std::string replaces;
+  ReplyRoute route;      // request id and requester; requests are keyed by (route.identity, route.request_id)
+  std::string replaces;  // a request of the same identity
   ValidatedRequest request;
   std::chrono::steady_clock::time_point received;
 };
@@ -67,14 +67,17 @@ struct PoolStats {
   uint32_t queued = 0;
   uint64_t requests_total = 0;     // accepted or rejected by the pool since start
   uint64_t expansions_total = 0;   // of finished requests
+  uint64_t duplicates = 0;         // requests ignored: their identity already had an active request of that id
 };
 
-// Scheduling: a free slot takes the queued job whose client runs the fewest jobs at that moment;
-// among those, the client whose last job started longest ago (or never), then the oldest job of
-// that client (a replacement takes its predecessor's place at the head). Clients are served in
-// turn, so one that floods the queue waits behind every other client's next job; with
-// `max_queued_per_client` it cannot fill the queue either, and with `max_running_per_client` below
-// the number of slots it cannot hold every slot: another client's request always finds one free.
+// Requests belong to identities (reply_route.hpp): request ids are unique per identity, and only
+// the same identity cancels or replaces its requests. Scheduling: a free slot takes the queued job
+// whose identity runs the fewest jobs at that moment; among those, the identity whose last job
+// started longest ago (or never), then the oldest job of that identity (a replacement takes its
+// predecessor's place at the head). Identities are served in turn, so one that floods the queue
+// waits behind every other identity's next job; with `max_queued_per_client` it cannot fill the
+// queue either, and with `max_running_per_client` below the number of slots it cannot hold every
+// slot: another identity's request always finds one free.
 class SessionPool {
  public:
   SessionPool(uint32_t slots, uint32_t queue_bound, SessionSink& sink, PlanFunction plan_function = {},
@@ -84,18 +87,26 @@ class SessionPool {
   SessionPool& operator=(const SessionPool&) = delete;
 
   // Publishes ACCEPTED and runs or queues the job, or publishes REJECTED (OVER_CAPACITY when the
-  // slots and the queue are full or the client already has max_queued_per_client jobs waiting, or
-  // INVALID_REQUEST for a request id already in use). A job that replaces a request of the same
-  // client cancels it (CANCELED) and takes its place ahead of the queue.
-  void submit(PoolJob job);
+  // slots and the queue are full or the identity already has max_queued_per_client jobs waiting).
+  // A job whose identity already has an active request of that id is ignored (counted in
+  // PoolStats::duplicates): answering it would give that request a second terminal status. A job
+  // that replaces a request of the same identity cancels it (CANCELED) and takes its place ahead of
+  // the queue; one whose `replaces` names no active request of its identity runs as a new request,
+  // and its ACCEPTED says so. Returns false for an ignored duplicate.
+  bool submit(PoolJob job);
   // Publishes a rejection of a request that never reached the pool (failed validation).
   // With log = false the caller logs (the daemon summarises rate-limit refusals).
-  void reject(const std::string& request_id, const std::string& client_id, wire::ErrorCode code, std::string message,
-              bool log = true);
-  // Cancels a queued or running request: CANCELED at once; the search stops within about a millisecond.
-  // Returns false when no such request is active (or it belongs to another client).
-  bool cancel(const std::string& request_id, const std::string& client_id,
+  void reject(const ReplyRoute& route, wire::ErrorCode code, std::string message, bool log = true);
+  // Cancels a queued or running request of `identity`: CANCELED at once; the search stops within
+  // about a millisecond. Returns false when that identity has no such active request.
+  bool cancel(const std::string& identity, const std::string& request_id,
               const std::string& message = "canceled by the client");
+  // Whether an identity other than `identity` has an active request of that id.
+  bool active_for_another(const std::string& identity, const std::string& request_id) const;
+  // Cancels every request sent by `participant` (its client is gone); returns how many.
+  std::size_t cancel_from(const wire::GuidPrefix& participant, const std::string& message);
+  // The requests still active (queued or running) of one participant.
+  std::size_t active_from(const wire::GuidPrefix& participant) const;
   // Ends every request as ABORTED with `message` and joins the slots. Idempotent.
   void shutdown(const std::string& message);
 
@@ -111,11 +122,13 @@ class SessionPool {
   void run(const std::shared_ptr<Session>& session);
   // First terminal status wins; returns false when the session had already ended.
   bool finish(Session& session, StatusEvent event);
-  void publish_status(Session& session, wire::StatusKind status);
+  void publish_status(Session& session, wire::StatusKind status, std::string message = {});
   // Under mutex_: removes and returns the job the next free slot runs (see the class comment), or
   // null when every queued job's client already runs max_running_per_client jobs.
   std::shared_ptr<Session> take_next_locked();
-  uint32_t queued_of_client_locked(const std::string& client_id) const;
+  uint32_t queued_of_client_locked(const std::string& identity) const;
+  bool cancel_session(const std::shared_ptr<Session>& session, const std::string& message);
+  using Key = std::pair<std::string, std::string>;  // (identity, request id)
 
   SessionSink& sink_;
   PlanFunction plan_;
@@ -128,12 +141,13 @@ class SessionPool {
   mutable std::mutex mutex_;
   std::condition_variable cv_;
   std::deque<std::shared_ptr<Session>> queue_;
-  std::map<std::string, std::shared_ptr<Session>> active_;  // queued or running, by request id
+  std::map<Key, std::shared_ptr<Session>> active_;  // queued or running
   uint32_t running_ = 0;
-  std::map<std::string, uint32_t> running_by_client_;  // clients with at least one running job
-  std::map<std::string, uint64_t> last_start_of_client_;  // clients with a running or queued job: when one last started
+  std::map<std::string, uint32_t> running_by_client_;  // identities with at least one running job
+  std::map<std::string, uint64_t> last_start_of_client_;  // identities with a running or queued job: when one last started
   uint64_t starts_ = 0;
   uint64_t requests_total_ = 0;
+  uint64_t duplicates_ = 0;
   std::atomic<uint64_t> expansions_total_{0};
   bool stopping_ = false;
   std::vector<std::thread> workers_;

@@ -4,9 +4,18 @@
 
 namespace bigha::service {
 
-MapUpdateData to_map_update(wire::MapUpdate&& s) {
+std::string bounded_text(const std::string& text, std::size_t max_bytes) {
+  if (text.size() <= max_bytes) return text;
+  std::size_t end = max_bytes >= 3 ? max_bytes - 3 : 0;
+  while (end > 0 && (static_cast<unsigned char>(text[end]) & 0xC0) == 0x80) --end;  // a continuation byte
+  return text.substr(0, end) + (max_bytes >= 3 ? "..." : "");
+}
+
+MapUpdateData to_map_update(wire::MapUpdate&& s, const std::string& publisher) {
   MapUpdateData u;
   u.map_id = s.map_id();
+  u.publisher = publisher;
+  u.epoch = s.epoch();
   u.version = s.version();
   u.is_patch = s.kind() == wire::MAP_PATCH;
   u.base_version = s.base_version();
@@ -22,17 +31,16 @@ MapUpdateData to_map_update(wire::MapUpdate&& s) {
   return u;
 }
 
-wire::PlanSolution to_wire_solution(const std::string& daemon, const std::string& request_id,
-                                    const std::string& client_id, uint32_t sequence, uint64_t map_version,
-                                    const PlanSolutionEvent& e, uint32_t max_path_states) {
+wire::PlanSolution to_wire_solution(const std::string& daemon, const ReplyRoute& route, uint32_t sequence,
+                                    uint64_t map_version, const PlanSolutionEvent& e, uint32_t max_path_states) {
   wire::PlanSolution s;
-  s.request_id(request_id);
-  s.client_id(client_id);
+  s.request_id(route.request_id);
+  s.requester(route.requester);
   s.daemon(daemon);
   s.sequence_number(sequence);
   s.cost(e.cost);
   const std::size_t n = e.path.size();
-  const std::size_t keep = std::min<std::size_t>(n, std::max<uint32_t>(max_path_states, 2));
+  const std::size_t keep = std::min<std::size_t>({n, std::max<uint32_t>(max_path_states, 2), BIGHA_MAX_PATH_STATES});
   s.path().reserve(keep);
   for (std::size_t k = 0; k < keep; ++k) {
     const std::size_t i = keep <= 1 ? 0 : (k * (n - 1)) / (keep - 1);
@@ -58,15 +66,16 @@ wire::PlanSolution to_wire_solution(const std::string& daemon, const std::string
 
 wire::PlanStatus to_wire_status(const std::string& daemon, const StatusEvent& e) {
   wire::PlanStatus s;
-  s.request_id(e.request_id);
-  s.client_id(e.client_id);
+  s.request_id(e.route.request_id);
+  s.requester(e.route.requester);
   s.daemon(daemon);
   s.status(e.status);
   s.error_code(e.code);
-  s.message(e.message);
+  s.message(bounded_text(e.message, BIGHA_MAX_MESSAGE_LENGTH));
   s.map_version(e.map_version);
   wire::PlanStatistics st;
   st.solutions(e.solutions);
+  st.solutions_dropped(e.solutions_dropped);
   st.best_cost(e.best_cost);
   st.expansions_forward(e.expansions_forward);
   st.expansions_backward(e.expansions_backward);

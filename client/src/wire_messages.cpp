@@ -2,10 +2,9 @@
 
 namespace bigha::client_detail {
 
-wire::PlanRequest to_wire_request(const PlanRequest& r, const std::string& client_id, const std::string& target_daemon) {
+wire::PlanRequest to_wire_request(const PlanRequest& r, const std::string& target_daemon) {
   wire::PlanRequest w;
   w.request_id(r.request_id);
-  w.client_id(client_id);
   w.target_daemon(target_daemon);
   w.model(r.problem.model);
   w.start(r.problem.start);
@@ -36,9 +35,10 @@ wire::PlanRequest to_wire_request(const PlanRequest& r, const std::string& clien
   return w;
 }
 
-wire::MapUpdate to_wire_full_map(const std::string& map_id, uint64_t version, const GridMap& m) {
+wire::MapUpdate to_wire_full_map(const std::string& map_id, uint32_t epoch, uint64_t version, const GridMap& m) {
   wire::MapUpdate u;
   u.map_id(map_id);
+  u.epoch(epoch);
   u.version(version);
   u.kind(wire::MAP_FULL);
   u.resolution_m(m.resolution_m);
@@ -51,9 +51,9 @@ wire::MapUpdate to_wire_full_map(const std::string& map_id, uint64_t version, co
   return u;
 }
 
-wire::MapUpdate to_wire_patch(const std::string& map_id, uint64_t version, uint64_t base_version, int col, int row,
-                              const GridMap& patch) {
-  wire::MapUpdate u = to_wire_full_map(map_id, version, patch);
+wire::MapUpdate to_wire_patch(const std::string& map_id, uint32_t epoch, uint64_t version, uint64_t base_version, int col,
+                              int row, const GridMap& patch) {
+  wire::MapUpdate u = to_wire_full_map(map_id, epoch, version, patch);
   u.kind(wire::MAP_PATCH);
   u.base_version(base_version);
   u.patch_col(static_cast<uint32_t>(col));
@@ -63,8 +63,8 @@ wire::MapUpdate to_wire_patch(const std::string& map_id, uint64_t version, uint6
 
 Solution from_wire(const wire::PlanSolution& s) {
   Solution out;
-  out.request_id = s.request_id();
-  out.daemon = s.daemon();
+  out.request_id = s.request_id().to_string();
+  out.daemon = s.daemon().to_string();
   out.sequence = s.sequence_number();
   out.cost = s.cost();
   out.path.reserve(s.path().size());
@@ -90,8 +90,8 @@ Solution from_wire(const wire::PlanSolution& s) {
 
 StatusUpdate from_wire(const wire::PlanStatus& s) {
   StatusUpdate out;
-  out.request_id = s.request_id();
-  out.daemon = s.daemon();
+  out.request_id = s.request_id().to_string();
+  out.daemon = s.daemon().to_string();
   switch (s.status()) {
     case wire::ACCEPTED: out.status = RequestStatus::kAccepted; break;
     case wire::EXECUTING: out.status = RequestStatus::kExecuting; break;
@@ -102,9 +102,10 @@ StatusUpdate from_wire(const wire::PlanStatus& s) {
   }
   const uint32_t code = static_cast<uint32_t>(s.error_code());
   out.code = code <= static_cast<uint32_t>(ErrorCode::kInternal) ? static_cast<ErrorCode>(code) : ErrorCode::kInternal;
-  out.message = s.message();
+  out.message = s.message().to_string();
   out.map_version = s.map_version();
   out.solutions = s.statistics().solutions();
+  out.solutions_dropped = s.statistics().solutions_dropped();
   out.best_cost = s.statistics().best_cost();
   out.expansions_forward = s.statistics().expansions_forward();
   out.expansions_backward = s.statistics().expansions_backward();
@@ -116,16 +117,27 @@ StatusUpdate from_wire(const wire::PlanStatus& s) {
 
 DaemonInfo from_wire(const wire::DaemonStatus& s) {
   DaemonInfo d;
-  d.name = s.daemon();
-  d.pool = s.pool();
+  d.name = s.daemon().to_string();
+  d.pool = s.pool().to_string();
   d.uptime_s = s.uptime_s();
   d.slots = s.slots();
   d.active_requests = s.active_requests();
   d.queued_requests = s.queued_requests();
   d.requests_total = s.requests_total();
-  for (const auto& m : s.maps()) d.maps.push_back({m.map_id(), m.version(), m.width(), m.height()});
-  for (const auto& r : s.map_rejections()) d.map_rejections.push_back({r.map_id(), r.version(), r.reason()});
+  for (const auto& m : s.maps()) {
+    d.maps.push_back({m.map_id().to_string(), m.epoch(), m.version(), m.width(), m.height(), m.owner().to_string()});
+  }
+  for (const auto& r : s.map_rejections()) {
+    d.map_rejections.push_back({r.map_id().to_string(), r.epoch(), r.version(), r.publisher().to_string(), r.reason().to_string()});
+  }
+  for (const auto& r : s.refusals()) d.refusals.push_back({r.peer().to_string(), r.topic().to_string(), r.reason().to_string()});
   d.expansions_per_s = s.expansions_per_s();
+  d.memory_budget_bytes = s.memory_budget_bytes();
+  d.memory_charged_bytes = s.memory_charged_bytes();
+  d.maps_charged_bytes = s.maps_charged_bytes();
+  d.samples_refused = s.samples_refused();
+  d.solutions_dropped = s.solutions_dropped();
+  d.max_map_cells = s.max_map_cells();
   return d;
 }
 

@@ -7,10 +7,10 @@
 
 namespace bigha::client_detail {
 
-wire::PlanRequest to_wire_request(const PlanRequest& request, const std::string& client_id, const std::string& target_daemon);
-wire::MapUpdate to_wire_full_map(const std::string& map_id, uint64_t version, const GridMap& map);
-wire::MapUpdate to_wire_patch(const std::string& map_id, uint64_t version, uint64_t base_version, int col, int row,
-                              const GridMap& patch);
+wire::PlanRequest to_wire_request(const PlanRequest& request, const std::string& target_daemon);
+wire::MapUpdate to_wire_full_map(const std::string& map_id, uint32_t epoch, uint64_t version, const GridMap& map);
+wire::MapUpdate to_wire_patch(const std::string& map_id, uint32_t epoch, uint64_t version, uint64_t base_version, int col,
+                              int row, const GridMap& patch);
 Solution from_wire(const wire::PlanSolution& s);
 StatusUpdate from_wire(const wire::PlanStatus& s);
 DaemonInfo from_wire(const wire::DaemonStatus& s);

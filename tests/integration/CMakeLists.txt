@@ -4,6 +4,7 @@
 # fault_support: helpers without GoogleTest (the walled map and its unreachable, i.e. slow, request),
 # also linked by the fault tests' client helper process.
 add_library(bigha_fault_support STATIC fault_support.cpp)
+target_include_directories(bigha_fault_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})  # also for tests/security
 target_link_libraries(bigha_fault_support PUBLIC bigha_client bigha_core)
 bigha_warnings(bigha_fault_support)
 add_library(bigha_itest_support STATIC daemon_process.cpp itest_main.cpp)

@@ -58,7 +58,7 @@ TEST_F(CancelReplace, CancelEndsARunningRequestAtOnce) {
   // The daemon acts within 10 ms; the round trip over loopback DDS on a loaded machine gets slack.
   EXPECT_LT(round_trip, std::chrono::milliseconds(200));
   EXPECT_EQ(outcome->solutions_after_terminal, 0u);
-  EXPECT_EQ(outcome->solutions.size(), outcome->final_status.solutions);
+  EXPECT_EQ(outcome->solutions.size() + outcome->final_status.solutions_dropped, outcome->final_status.solutions);
 }
 
 TEST_F(CancelReplace, CancelOfAQueuedRequest) {

@@ -1,5 +1,6 @@
-// Fault: a client killed with SIGKILL in the middle of a request. The daemon notices (the request
-// writer's DDS liveliness lapses after 1 s), ends the request and frees its slot within 2 s.
+// Fault: a client killed with SIGKILL in the middle of a request. The daemon notices (the client's
+// DDS participant lease, ClientOptions::lease_s = 2 s by default, runs out), ends the request and
+// frees its slot within the lease and a second.
 #include <gtest/gtest.h>
 
 #include <signal.h>
@@ -19,7 +20,7 @@ using namespace bigha;
 using namespace bigha::itest;
 using Clock = std::chrono::steady_clock;
 
-TEST(FaultClientKill, DaemonEndsTheRequestOfAKilledClientAndFreesItsSlotWithin2s) {
+TEST(FaultClientKill, DaemonEndsTheRequestOfAKilledClientAndFreesItsSlotWithinItsLease) {
   // One slot, no queue: while the doomed request runs, every other request is OVER_CAPACITY.
   DaemonProcess daemon(test_config("victim", 1, 0));
   Client client(test_client_options());
@@ -71,7 +72,9 @@ TEST(FaultClientKill, DaemonEndsTheRequestOfAKilledClientAndFreesItsSlotWithin2s
   }
   std::printf("RECOVERY client SIGKILL -> slot free again: %.0f ms\n", freed_ms);
   ASSERT_GE(freed_ms, 0) << "the slot of the killed client's request was never freed";
-  EXPECT_LT(freed_ms, 2000) << "the daemon must notice a dead client within 2 s";
+  const double lease_ms = 1000 * ClientOptions{}.lease_s;  // the helper's
+  EXPECT_LT(freed_ms, lease_ms + 1000) << "the daemon must notice a dead client within its lease";
+  EXPECT_GT(freed_ms, 0.5 * lease_ms) << "sooner than the lease: the daemon ended it for another reason";
   EXPECT_NE(daemon.log().find("its client is gone"), std::string::npos) << "the daemon must say why it ended the request";
   clean_shared_memory();
 }

@@ -48,7 +48,7 @@ TEST(PlanLifecycle, RequestOnShippedMapSucceedsWithValidPaths) {
   EXPECT_EQ(outcome->final_status.daemon, "lifecycle");
   EXPECT_EQ(outcome->final_status.map_version, 1u);
   ASSERT_GE(outcome->solutions.size(), 1u);
-  EXPECT_EQ(outcome->solutions.size(), outcome->final_status.solutions);
+  EXPECT_EQ(outcome->solutions.size() + outcome->final_status.solutions_dropped, outcome->final_status.solutions);
   EXPECT_EQ(outcome->solutions_after_terminal, 0u);
 
   // Every path starts at the start, ends in the goal region and is collision free on the same map.

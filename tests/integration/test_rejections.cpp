@@ -73,7 +73,8 @@ TEST_F(Rejections, EachBadInputGetsItsCodeAndTheDaemonKeepsServing) {
       {"zero tolerance", [](PlanRequest& r) { r.problem.tolerance.heading_rad = 0; }, ErrorCode::kInvalidRequest},
       {"negative footprint", [](PlanRequest& r) { r.problem.footprint.width_m = -1; }, ErrorCode::kInvalidRequest},
       {"lcr of the wrong size", [](PlanRequest& r) { r.options.lcr = {1, 1}; }, ErrorCode::kInvalidRequest},
-      {"map id longer than the daemon allows", [](PlanRequest& r) { r.map_id = std::string(150, 'x'); }, ErrorCode::kInvalidRequest},
+      // The wire carries 64 characters; this daemon's limits.max_id_length is 48.
+      {"map id longer than the daemon allows", [](PlanRequest& r) { r.map_id = std::string(60, 'x'); }, ErrorCode::kInvalidRequest},
   };
   for (const BadCase& c : cases) {
     SCOPED_TRACE(c.name);
@@ -138,34 +139,45 @@ TEST_F(Rejections, BeyondSlotsAndQueueIsOverCapacity) {
 }
 
 TEST_F(Rejections, MapUpdatesTheDaemonDropsAreReportedWithTheReason) {
-  // 2100 x 2100 cells: valid, but over this daemon's limits.max_map_cells = 4194304 (2048 x 2048).
+  // 2100 x 2100 cells: valid, but over this daemon's limits.max_map_cells = 4194304 (2048 x 2048),
+  // which its status says: the client refuses to send it.
   GridMap huge;
   huge.width = huge.height = 2100;
   huge.resolution_m = 0.1;
   huge.traversability.assign(static_cast<std::size_t>(huge.width) * huge.height, 255);
-  const uint64_t v = client_->publish_map("huge", huge, 1);
-  std::string why;
-  const auto t0 = std::chrono::steady_clock::now();
-  EXPECT_FALSE(client_->wait_for_map_version("huge", v, 20, &why));
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 10)
-      << "the refusal should arrive with the next daemon status, not at the timeout";
-  EXPECT_NE(why.find("limits.max_map_cells"), std::string::npos) << why;
-  EXPECT_NE(why.find("rejections"), std::string::npos) << "names the daemon: " << why;
+  try {
+    client_->publish_map("huge", huge, 1);
+    ADD_FAILURE() << "a map over the daemon's limit was sent";
+  } catch (const ClientError& e) {
+    EXPECT_NE(std::string(e.what()).find("limits.max_map_cells = 4194304"), std::string::npos) << e.what();
+  }
 
-  // A version that is not newer than the one the daemon holds.
+  // A map over what one identity may own (limits.max_maps_per_owner, here 8 / 4 = 2): the daemon
+  // drops it and says why in its status, which wait_for_map_version reports.
   GridMap small;
   small.width = small.height = 50;
   small.resolution_m = 0.1;
   small.traversability.assign(2500, 255);
   ASSERT_TRUE(client_->wait_for_map_version("small", client_->publish_map("small", small, 5), 20));
+  ASSERT_TRUE(client_->wait_for_map_version("second", client_->publish_map("second", small), 20));
+  const uint64_t third = client_->publish_map("third", small);
+  std::string why;
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_FALSE(client_->wait_for_map_version("third", third, 20, &why));
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 10)
+      << "the refusal should arrive with the next daemon status, not at the timeout";
+  EXPECT_NE(why.find("limits.max_maps_per_owner = 2"), std::string::npos) << why;
+  EXPECT_NE(why.find("rejections"), std::string::npos) << "names the daemon: " << why;
+  // Within an epoch every version follows the last: the client refuses 3 after 5 itself.
+  EXPECT_THROW(client_->publish_map("small", small, 3), ClientError);
+
+  // Another identity cannot take the map over: its client refuses at once, naming the owner.
   Client other(test_client_options());
   ASSERT_TRUE(wait_for_daemon(other, "rejections", 30));
-  other.publish_map("small", small, 3);
-  why.clear();
-  EXPECT_FALSE(other.wait_for_map_version("small", 6, 3, &why));  // never applied: 5 stays
-  bool saw_stale = false;
-  for (const auto& d : other.daemons(1)) {
-    for (const auto& r : d.map_rejections) saw_stale |= r.map_id == "small" && r.version == 3;
+  try {
+    other.publish_map("small", small, 6);
+    ADD_FAILURE() << "another client published over a map it does not own";
+  } catch (const ClientError& e) {
+    EXPECT_NE(std::string(e.what()).find("belongs to " + client_->identity()), std::string::npos) << e.what();
   }
-  EXPECT_TRUE(saw_stale);
 }

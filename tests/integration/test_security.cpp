@@ -112,7 +112,9 @@ class RequestInjector {
     type.register_type(participant_.get());
     dds::Topic* topic = participant_->create_topic(wire::kPlanRequestTopic, type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
     dds::PublisherQos pub_qos = dds::PUBLISHER_QOS_DEFAULT;
-    pub_qos.partition().push_back(wire::pool_partition(wire::kDefaultPool).c_str());
+    // Secure mode: the partition of its certificate's subject, as a client's (topics.hpp).
+    pub_qos.partition().push_back(security_dir.empty() ? wire::pool_partition(wire::kDefaultPool).c_str()
+                                                       : wire::identity_partition(wire::kDefaultPool, wire::security_subject(security_dir)).c_str());
     dds::Publisher* publisher = participant_->create_publisher(pub_qos);
     writer_ = publisher->create_datawriter(topic, wire::writer_qos(wire::TopicKind::kPlanRequest));
     if (writer_ == nullptr) throw std::runtime_error("the injector cannot write plan requests");
@@ -124,12 +126,10 @@ class RequestInjector {
     for (int i = 0; Clock::now() < until; ++i) {
       wire::PlanRequest r;
       r.request_id("injected-" + std::to_string(i));
-      r.client_id("injector");
       r.target_daemon(daemon);
       r.model("point2d");
       r.map_id("city");
       writer_->write(&r);
-      writer_->assert_liveliness();
       std::this_thread::sleep_for(std::chrono::milliseconds(100));
     }
   }
@@ -219,7 +219,7 @@ TEST(Security, PlannerPlansAndMapperPublishesUnderTheirPermissions) {
   ASSERT_GE(outcome.statuses.size(), 3u);
   EXPECT_EQ(outcome.statuses[0], RequestStatus::kAccepted);
   EXPECT_GE(outcome.solutions.size(), 1u);
-  EXPECT_EQ(outcome.solutions.size(), outcome.final_status.solutions);
+  EXPECT_EQ(outcome.solutions.size() + outcome.final_status.solutions_dropped, outcome.final_status.solutions);
 
   Client mapper(options(kSecureDomain, "mapper", 20));
   const uint64_t version = mapper.publish_map("mapped", open_map(), 0, /*wait_for_ack=*/true);

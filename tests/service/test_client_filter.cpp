@@ -1,4 +1,4 @@
-// The client-id content filter reads the client id straight from serialized samples: check it
+// The requester content filter reads the requester straight from serialized samples: check it
 // against what the generated type support writes for both filtered topics.
 #include "bigha/wire/client_filter.hpp"
 
@@ -20,10 +20,10 @@ eprosima::fastrtps::rtps::SerializedPayload_t serialized(Sample sample) {
   return payload;
 }
 
-TEST(ClientFilter, ReadsTheClientIdOfStatusesAndSolutions) {
+TEST(ClientFilter, ReadsTheRequesterOfStatusesAndSolutions) {
   wire::PlanStatus status;
   status.request_id("vehicle-7-1234");
-  status.client_id("vehicle-7");
+  status.requester("vehicle-7");
   status.message("a message that follows");
   auto p = serialized<wire::PlanStatusPubSubType>(status);
   std::string_view id;
@@ -31,8 +31,8 @@ TEST(ClientFilter, ReadsTheClientIdOfStatusesAndSolutions) {
   EXPECT_EQ(id, "vehicle-7");
 
   wire::PlanSolution solution;
-  solution.request_id("r");  // 1 + NUL bytes: the client id's length starts after padding
-  solution.client_id("another client");
+  solution.request_id("r");  // 1 + NUL bytes: the requester's length starts after padding
+  solution.requester("another client");
   solution.path().resize(3);
   auto q = serialized<wire::PlanSolutionPubSubType>(solution);
   ASSERT_TRUE(wire::second_cdr_string(q.data, q.length, id));
@@ -42,7 +42,7 @@ TEST(ClientFilter, ReadsTheClientIdOfStatusesAndSolutions) {
 TEST(ClientFilter, RefusesMalformedPayloads) {
   wire::PlanStatus status;
   status.request_id("request");
-  status.client_id("client");
+  status.requester("client");
   auto p = serialized<wire::PlanStatusPubSubType>(status);
   std::string_view id;
   for (uint32_t cut = 0; cut < 4 + 4 + 8 + 4 + 6; ++cut) {

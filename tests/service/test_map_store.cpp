@@ -1,6 +1,9 @@
 // MapStore: updates that queue up while the worker builds are applied in order and built once; a
 // bad update in such a batch is dropped alone, never together with the valid updates around it.
+// Maps are owned, versions advance one by one within an epoch, and every version still in use is
+// charged against the memory the budget leaves for maps.
 #include "map_store.hpp"
+#include "memory_budget.hpp"
 
 #include <gtest/gtest.h>
 
@@ -8,6 +11,7 @@
 #include <limits>
 #include <mutex>
 #include <set>
+#include <thread>
 
 #include "bigha/core/map_generator.hpp"
 
@@ -37,12 +41,34 @@ class Installed {
   std::set<std::string> seen_;
 };
 
-MapUpdateData full(const std::string& id, uint64_t version, GridMap grid) {
+MapUpdateData full(const std::string& id, uint64_t version, GridMap grid, const std::string& publisher = "mapper",
+                   uint32_t epoch = 1) {
   MapUpdateData u;
   u.map_id = id;
+  u.publisher = publisher;
+  u.epoch = epoch;
   u.version = version;
   u.grid = std::move(grid);
   return u;
+}
+
+MapStoreLimits limits(uint32_t max_maps, uint64_t max_cells) {
+  MapStoreLimits l;
+  l.max_maps = max_maps;
+  l.max_map_cells = max_cells;
+  return l;
+}
+
+// The reason of the last rejection of `id`, waiting up to 10 s for one.
+std::string rejection_of(const MapStore& store, const std::string& id, uint64_t version) {
+  const auto until = std::chrono::steady_clock::now() + 10s;
+  while (std::chrono::steady_clock::now() < until) {
+    for (const auto& r : store.recent_rejections()) {
+      if (r.map_id == id && r.version == version) return r.reason;
+    }
+    std::this_thread::sleep_for(5ms);
+  }
+  return {};
 }
 
 GridMap flat(int side, bool with_elevation) {
@@ -60,7 +86,7 @@ GridMap flat(int side, bool with_elevation) {
 void occupy_worker(MapStore& store) { store.submit(full("big", 1, generate_city_map(3, 2000, 2000, 0.1))); }
 
 TEST(MapStore, BadFullMapInABatchDropsOnlyItself) {
-  MapStore store(8, 4'000'000);
+  MapStore store(limits(8, 4'000'000));
   Installed installed(store);
   occupy_worker(store);
   store.submit(full("m", 1, flat(100, true)));
@@ -78,12 +104,14 @@ TEST(MapStore, BadFullMapInABatchDropsOnlyItself) {
 }
 
 TEST(MapStore, BadPatchInABatchDropsOnlyItself) {
-  MapStore store(8, 4'000'000);
+  MapStore store(limits(8, 4'000'000));
   Installed installed(store);
   occupy_worker(store);
   store.submit(full("m", 1, flat(100, true)));
   MapUpdateData good;
   good.map_id = "m";
+  good.publisher = "mapper";
+  good.epoch = 1;
   good.version = 2;
   good.is_patch = true;
   good.grid = flat(4, true);
@@ -106,6 +134,93 @@ TEST(MapStore, BadPatchInABatchDropsOnlyItself) {
   EXPECT_EQ(m->version, 2u);
   EXPECT_FALSE(m->grid.is_free_cell(11, 21)) << "the good patch was applied";
   EXPECT_TRUE(m->grid.is_free_cell(30, 30));
+}
+
+TEST(MapStore, AMapBelongsToItsFirstPublisher) {
+  MapStore store(limits(8, 4'000'000));
+  Installed installed(store);
+  store.submit(full("yard", 1, flat(50, false), "guid:alice"));
+  ASSERT_TRUE(installed.wait_for("yard", 20s));
+  store.submit(full("yard", 2, flat(50, false), "guid:mallory"));
+  EXPECT_NE(rejection_of(store, "yard", 2).find("belongs to guid:alice"), std::string::npos);
+  EXPECT_EQ(store.recent_rejections().back().publisher, "guid:mallory");
+  store.submit(full("yard", 2, flat(50, false), "guid:alice"));
+  store.submit(full("sentinel", 1, flat(10, false), "guid:alice"));
+  ASSERT_TRUE(installed.wait_for("sentinel", 20s));
+  EXPECT_EQ(store.get("yard")->version, 2u);
+  EXPECT_EQ(store.list().front().owner, "guid:alice");
+  // Once its owner left, the map is the next publisher's, at whatever version it starts.
+  store.release_owner("guid:alice");
+  store.submit(full("yard", 7, flat(50, false), "guid:bob"));
+  const auto until = std::chrono::steady_clock::now() + 20s;
+  while (store.get("yard")->version != 7 && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(5ms);
+  EXPECT_EQ(store.get("yard")->version, 7u);
+}
+
+TEST(MapStore, BuiltInAndReservedMapsAreReadOnly) {
+  MapStoreLimits l = limits(8, 4'000'000);
+  l.reserved_owners["survey"] = "subject:CN=mapper";
+  MapStore store(l);
+  store.install(MapSnapshot::build(flat(20, false), "city", 1));
+  store.submit(full("city", 2, flat(20, false), "guid:mallory"));
+  EXPECT_NE(rejection_of(store, "city", 2).find("read-only"), std::string::npos);
+  store.submit(full("survey", 1, flat(20, false), "subject:CN=planner"));
+  EXPECT_NE(rejection_of(store, "survey", 1).find("reserved for subject:CN=mapper"), std::string::npos);
+  EXPECT_EQ(store.get("survey"), nullptr);
+}
+
+TEST(MapStore, VersionsAdvanceOneByOneWithinAnEpoch) {
+  MapStore store(limits(8, 4'000'000));
+  Installed installed(store);
+  store.submit(full("m", 5, flat(20, false)));  // a map the daemon does not hold starts anywhere
+  ASSERT_TRUE(installed.wait_for("m", 20s));
+  store.submit(full("m", UINT64_MAX, flat(20, false)));  // the jump that froze a map before
+  EXPECT_NE(rejection_of(store, "m", UINT64_MAX).find("does not follow the version 5"), std::string::npos);
+  store.submit(full("m", 3, flat(20, false), "mapper", 0));
+  EXPECT_NE(rejection_of(store, "m", 3).find("epoch 0 is older"), std::string::npos);
+  store.submit(full("m", 5, flat(20, false)));  // the version held, sent again: ignored, not refused
+  store.submit(full("m", 6, flat(20, false)));
+  store.submit(full("m", 1, flat(20, false), "mapper", 2));  // a new epoch renumbers
+  const auto until = std::chrono::steady_clock::now() + 20s;
+  while (store.list().front().epoch != 2 && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(5ms);
+  EXPECT_EQ(store.list().front().epoch, 2u);
+  EXPECT_EQ(store.get("m")->version, 1u);
+  for (const auto& r : store.recent_rejections()) EXPECT_NE(r.version, 6u) << r.reason;
+  EXPECT_EQ(store.recent_rejections().size(), 2u) << "the repeat of version 5 is not a rejection";
+}
+
+TEST(MapStore, ChargesEveryVersionInUse) {
+  const uint64_t one = snapshot_bytes(200, 200, true);
+  MapStoreLimits l = limits(8, 4'000'000);
+  l.max_charged_bytes = 2 * one + one / 2;  // two versions, not three
+  MapStore store(l);
+  Installed installed(store);
+  store.submit(full("m", 1, flat(200, true)));
+  ASSERT_TRUE(installed.wait_for("m", 20s));
+  MapSnapshotPtr pinned = store.get("m");  // a plan holds version 1
+  store.submit(full("m", 2, flat(200, true)));
+  const auto until = std::chrono::steady_clock::now() + 20s;
+  while (store.get("m")->version != 2 && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(5ms);
+  ASSERT_EQ(store.get("m")->version, 2u);
+  EXPECT_EQ(store.charged_bytes(), 2 * one) << "version 1 stays charged while a plan uses it";
+  store.submit(full("m", 3, flat(200, true)));
+  EXPECT_NE(rejection_of(store, "m", 3).find("limits.max_memory_mb"), std::string::npos);
+  pinned.reset();  // the plan ended: version 1 is freed
+  EXPECT_EQ(store.charged_bytes(), one);
+  store.submit(full("m", 3, flat(200, true)));
+  const auto later = std::chrono::steady_clock::now() + 20s;
+  while (store.get("m")->version != 3 && std::chrono::steady_clock::now() < later) std::this_thread::sleep_for(5ms);
+  EXPECT_EQ(store.get("m")->version, 3u);
+}
+
+TEST(MapStore, RefusesFromTheHeaderWhatCannotFit) {
+  MapStoreLimits l = limits(8, 1'000'000);
+  l.max_queued_bytes = map_sample_bytes(1'000'000);
+  MapStore store(l);
+  MapUpdateData huge = full("huge", 1, {});
+  huge.grid.width = huge.grid.height = 6000;  // no layers at all: refused by its header alone
+  store.submit(std::move(huge));
+  EXPECT_NE(rejection_of(store, "huge", 1).find("exceeds limits.max_map_cells"), std::string::npos);
 }
 
 }  // namespace

@@ -34,14 +34,14 @@ class RecordingSink : public SessionSink {
     events_.push_back(e);
     cv_.notify_all();
   }
-  void on_solution(const std::string&, const std::string&, uint32_t, uint64_t, const PlanSolutionEvent&) override {}
+  void on_solution(const ReplyRoute&, uint32_t, uint64_t, const PlanSolutionEvent&) override {}
 
   // The status events of one request.
   std::vector<StatusEvent> of(const std::string& request_id) const {
     std::lock_guard lock(mutex_);
     std::vector<StatusEvent> out;
     for (const auto& e : events_) {
-      if (e.request_id == request_id) out.push_back(e);
+      if (e.route.request_id == request_id) out.push_back(e);
     }
     return out;
   }
@@ -50,7 +50,7 @@ class RecordingSink : public SessionSink {
     std::lock_guard lock(mutex_);
     std::vector<std::string> out;
     for (const auto& e : events_) {
-      if (e.status == wire::EXECUTING) out.push_back(e.request_id);
+      if (e.status == wire::EXECUTING) out.push_back(e.route.request_id);
     }
     return out;
   }
@@ -106,8 +106,9 @@ MapSnapshotPtr small_map() {
 
 PoolJob job(const std::string& id, const std::string& client, const std::string& replaces = "") {
   PoolJob j;
-  j.request_id = id;
-  j.client_id = client;
+  j.route.request_id = id;
+  j.route.identity = client;
+  j.route.requester = "guid:" + client;
   j.replaces = replaces;
   j.request.map = small_map();
   j.received = std::chrono::steady_clock::now();
@@ -198,6 +199,55 @@ TEST(SessionPool, EveryRequestEndsOnceUnderShutdown) {
     for (const auto& e : sink.of(id)) terminal += (e.status != wire::ACCEPTED && e.status != wire::EXECUTING) ? 1 : 0;
     EXPECT_EQ(terminal, 1) << id;
   }
+}
+
+TEST(SessionPool, RequestsBelongToTheirIdentity) {
+  RecordingSink sink;
+  Gate gate;
+  SessionPool pool(2, 16, sink, gate.function());
+  // The same request id from two identities: two requests.
+  ASSERT_TRUE(pool.submit(job("alice-0", "guid:mallory")));
+  ASSERT_TRUE(pool.submit(job("alice-0", "guid:alice")));
+  ASSERT_TRUE(sink.wait_for_executing(2, 5s));
+  // Another identity can neither cancel nor replace it; its replacement runs as its own request.
+  EXPECT_FALSE(pool.cancel("guid:mallory-2", "alice-0"));
+  EXPECT_TRUE(pool.active_for_another("guid:mallory-2", "alice-0"));
+  ASSERT_TRUE(pool.submit(job("take", "guid:mallory", /*replaces=*/"nothing-of-mine")));
+  // A duplicate of an active id is ignored: no second status for that request.
+  EXPECT_FALSE(pool.submit(job("alice-0", "guid:alice")));
+  EXPECT_EQ(pool.stats().duplicates, 1u);
+  std::size_t alice_statuses = 0;
+  for (const auto& e : sink.of("alice-0")) alice_statuses += e.route.identity == "guid:alice" ? 1 : 0;
+  EXPECT_EQ(alice_statuses, 2u) << "ACCEPTED and EXECUTING only";
+  bool noted = false;
+  for (const auto& e : sink.of("take")) noted |= e.message.find("replaces names no active request 'nothing-of-mine'") != std::string::npos;
+  EXPECT_TRUE(noted) << "the ACCEPTED of a replacement of nothing says so";
+  // Its owner cancels it.
+  EXPECT_TRUE(pool.cancel("guid:alice", "alice-0"));
+  for (const auto& e : sink.of("alice-0")) {
+    if (e.route.identity == "guid:alice" && e.status == wire::CANCELED) return pool.shutdown("test over");
+  }
+  ADD_FAILURE() << "the owner's cancel did not end its request";
+  pool.shutdown("test over");
+}
+
+TEST(SessionPool, ADeadParticipantsRequestsEnd) {
+  RecordingSink sink;
+  Gate gate;
+  SessionPool pool(1, 16, sink, gate.function());
+  PoolJob a = job("a", "subject:CN=planner"), b = job("b", "subject:CN=planner"), c = job("c", "subject:CN=planner");
+  a.route.participant.value[0] = b.route.participant.value[0] = 1;  // two processes with one certificate
+  c.route.participant.value[0] = 2;
+  pool.submit(a);
+  pool.submit(b);
+  pool.submit(c);
+  EXPECT_EQ(pool.active_from(a.route.participant), 2u);
+  EXPECT_EQ(pool.cancel_from(a.route.participant, "its client is gone"), 2u);
+  EXPECT_EQ(sink.of("a").back().status, wire::CANCELED);
+  EXPECT_EQ(sink.of("b").back().status, wire::CANCELED);
+  EXPECT_EQ(pool.active_from(c.route.participant), 1u) << "the other process of the same identity goes on";
+  gate.release(3);
+  pool.shutdown("test over");
 }
 
 }  // namespace

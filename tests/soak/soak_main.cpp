@@ -236,7 +236,7 @@ class Tracker {
   }
   void on_status(const wire::PlanStatus& s, Clock::time_point now) {
     std::lock_guard lock(mutex_);
-    auto it = tracks_.find(s.request_id());
+    auto it = tracks_.find(s.request_id().to_string());
     if (it == tracks_.end()) {
       ++unknown_;
       return;
@@ -258,7 +258,7 @@ class Tracker {
   }
   void on_solution(const wire::PlanSolution& s, Clock::time_point now) {
     std::lock_guard lock(mutex_);
-    auto it = tracks_.find(s.request_id());
+    auto it = tracks_.find(s.request_id().to_string());
     if (it == tracks_.end()) {
       ++unknown_;
       return;
@@ -423,7 +423,7 @@ class Monitor {
       for (const auto& p : s.path()) {
         if (p.state().size() >= 3) path.push_back({p.state()[0], p.state()[1], p.state()[2]});
       }
-      checker_.submit(s.map_version(), std::move(path), s.request_id());
+      checker_.submit(s.map_version(), std::move(path), s.request_id().to_string());
     });
     daemon_listener_ = std::make_unique<TakeAll<wire::DaemonStatus>>([this](const wire::DaemonStatus& s) {
       std::lock_guard lock(daemon_mutex_);

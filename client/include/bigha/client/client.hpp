@@ -5,6 +5,10 @@
 // their bigha/daemon_status samples; plan() sends a request to one of them (the least loaded, or the
 // one named in ClientOptions::daemon) and calls back every anytime solution as it arrives. Callbacks
 // run on a DDS listener thread: keep them short and do not call the Client from them.
+//
+// The daemons know a client by its DDS participant (secure mode: its certificate subject), never by
+// a field it writes; a client accepts answers only from the participant of the daemon it asked
+// (docs/WIRE.md).
 #include <chrono>
 #include <cstdint>
 #include <functional>
@@ -28,9 +32,16 @@ struct ClientOptions {
   int domain_id = -1;             // -1: $BIGHA_DOMAIN_ID, else 0
   std::string pool = "default";
   std::string daemon;             // a daemon name to send every request to; empty: pick one of the pool
-  std::string client_id;          // empty: "<host>-<pid>-<n>"
+  // A name for logs and discovery tools (the participant is "bigha-client/<client_id>"); not an
+  // identity: the daemons know a client by its participant. Empty: "<host>-<pid>-<n>".
+  std::string client_id;
   double discovery_timeout_s = 10.0;  // how long plan() and publish_map() wait for a daemon
   double answer_timeout_s = 10.0;     // how long a request may wait for its first status
+  // This client's DDS participant lease, seconds (1..3600): when it crashes, the daemons end its
+  // requests this long after its last announcement. A host too loaded to deliver one announcement
+  // within the lease makes the daemons drop a live client: keep it well above the announcement
+  // period (lease / 8, at most 1 s).
+  double lease_s = 2.0;
   // Secure mode (DDS Security) when not empty: the folder with this participant's identity_ca.pem,
   // permissions_ca.pem, governance.p7s, permissions.p7s, cert.pem and key.pem (relative: from the
   // working directory; scripts/make_security_ca.sh makes a test set). Such a client sees only daemons
@@ -54,7 +65,7 @@ enum class ErrorCode : uint8_t {
 std::string_view to_string(ErrorCode c);  // e.g. "START_OUTSIDE_MAP"
 
 struct PlanRequest {
-  std::string request_id;         // empty: generated
+  std::string request_id;         // empty: 32 random hex digits (128 bits), unguessable by other peers
   std::string map_id;
   uint64_t min_map_version = 0;
   PlanProblem problem;
@@ -87,7 +98,8 @@ struct StatusUpdate {
   std::string message;
   uint64_t map_version = 0;
   // Final statistics (terminal statuses).
-  uint32_t solutions = 0;
+  uint32_t solutions = 0;          // found (sequence numbers 0 .. solutions-1)
+  uint32_t solutions_dropped = 0;  // of those, never sent: superseded while this client's readers lagged
   double best_cost = 0;
   uint64_t expansions_forward = 0, expansions_backward = 0, vertices = 0;
   double planning_ms = 0, total_ms = 0;
@@ -130,17 +142,28 @@ struct DaemonInfo {
   uint64_t requests_total = 0;
   struct Map {
     std::string id;
+    uint32_t epoch = 0;
     uint64_t version = 0;
     uint32_t width = 0, height = 0;
+    std::string owner;  // the identity that may update it; "builtin": read-only
   };
   std::vector<Map> maps;
   struct MapRejection {
     std::string map_id;
+    uint32_t epoch = 0;
     uint64_t version = 0;
+    std::string publisher;
     std::string reason;
   };
   std::vector<MapRejection> map_rejections;  // the last map updates this daemon dropped, oldest first
+  struct Refusal {
+    std::string peer, topic, reason;
+  };
+  std::vector<Refusal> refusals;  // the last other samples and claims it refused, oldest first
   double expansions_per_s = 0;
+  uint64_t memory_budget_bytes = 0, memory_charged_bytes = 0, maps_charged_bytes = 0;
+  uint64_t samples_refused = 0, solutions_dropped = 0;
+  uint64_t max_map_cells = 0;  // the largest map it takes
   double age_s = 0;  // since its last status arrived
 };
 
@@ -153,6 +176,9 @@ class Client {
 
   const std::string& client_id() const;
   int domain_id() const;
+  // How the daemons know this client: "guid:<its participant>" (plain mode) or "subject:<its
+  // certificate subject>" (secure mode). Map owners in DaemonInfo are named this way.
+  const std::string& identity() const;
   // Secure mode: the subject of this client's certificate (RFC 2253, e.g. "CN=planner,O=bigha test");
   // empty otherwise.
   const std::string& security_subject() const;
@@ -161,18 +187,25 @@ class Client {
   // `timeout_s` for at least one. Empty if none answered.
   std::vector<DaemonInfo> daemons(double timeout_s = 0) const;
 
-  // Publishes a full map as `version` (0: one above the highest version any daemon reports) and
-  // returns the version. With wait_for_ack, first waits for the pool's daemons (ClientError when none
-  // is found) and then until they acknowledged the map. Late-joining daemons get it too (transient
-  // local), as long as this Client lives. In secure mode, ClientError when the permissions do not let
-  // this participant publish bigha/map_update (also from publish_patch).
+  // Publishes a full map as `version` (0: the next version: one above the highest version a daemon
+  // reports for this client's map, else 1) and returns the version. Within an epoch every update must
+  // be the next version (docs/WIRE.md); a map id another identity owns is refused by the daemons
+  // (ClientError at once when a daemon already reports that owner). With wait_for_ack, first waits
+  // for the pool's daemons (ClientError when none is found) and then until they acknowledged the
+  // map. Late-joining daemons get it too (transient local), as long as this Client lives. In secure
+  // mode, ClientError when the permissions do not let this participant publish bigha/map_update.
   uint64_t publish_map(const std::string& map_id, const GridMap& map, uint64_t version = 0, bool wait_for_ack = true);
+  // The next publish_map of `map_id` starts a new epoch (its version numbering starts over, from 1
+  // unless given): for a publisher that lost track of its versions.
+  void start_new_map_epoch(const std::string& map_id);
   // Publishes a rectangular patch over the current version of a map this Client published; its
   // upper-left cell is (col, row). Returns the new version.
   uint64_t publish_patch(const std::string& map_id, int col, int row, const GridMap& patch, bool wait_for_ack = false);
-  // Waits until a daemon reports `version` (or newer) of the map; false on timeout, or at once when
-  // a daemon reports that it dropped exactly this version (too big, invalid, stale, a patch that
-  // does not fit): then `rejection`, if given, receives "daemon 'NAME': REASON".
+  // Waits until a daemon reports this client's map at `version` or a later version of the same
+  // epoch (versions advance one by one, so that means `version` was applied); false on timeout, or
+  // at once when a daemon reports that it dropped exactly this version of this client's (too big,
+  // invalid, stale, a patch that does not fit, another identity's map): then `rejection`, if given,
+  // receives "daemon 'NAME': REASON". For a map this client did not publish: any owner and epoch.
   bool wait_for_map_version(const std::string& map_id, uint64_t version, double timeout_s,
                             std::string* rejection = nullptr) const;
 
@@ -183,6 +216,11 @@ class Client {
                   std::function<void(const StatusUpdate&)> on_status = {});
   // Asks the daemon to cancel; the handle then ends as kCanceled (unless it already ended).
   void cancel(const std::string& request_id);
+
+  // Answers ignored because they did not come from the participant of the daemon asked, and
+  // daemon statuses ignored because a second participant claimed a live daemon's name.
+  uint64_t ignored_answers() const;
+  uint64_t contested_daemon_names() const;
 
   struct Impl;
 

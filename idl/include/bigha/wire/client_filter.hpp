@@ -1,12 +1,12 @@
 #pragma once
-// A DDS content filter that passes the samples of one client: the client's plan_solution and
-// plan_status readers use it, so a client never receives the traffic of the others (with a flooding
-// client, that traffic would fill its receive thread and delay its own answers). Every participant
-// made by create_participant() registers the filter class, so a daemon's writers can evaluate it
-// for each reader and never send a client what its filter refuses (writer-side filtering).
+// A DDS content filter that passes the answers addressed to one requester: a bigha client's
+// plan_solution and plan_status readers use it with its own participant identity, so it never
+// spends its receive thread on the answers to others (in plain mode every reader of the pool
+// receives them; docs/WIRE.md). Every participant made by create_participant() registers the
+// filter class.
 //
 // The filter reads the serialized sample directly: it takes the second field of the CDR payload,
-// which is client_id in both PlanSolution and PlanStatus (bigha.idl; the first is request_id).
+// which is `requester` in both PlanSolution and PlanStatus (bigha.idl; the first is request_id).
 #include <cstddef>
 #include <string>
 #include <string_view>
@@ -18,12 +18,12 @@ class DomainParticipant;
 namespace bigha::wire {
 
 inline constexpr const char* kClientFilterClass = "BIGHA_CLIENT_ID";
-inline constexpr const char* kClientFilterExpression = "client_id = %0";
+inline constexpr const char* kClientFilterExpression = "requester = %0";
 
 // Registers the filter class with `participant` (create_participant does it for every participant).
 void register_client_filter(eprosima::fastdds::dds::DomainParticipant* participant);
 
-// Sets `out` to the second string field of a CDR-encapsulated payload (the client id); false when
+// Sets `out` to the second string field of a CDR-encapsulated payload (the requester); false when
 // the payload is too short or malformed. Exposed for tests.
 bool second_cdr_string(const unsigned char* data, std::size_t length, std::string_view& out);
 

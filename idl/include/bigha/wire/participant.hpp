@@ -9,6 +9,7 @@
 
 namespace eprosima::fastdds::dds {
 class DomainParticipant;
+class DomainParticipantListener;
 }
 
 namespace bigha::wire {
@@ -27,7 +28,17 @@ struct ParticipantConfig {
   // set). Relative paths are taken from the working directory. Only participants authenticated by the
   // same identity CA and allowed by the signed permissions then match; every message is encrypted.
   std::string security_dir;
+  // How long peers keep this participant after its last announcement (it announces every
+  // lease_s / 8, at least every second): a crashed process is dropped by its peers this long after
+  // it died, and its requests end (docs/WIRE.md, "Dead clients"). Peers on a loaded host must hear
+  // an announcement within the lease, or they drop a live participant.
+  double lease_s = 10.0;
+  // Called for discovery events (participants, readers, writers) from the first one on.
+  eprosima::fastdds::dds::DomainParticipantListener* listener = nullptr;
 };
+
+// Checks a lease in seconds (finite, 1..3600); throws std::invalid_argument naming `what`.
+void check_lease_s(double lease_s, const std::string& what);
 
 // The files a security directory must hold, in the order they are checked.
 inline constexpr const char* kSecurityFiles[] = {"identity_ca.pem", "permissions_ca.pem", "governance.p7s",

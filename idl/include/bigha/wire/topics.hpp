@@ -1,6 +1,8 @@
 #pragma once
-// Topic names, partitions and QoS of the bigha wire protocol. The daemon and the client both build
-// their endpoints from these helpers, so their QoS always match.
+// Topic names, partitions and QoS of the bigha wire protocol (docs/WIRE.md is the contract). The
+// daemon and the client both build their endpoints from these helpers, so their QoS always match.
+#include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -22,8 +24,20 @@ inline constexpr const char* kDefaultPool = "default";
 // domain never see each other's requests, maps or replies.
 std::string pool_partition(std::string_view pool);
 
+// Secure mode: a client's requests, cancels and maps, and the daemon's answers to it, travel in a
+// partition of its own certificate subject; the DDS Security permissions let only that subject's
+// grant use it, so the daemon learns the sender's subject from the partition and no other planner
+// can read the answers. A subject with pattern characters (* ? [ ] \) cannot be named this way.
+std::string identity_partition(std::string_view pool, std::string_view subject);
+// What the daemon's readers subscribe to in secure mode: every identity partition of the pool.
+std::string identity_partitions_pattern(std::string_view pool);
+// The subject an identity partition of `pool` names, if `partition` is one.
+std::optional<std::string> subject_of_partition(std::string_view pool, std::string_view partition);
+// Whether `subject` can be named in a partition (no pattern characters, not empty, not too long).
+bool subject_fits_partition(std::string_view subject);
+
 enum class TopicKind {
-  kPlanRequest,   // reliable, volatile, unkeyed (events: KEEP_ALL, bounded)
+  kPlanRequest,   // reliable, volatile, unkeyed events (KEEP_ALL, bounded)
   kPlanCancel,    // reliable, volatile, unkeyed
   kMapUpdate,     // reliable, transient local, keep last 1 per map id: late joiners get every map
   kPlanSolution,  // reliable, volatile, unkeyed: every anytime solution of every request
@@ -31,11 +45,23 @@ enum class TopicKind {
   kDaemonStatus,  // reliable, transient local, keep last 1 per daemon: a new client sees daemons at once
 };
 
-// A writer of kPlanRequest must call assert_liveliness() at least every kRequestLivelinessAssertS,
-// or the daemons end its requests as those of a dead client (1 s lease).
-inline constexpr double kRequestLivelinessAssertS = 0.25;
+// Readers of samples from peers, bounded: a reader keeps at most this many samples (and keyed
+// readers this many instances) and preallocates them at the type's largest size, so that Fast DDS
+// refuses a larger sample as it arrives.
+struct ReaderLimits {
+  int32_t max_instances = 64;  // keyed topics: map ids or daemons at once
+};
 
-eprosima::fastdds::dds::DataWriterQos writer_qos(TopicKind kind);
-eprosima::fastdds::dds::DataReaderQos reader_qos(TopicKind kind);
+// per_identity: a daemon's answer writer for one identity (secure mode), with a shallower history.
+eprosima::fastdds::dds::DataWriterQos writer_qos(TopicKind kind, bool per_identity = false);
+eprosima::fastdds::dds::DataReaderQos reader_qos(TopicKind kind, const ReaderLimits& limits = {});
+
+// The most samples a reader of `kind` keeps at once (what its memory is sized for), and a writer of an
+// unkeyed topic (or per key).
+int32_t reader_max_samples(TopicKind kind, const ReaderLimits& limits = {});
+int32_t writer_max_samples(TopicKind kind, bool per_identity = false);
+
+// Secure mode: the identities a daemon keeps answer writers for at once.
+inline constexpr int kMaxReplyIdentities = 16;
 
 }  // namespace bigha::wire

@@ -1,0 +1,44 @@
+#pragma once
+// What a PlanHandle shares with the Client: one request's answers as they arrive, and the time-outs
+// judged by whoever waits on it.
+#include <chrono>
+#include <condition_variable>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <string>
+
+#include "bigha/client/client.hpp"
+#include "bigha/wire/identity.hpp"
+#include "daemon_directory.hpp"
+
+namespace bigha {
+
+struct PlanHandle::State {
+  using Clock = std::chrono::steady_clock;
+  std::string request_id;
+  std::string daemon;
+  wire::GuidPrefix daemon_participant;  // answers from any other participant are ignored
+  std::function<void(const Solution&)> on_solution;
+  std::function<void(const StatusUpdate&)> on_status;
+  Clock::time_point sent;
+  Clock::duration answer_timeout{};
+
+  mutable std::mutex mutex;
+  mutable std::condition_variable cv;
+  PlanOutcome outcome;
+  bool answered = false;
+  bool terminal = false;
+  bool done = false;
+  Clock::time_point terminal_at;
+  std::function<void()> on_done;  // lets the Client forget the request
+  std::shared_ptr<const client_detail::DaemonDirectory> daemons;
+
+  void end_locked(RequestStatus status, std::string message);
+  // Solutions and statuses travel on different topics, so the terminal status may overtake the last
+  // solutions; it says how many were sent, and the handle completes once they all arrived (or 2 s on).
+  void maybe_complete_locked();
+  void check_timeouts_locked();
+};
+
+}  // namespace bigha

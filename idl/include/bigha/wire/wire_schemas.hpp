@@ -1,0 +1,17 @@
+#pragma once
+// The layout of every bigha wire type, field by field with its bound, as bigha.idl declares it, for
+// the bounds checks of wire_guard.hpp. A unit test (tests/service/test_wire_guard.cpp) serializes
+// samples with the generated code at and one past every bound, so this file and the IDL cannot
+// drift apart unnoticed.
+#include "bigha/wire/wire_guard.hpp"
+
+namespace bigha::wire {
+
+const WireSchema& plan_request_schema();
+const WireSchema& plan_cancel_schema();
+const WireSchema& map_update_schema();
+const WireSchema& plan_solution_schema();
+const WireSchema& plan_status_schema();
+const WireSchema& daemon_status_schema();
+
+}  // namespace bigha::wire

@@ -1,0 +1,305 @@
+#include "daemon_endpoints.hpp"
+
+#include <stdexcept>
+
+#include <fastdds/dds/core/policy/QosPolicies.hpp>
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/publisher/qos/PublisherQos.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/subscriber/qos/SubscriberQos.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <spdlog/spdlog.h>
+
+#include "bigha/wire/matched_peers.hpp"
+#include "bigha/wire/topics.hpp"
+#include "bigha/wire/wire_topics.hpp"
+
+namespace bigha::service {
+
+namespace dds = eprosima::fastdds::dds;
+namespace rtps = eprosima::fastrtps::rtps;
+
+namespace {
+
+// A reader listener that also reports writers whose QoS can never match.
+template <class Sample>
+class DaemonReaderListener : public wire::TakeListener<Sample> {
+ public:
+  DaemonReaderListener(typename wire::TakeListener<Sample>::OnSample on_sample,
+                       typename wire::TakeListener<Sample>::OnError on_error,
+                       std::function<void(const std::string&, const std::string&)> on_incompatible)
+      : wire::TakeListener<Sample>(std::move(on_sample), std::move(on_error)), on_incompatible_(std::move(on_incompatible)) {}
+  void on_requested_incompatible_qos(dds::DataReader* reader, const dds::RequestedIncompatibleQosStatus& status) override {
+    try {
+      if (!on_incompatible_) return;
+      std::string policy = "QoS policy " + std::to_string(status.last_policy_id);
+      if (status.last_policy_id == dds::DURABILITY_QOS_POLICY_ID) policy = "durability";
+      if (status.last_policy_id == dds::RELIABILITY_QOS_POLICY_ID) policy = "reliability";
+      on_incompatible_(reader->get_topicdescription()->get_name(), policy);
+    } catch (...) {
+    }
+  }
+
+ private:
+  std::function<void(const std::string&, const std::string&)> on_incompatible_;
+};
+
+}  // namespace
+
+struct DaemonEndpoints::ReplyPair {
+  dds::Publisher* publisher = nullptr;
+  dds::DataWriter* status = nullptr;
+  dds::DataWriter* solution = nullptr;
+  std::unique_ptr<wire::MatchingWriterListener> status_listener, solution_listener;
+};
+
+// Discovery events of the daemon's participant: identities of writers, participants that left.
+class DiscoveryListener : public dds::DomainParticipantListener {
+ public:
+  DiscoveryListener(PeerRegistry& peers, EndpointsCallbacks& callbacks) : peers_(peers), callbacks_(callbacks) {}
+  void on_participant_discovery(dds::DomainParticipant*, rtps::ParticipantDiscoveryInfo&& info) override {
+    try {
+      using S = rtps::ParticipantDiscoveryInfo::DISCOVERY_STATUS;
+      if (info.status != S::REMOVED_PARTICIPANT && info.status != S::DROPPED_PARTICIPANT) return;
+      const wire::GuidPrefix prefix = info.info.m_guid.guidPrefix;
+      const std::vector<std::string> lost = peers_.participant_gone(prefix);
+      if (callbacks_.on_participant_gone) {
+        callbacks_.on_participant_gone(prefix,
+                                       info.status == S::DROPPED_PARTICIPANT ? "its participant's lease expired"
+                                                                             : "it left the DDS domain",
+                                       lost);
+      }
+    } catch (const std::exception& e) {
+      spdlog::error("participant discovery: {}", e.what());
+    } catch (...) {
+    }
+  }
+  void on_publisher_discovery(dds::DomainParticipant*, rtps::WriterDiscoveryInfo&& info) override {
+    try {
+      using S = rtps::WriterDiscoveryInfo::DISCOVERY_STATUS;
+      if (info.status == S::REMOVED_WRITER) {
+        peers_.writer_gone(info.info.guid());
+      } else {
+        peers_.writer_seen(info.info.guid(), info.info.m_qos.m_partition.getNames());
+      }
+    } catch (...) {
+    }
+  }
+
+ private:
+  PeerRegistry& peers_;
+  EndpointsCallbacks& callbacks_;
+};
+
+struct DaemonEndpoints::Impl {
+  EndpointsCallbacks callbacks;
+  DiscoveryListener discovery;
+  std::vector<std::unique_ptr<dds::DataReaderListener>> reader_listeners;
+  ReplyPair shared;  // plain mode
+  mutable std::mutex pairs_mutex;
+  std::map<std::string, std::unique_ptr<ReplyPair>> pairs;  // secure mode, by identity
+  // Declared last: destroyed first, while the listeners it calls still exist.
+  wire::ParticipantPtr participant;
+  wire::WireTopics topics;
+  dds::Publisher* pool_publisher = nullptr;
+  dds::Subscriber* pool_subscriber = nullptr;
+  dds::Subscriber* identity_subscriber = nullptr;  // secure mode: requests, cancels, maps of every identity
+  dds::DataWriter* daemon_status_writer = nullptr;
+  std::vector<dds::DataReader*> readers;
+
+  Impl(EndpointsCallbacks cb, PeerRegistry& peers) : callbacks(std::move(cb)), discovery(peers, callbacks) {}
+};
+
+namespace {
+std::runtime_error refused(const std::string& what, dds::Topic* topic, const std::string& subject, const std::string& dir) {
+  std::string message = "cannot create a " + what + " of " + topic->get_name();
+  if (!subject.empty()) {
+    message += ": the DDS Security permissions of certificate '" + subject + "' do not grant it (" + dir +
+               "/permissions.p7s must hold the daemon's grant)";
+  }
+  return std::runtime_error(message);
+}
+}  // namespace
+
+DaemonEndpoints::DaemonEndpoints(EndpointsConfig config, EndpointsCallbacks callbacks, PeerRegistry& peers,
+                                 std::shared_ptr<wire::RefusalLog> refusals)
+    : config_(std::move(config)), impl_(std::make_unique<Impl>(std::move(callbacks), peers)) {
+  wire::ParticipantConfig pc;
+  pc.domain_id = config_.domain_id;
+  pc.name = "bighad/" + config_.name;
+  if (!config_.udp_interface.empty()) pc.udp_interface = config_.udp_interface;
+  pc.security_dir = config_.security_dir;
+  pc.lease_s = config_.lease_s;
+  pc.listener = &impl_->discovery;
+  impl_->participant = wire::create_participant(pc);
+  if (secure()) {
+    security_subject_ = wire::security_subject(config_.security_dir);
+    spdlog::info("secure mode (DDS Security: authenticated, access-controlled, encrypted) as '{}', files in {}",
+                 security_subject_, config_.security_dir);
+  }
+  dds::DomainParticipant* p = impl_->participant.get();
+  impl_->topics = wire::make_wire_topics(p, std::move(refusals), {config_.max_map_cells});
+
+  auto partitioned = [](auto qos, const std::string& partition) {
+    qos.partition().push_back(partition.c_str());
+    return qos;
+  };
+  const std::string pool = wire::pool_partition(config_.pool);
+  impl_->pool_publisher = p->create_publisher(partitioned(dds::PUBLISHER_QOS_DEFAULT, pool));
+  impl_->pool_subscriber = p->create_subscriber(partitioned(dds::SUBSCRIBER_QOS_DEFAULT, pool));
+  impl_->identity_subscriber =
+      secure() ? p->create_subscriber(partitioned(dds::SUBSCRIBER_QOS_DEFAULT, wire::identity_partitions_pattern(config_.pool)))
+               : impl_->pool_subscriber;
+  if (!impl_->pool_publisher || !impl_->pool_subscriber || !impl_->identity_subscriber) {
+    throw std::runtime_error("cannot create a DDS publisher or subscriber");
+  }
+
+  EndpointsCallbacks& cb = impl_->callbacks;
+  auto add_reader = [&](dds::Subscriber* sub, dds::Topic* topic, wire::TopicKind kind, auto listener, int32_t instances) {
+    wire::ReaderLimits limits;
+    limits.max_instances = instances;
+    dds::DataReader* r = sub->create_datareader(topic, wire::reader_qos(kind, limits), listener.get(), dds::StatusMask::all());
+    if (r == nullptr) throw refused("reader", topic, security_subject_, config_.security_dir);
+    impl_->readers.push_back(r);
+    impl_->reader_listeners.push_back(std::move(listener));
+  };
+  add_reader(impl_->identity_subscriber, impl_->topics.request, wire::TopicKind::kPlanRequest,
+             std::make_unique<DaemonReaderListener<wire::PlanRequest>>(cb.on_request, cb.on_error, cb.on_incompatible_writer), 1);
+  add_reader(impl_->identity_subscriber, impl_->topics.cancel, wire::TopicKind::kPlanCancel,
+             std::make_unique<DaemonReaderListener<wire::PlanCancel>>(cb.on_cancel, cb.on_error, cb.on_incompatible_writer), 1);
+  // One instance per map id the daemon may hold, and room for two more in flight.
+  add_reader(impl_->identity_subscriber, impl_->topics.map, wire::TopicKind::kMapUpdate,
+             std::make_unique<DaemonReaderListener<wire::MapUpdate>>(cb.on_map, cb.on_error, cb.on_incompatible_writer),
+             static_cast<int32_t>(config_.max_maps + 2));
+  add_reader(impl_->pool_subscriber, impl_->topics.daemon_status, wire::TopicKind::kDaemonStatus,
+             std::make_unique<DaemonReaderListener<wire::DaemonStatus>>(cb.on_daemon_status, cb.on_error, nullptr),
+             BIGHA_MAX_MAPS_LISTED);
+
+  impl_->daemon_status_writer = impl_->pool_publisher->create_datawriter(impl_->topics.daemon_status,
+                                                                         wire::writer_qos(wire::TopicKind::kDaemonStatus));
+  if (!impl_->daemon_status_writer) throw refused("writer", impl_->topics.daemon_status, security_subject_, config_.security_dir);
+  if (!secure()) {
+    ReplyPair& s = impl_->shared;
+    s.publisher = impl_->pool_publisher;
+    s.status_listener = std::make_unique<wire::MatchingWriterListener>(cb.on_match_change);
+    s.solution_listener = std::make_unique<wire::MatchingWriterListener>(cb.on_match_change);
+    s.status = s.publisher->create_datawriter(impl_->topics.status, wire::writer_qos(wire::TopicKind::kPlanStatus),
+                                              s.status_listener.get(), dds::StatusMask::publication_matched());
+    s.solution = s.publisher->create_datawriter(impl_->topics.solution, wire::writer_qos(wire::TopicKind::kPlanSolution),
+                                                s.solution_listener.get(), dds::StatusMask::publication_matched());
+    if (!s.status || !s.solution) throw std::runtime_error("cannot create the writers of plan statuses and solutions");
+  }
+}
+
+DaemonEndpoints::~DaemonEndpoints() { close(); }
+
+DaemonEndpoints::ReplyPair* DaemonEndpoints::pair_for(const ReplyRoute& route) {
+  if (!secure()) return &impl_->shared;
+  constexpr std::string_view kSubject = "subject:";
+  if (route.identity.compare(0, kSubject.size(), kSubject) != 0) return nullptr;
+  const std::string subject = route.identity.substr(kSubject.size());
+  std::lock_guard lock(impl_->pairs_mutex);
+  auto it = impl_->pairs.find(route.identity);
+  if (it != impl_->pairs.end()) return it->second.get();
+  if (!impl_->participant || impl_->pairs.size() >= wire::kMaxReplyIdentities || !wire::subject_fits_partition(subject)) {
+    return nullptr;
+  }
+  // This identity's own partition: only its grant lets a reader match these writers.
+  auto pair = std::make_unique<ReplyPair>();
+  dds::PublisherQos qos = dds::PUBLISHER_QOS_DEFAULT;
+  qos.partition().push_back(wire::identity_partition(config_.pool, subject).c_str());
+  pair->publisher = impl_->participant->create_publisher(qos);
+  if (pair->publisher == nullptr) return nullptr;
+  pair->status_listener = std::make_unique<wire::MatchingWriterListener>(impl_->callbacks.on_match_change);
+  pair->solution_listener = std::make_unique<wire::MatchingWriterListener>(impl_->callbacks.on_match_change);
+  pair->status = pair->publisher->create_datawriter(impl_->topics.status, wire::writer_qos(wire::TopicKind::kPlanStatus, true),
+                                                    pair->status_listener.get(), dds::StatusMask::publication_matched());
+  pair->solution = pair->publisher->create_datawriter(impl_->topics.solution,
+                                                      wire::writer_qos(wire::TopicKind::kPlanSolution, true),
+                                                      pair->solution_listener.get(), dds::StatusMask::publication_matched());
+  if (!pair->status || !pair->solution) {
+    pair->publisher->delete_contained_entities();
+    impl_->participant->delete_publisher(pair->publisher);
+    return nullptr;
+  }
+  spdlog::info("answer writers for {} made ({} identities)", route.identity, impl_->pairs.size() + 1);
+  return impl_->pairs.emplace(route.identity, std::move(pair)).first->second.get();
+}
+
+void DaemonEndpoints::release_identity(const std::string& identity) {
+  std::unique_ptr<ReplyPair> pair;
+  {
+    std::lock_guard lock(impl_->pairs_mutex);
+    auto it = impl_->pairs.find(identity);
+    if (it == impl_->pairs.end()) return;
+    pair = std::move(it->second);
+    impl_->pairs.erase(it);
+  }
+  pair->publisher->delete_contained_entities();
+  if (impl_->participant) impl_->participant->delete_publisher(pair->publisher);
+  spdlog::info("answer writers for {} deleted: no participant of it is left", identity);
+}
+
+std::size_t DaemonEndpoints::reply_identities() const {
+  std::lock_guard lock(impl_->pairs_mutex);
+  return secure() ? impl_->pairs.size() : 1;
+}
+
+bool DaemonEndpoints::status_matched(const ReplyRoute& route) {
+  ReplyPair* p = pair_for(route);
+  return p && p->status_listener->peers.has(route.participant);
+}
+
+bool DaemonEndpoints::solution_matched(const ReplyRoute& route) {
+  ReplyPair* p = pair_for(route);
+  return p && p->solution_listener->peers.has(route.participant);
+}
+
+bool DaemonEndpoints::write_status(const ReplyRoute& route, wire::PlanStatus& sample) {
+  ReplyPair* p = pair_for(route);
+  return p && p->status->write(&sample);
+}
+
+bool DaemonEndpoints::write_solution(const ReplyRoute& route, wire::PlanSolution& sample) {
+  ReplyPair* p = pair_for(route);
+  return p && p->solution->write(&sample);
+}
+
+bool DaemonEndpoints::write_daemon_status(wire::DaemonStatus& sample) {
+  return impl_->daemon_status_writer && impl_->daemon_status_writer->write(&sample);
+}
+
+void DaemonEndpoints::stop_input() {
+  for (auto* r : impl_->readers) r->set_listener(nullptr);
+}
+
+void DaemonEndpoints::wait_for_acknowledgments(double ack_timeout_s) {
+  const eprosima::fastrtps::Duration_t timeout(ack_timeout_s);
+  std::vector<dds::DataWriter*> writers;
+  if (!secure()) {
+    writers = {impl_->shared.status, impl_->shared.solution};
+  } else {
+    std::lock_guard lock(impl_->pairs_mutex);
+    for (const auto& [id, p] : impl_->pairs) writers.insert(writers.end(), {p->status, p->solution});
+  }
+  for (auto* w : writers) {
+    if (w) w->wait_for_acknowledgments(timeout);
+  }
+}
+
+void DaemonEndpoints::close() {
+  if (!impl_ || !impl_->participant) return;
+  stop_input();
+  {
+    std::lock_guard lock(impl_->pairs_mutex);
+    impl_->participant.reset();
+    impl_->pairs.clear();
+  }
+}
+
+}  // namespace bigha::service

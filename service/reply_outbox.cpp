@@ -1,0 +1,240 @@
+#include "reply_outbox.hpp"
+
+#include <spdlog/spdlog.h>
+
+namespace bigha::service {
+
+namespace {
+bool is_terminal(wire::StatusKind s) { return s != wire::ACCEPTED && s != wire::EXECUTING; }
+}  // namespace
+
+ReplyOutbox::ReplyOutbox(ReplyWriters& writers, Options options, OnUnmatched on_unmatched)
+    : writers_(writers), options_(options), on_unmatched_(std::move(on_unmatched)), thread_([this] { loop(); }) {}
+
+ReplyOutbox::~ReplyOutbox() { stop(); }
+
+void ReplyOutbox::stop() {
+  {
+    std::lock_guard lock(mutex_);
+    stopping_ = true;
+  }
+  cv_.notify_all();
+  if (thread_.joinable()) thread_.join();
+  std::lock_guard lock(mutex_);
+  boxes_.clear();
+  queued_ = 0;
+  drained_cv_.notify_all();
+}
+
+ReplyOutbox::Box* ReplyOutbox::box_locked(const ReplyRoute& route) {
+  const Key key{route.identity, route.request_id};
+  auto it = boxes_.find(key);
+  if (it != boxes_.end()) return &it->second;
+  std::size_t& count = per_identity_[route.identity];
+  if (count >= options_.max_outboxes_per_identity) {
+    ++answers_dropped_;
+    return nullptr;
+  }
+  ++count;
+  Box& box = boxes_[key];
+  box.route = route;
+  box.created = Clock::now();
+  return &box;
+}
+
+void ReplyOutbox::status(const ReplyRoute& route, wire::PlanStatus sample) {
+  {
+    std::lock_guard lock(mutex_);
+    if (stopping_) return;
+    Box* box = box_locked(route);
+    if (box == nullptr) return;
+    box->messages.emplace_back(std::move(sample));
+    ++queued_;
+    work_ = true;
+  }
+  cv_.notify_one();
+}
+
+void ReplyOutbox::solution(const ReplyRoute& route, wire::PlanSolution sample) {
+  {
+    std::lock_guard lock(mutex_);
+    if (stopping_) return;
+    Box* box = box_locked(route);
+    if (box == nullptr) return;
+    if (box->pending_solutions >= options_.max_pending_solutions) {
+      // Superseded while waiting: the oldest waiting solution gives way to this better one.
+      for (auto m = box->messages.begin(); m != box->messages.end(); ++m) {
+        if (std::holds_alternative<wire::PlanSolution>(*m)) {
+          box->messages.erase(m);
+          --box->pending_solutions;
+          --queued_;
+          ++box->dropped;
+          ++solutions_dropped_;
+          break;
+        }
+      }
+    }
+    box->messages.emplace_back(std::move(sample));
+    ++box->pending_solutions;
+    ++queued_;
+    work_ = true;
+  }
+  cv_.notify_one();
+}
+
+void ReplyOutbox::wake() {
+  {
+    std::lock_guard lock(mutex_);
+    work_ = true;
+  }
+  cv_.notify_one();
+}
+
+void ReplyOutbox::post(std::function<void()> task) {
+  {
+    std::lock_guard lock(mutex_);
+    if (stopping_) return;
+    tasks_.push_back(std::move(task));
+    work_ = true;
+  }
+  cv_.notify_one();
+}
+
+bool ReplyOutbox::drain(std::chrono::milliseconds timeout) {
+  std::unique_lock lock(mutex_);
+  return drained_cv_.wait_for(lock, timeout, [&] { return queued_ == 0 || stopping_; }) && queued_ == 0;
+}
+
+uint64_t ReplyOutbox::solutions_dropped() const {
+  std::lock_guard lock(mutex_);
+  return solutions_dropped_;
+}
+
+uint64_t ReplyOutbox::answers_dropped() const {
+  std::lock_guard lock(mutex_);
+  return answers_dropped_;
+}
+
+std::size_t ReplyOutbox::outboxes() const {
+  std::lock_guard lock(mutex_);
+  return boxes_.size();
+}
+
+bool ReplyOutbox::gate_open_locked(Box& b, bool is_status, Clock::time_point now, std::vector<ReplyRoute>& unmatched) {
+  const bool open = is_status ? b.status_open : b.solution_open;
+  if (open || now - b.created < options_.match_timeout) return open;
+  if (is_status && !b.unmatched_reported) {
+    b.unmatched_reported = true;
+    unmatched.push_back(b.route);
+  }
+  return is_status;  // statuses go out anyway; solutions are dropped by the caller
+}
+
+void ReplyOutbox::loop() {
+  std::unique_lock lock(mutex_);
+  while (!stopping_) {
+    while (!tasks_.empty()) {
+      auto task = std::move(tasks_.front());
+      tasks_.pop_front();
+      lock.unlock();
+      try {
+        task();
+      } catch (const std::exception& e) {
+        spdlog::error("reply writer task: {}", e.what());
+      }
+      lock.lock();
+    }
+    // The gates: asked of the writers without this lock held (asking may make DDS writers, and a
+    // DDS thread reporting a match calls wake(), which takes this lock).
+    std::vector<std::pair<Key, bool>> closed;  // (box, gate of its first message is the status one)
+    for (auto& [key, b] : boxes_) {
+      if (b.messages.empty()) continue;
+      const bool is_status = std::holds_alternative<wire::PlanStatus>(b.messages.front());
+      if (!(is_status ? b.status_open : b.solution_open)) closed.emplace_back(key, is_status);
+    }
+    if (!closed.empty()) {
+      std::vector<std::pair<ReplyRoute, bool>> asks;
+      for (const auto& [key, is_status] : closed) asks.emplace_back(boxes_.at(key).route, is_status);
+      lock.unlock();
+      std::vector<bool> open(asks.size());
+      for (std::size_t i = 0; i < asks.size(); ++i) {
+        open[i] = asks[i].second ? writers_.status_matched(asks[i].first) : writers_.solution_matched(asks[i].first);
+      }
+      lock.lock();
+      for (std::size_t i = 0; i < closed.size(); ++i) {
+        auto it = boxes_.find(closed[i].first);
+        if (it == boxes_.end() || !open[i]) continue;
+        (closed[i].second ? it->second.status_open : it->second.solution_open) = true;
+      }
+    }
+    bool wrote = false, gated = false;
+    std::vector<ReplyRoute> unmatched;
+    const Clock::time_point now = Clock::now();
+    // One message per request and pass: requests take turns, whatever their number of answers.
+    for (auto it = boxes_.begin(); it != boxes_.end() && !stopping_;) {
+      Box& b = it->second;
+      if (b.messages.empty()) {
+        ++it;
+        continue;
+      }
+      const bool is_status = std::holds_alternative<wire::PlanStatus>(b.messages.front());
+      if (!gate_open_locked(b, is_status, now, unmatched)) {
+        if (!is_status && now - b.created >= options_.match_timeout) {
+          b.messages.pop_front();  // no solution reader of the requester: this solution cannot arrive
+          --b.pending_solutions;
+          --queued_;
+          ++b.dropped;
+          ++solutions_dropped_;
+          continue;
+        }
+        gated = true;
+        ++it;
+        continue;
+      }
+      Message message = std::move(b.messages.front());
+      b.messages.pop_front();
+      --queued_;
+      const ReplyRoute route = b.route;
+      auto next = std::next(it);
+      if (is_status) {
+        auto& status = std::get<wire::PlanStatus>(message);
+        if (is_terminal(status.status())) {
+          status.statistics().solutions_dropped(b.dropped);
+          if (b.messages.empty()) {
+            if (--per_identity_[route.identity] == 0) per_identity_.erase(route.identity);
+            boxes_.erase(it);
+          }
+        }
+      } else {
+        --b.pending_solutions;
+      }
+      lock.unlock();
+      bool ok = false;
+      try {
+        ok = is_status ? writers_.write_status(route, std::get<wire::PlanStatus>(message))
+                       : writers_.write_solution(route, std::get<wire::PlanSolution>(message));
+      } catch (const std::exception& e) {
+        spdlog::error("request {}: writing an answer failed: {}", route.request_id, e.what());
+      }
+      if (!ok) spdlog::error("request {}: {} could not be written", route.request_id, is_status ? "a status" : "a solution");
+      lock.lock();
+      if (!ok) ++answers_dropped_;
+      wrote = true;
+      it = next;
+    }
+    if (!unmatched.empty()) {
+      lock.unlock();
+      for (const auto& route : unmatched) on_unmatched_(route);
+      lock.lock();
+    }
+    if (queued_ == 0) drained_cv_.notify_all();
+    if (!wrote && tasks_.empty()) {
+      // Gated answers are looked at again soon: matches are also reported through wake().
+      cv_.wait_for(lock, gated ? std::chrono::milliseconds(5) : std::chrono::milliseconds(500),
+                   [&] { return stopping_ || work_; });
+      work_ = false;
+    }
+  }
+}
+
+}  // namespace bigha::service

@@ -1,0 +1,109 @@
+#pragma once
+// Every answer of the daemon (statuses and solutions) leaves through here: a bounded outbox per
+// request, drained by one writer thread. So no DDS write ever happens on a DDS listener thread or
+// under a lock of the pool, and a peer that does not keep up slows nobody else:
+//  - statuses are never dropped; a request's answers leave in the order they were made;
+//  - a request keeps at most `max_pending_solutions` solutions waiting; a newer one replaces the
+//    oldest waiting (counted in the terminal status' solutions_dropped), never the last one;
+//  - answers wait until the daemon's writers matched a reader of the requesting participant (a
+//    volatile writer delivers only to readers it matched before writing), at most `match_timeout`:
+//    then statuses are written anyway and the daemon is told (on_unmatched: it ends the request
+//    with a clear outcome), and waiting solutions are dropped.
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <deque>
+#include <functional>
+#include <map>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <variant>
+#include <vector>
+
+#include "bigha/wire/bigha.h"
+#include "reply_route.hpp"
+
+namespace bigha::service {
+
+// Where the outbox writes (the daemon's DDS writers, or a test double). Called on the writer thread only.
+class ReplyWriters {
+ public:
+  virtual ~ReplyWriters() = default;
+  // Whether the writer of statuses (solutions) for route.identity matched a reader of route.participant.
+  // Never called with the outbox's lock held: it may make DDS entities.
+  virtual bool status_matched(const ReplyRoute& route) = 0;
+  virtual bool solution_matched(const ReplyRoute& route) = 0;
+  // False when the sample could not be written (the outbox counts and logs it).
+  virtual bool write_status(const ReplyRoute& route, wire::PlanStatus& sample) = 0;
+  virtual bool write_solution(const ReplyRoute& route, wire::PlanSolution& sample) = 0;
+};
+
+class ReplyOutbox {
+ public:
+  using Clock = std::chrono::steady_clock;
+  struct Options {
+    std::chrono::milliseconds match_timeout{2000};
+    std::size_t max_pending_solutions = 4;
+    // Outboxes of one identity at once; beyond, its new answers are dropped (only a peer that sends
+    // far more requests than it reads answers gets there: accepted requests are a few per identity).
+    std::size_t max_outboxes_per_identity = 256;
+  };
+  using OnUnmatched = std::function<void(const ReplyRoute&)>;
+
+  ReplyOutbox(ReplyWriters& writers, Options options, OnUnmatched on_unmatched);
+  ~ReplyOutbox();
+  ReplyOutbox(const ReplyOutbox&) = delete;
+  ReplyOutbox& operator=(const ReplyOutbox&) = delete;
+
+  // Queue an answer (any thread; never blocks on DDS).
+  void status(const ReplyRoute& route, wire::PlanStatus sample);
+  void solution(const ReplyRoute& route, wire::PlanSolution sample);
+  // Something the gates depend on changed (a reader matched): look again at once.
+  void wake();
+  // Runs `task` on the writer thread (where DDS writers may be made and deleted).
+  void post(std::function<void()> task);
+  // Waits until every queued answer was written, or `timeout`; true when empty.
+  bool drain(std::chrono::milliseconds timeout);
+  // Stops the writer thread; what is still queued is dropped. Idempotent.
+  void stop();
+
+  uint64_t solutions_dropped() const;
+  uint64_t answers_dropped() const;  // statuses and solutions that could not be written or queued
+  std::size_t outboxes() const;
+
+ private:
+  using Message = std::variant<wire::PlanStatus, wire::PlanSolution>;
+  struct Box {
+    ReplyRoute route;
+    std::deque<Message> messages;
+    std::size_t pending_solutions = 0;
+    uint32_t dropped = 0;
+    Clock::time_point created;
+    bool status_open = false, solution_open = false, unmatched_reported = false;
+  };
+  using Key = std::pair<std::string, std::string>;  // (identity, request id)
+
+  Box* box_locked(const ReplyRoute& route);
+  bool gate_open_locked(Box& box, bool is_status, Clock::time_point now, std::vector<ReplyRoute>& unmatched);
+  void loop();
+
+  ReplyWriters& writers_;
+  const Options options_;
+  const OnUnmatched on_unmatched_;
+
+  mutable std::mutex mutex_;
+  std::condition_variable cv_;
+  std::condition_variable drained_cv_;
+  std::map<Key, Box> boxes_;
+  std::map<std::string, std::size_t> per_identity_;
+  std::size_t queued_ = 0;  // messages in all boxes
+  std::deque<std::function<void()>> tasks_;
+  bool work_ = false;
+  bool stopping_ = false;
+  uint64_t solutions_dropped_ = 0;
+  uint64_t answers_dropped_ = 0;
+  std::thread thread_;
+};
+
+}  // namespace bigha::service

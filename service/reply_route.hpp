@@ -1,0 +1,19 @@
+#pragma once
+// Who sent a request and where its answers go, as the transport told the daemon (never a field of
+// the request): its identity keys the request, its participant is where answers are addressed.
+#include <string>
+
+#include "bigha/wire/identity.hpp"
+
+namespace bigha::service {
+
+struct ReplyRoute {
+  std::string request_id;
+  // Plain mode: the sending participant ("guid:..."); secure mode: its certificate subject
+  // ("subject:..."). Requests, fairness, rate limits and map ownership are keyed by it.
+  std::string identity;
+  std::string requester;          // the sending participant ("guid:..."), written into every answer
+  wire::GuidPrefix participant;   // the same, as DDS names it: answers wait until its readers matched
+};
+
+}  // namespace bigha::service
