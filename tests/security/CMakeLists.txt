@@ -1,0 +1,39 @@
+# Hostile peers (issue 12): one test per attack class, each a real bighad against raw DDS
+# participants that write whatever bytes they like, each on a DDS domain of its own (120-129; the
+# integration tests use 101-110 and 181-185, the soak 190-192). Each asserts that the daemon keeps
+# serving, that the victim's request ends exactly once with its own outcome, and that the attacker
+# gets a refusal it can see. A few seconds each.
+add_library(bigha_hostile_peer STATIC hostile_peer.cpp security_support.cpp)
+target_include_directories(bigha_hostile_peer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(bigha_hostile_peer PUBLIC bigha_itest_support bigha_idl bigha_client GTest::gtest)
+bigha_warnings(bigha_hostile_peer)
+target_compile_options(bigha_hostile_peer PRIVATE -Wno-restrict)  # GCC bug 105329, as below
+
+# The test PKI that tests/integration's fixture bigha_security_ca makes.
+set(BIGHA_SECURITY_TEST_DIR ${PROJECT_BINARY_DIR}/tests/integration/security)
+
+function(bigha_security_test name domain)
+  add_executable(bigha_security_${name} test_${name}.cpp)
+  target_link_libraries(bigha_security_${name} PRIVATE bigha_hostile_peer bigha_fault_support)
+  bigha_warnings(bigha_security_${name})
+  # GCC 12 at -O3 reports -Wrestrict on short std::string assignments that cannot overlap (GCC bug 105329).
+  target_compile_options(bigha_security_${name} PRIVATE -Wno-restrict)
+  add_test(NAME security.${name} COMMAND bigha_security_${name})
+  set_tests_properties(security.${name} PROPERTIES
+    ENVIRONMENT "BIGHA_DOMAIN_ID=${domain};SKIP_DEFAULT_XML_FILE=1;BIGHA_TEST_SECURITY_DIR=${BIGHA_SECURITY_TEST_DIR}"
+    LABELS "security;hostile"
+    TIMEOUT 90
+    ${ARGN})
+endfunction()
+
+bigha_security_test(long_keys 120)
+bigha_security_test(spoofed_cancel 121)
+bigha_security_test(squatted_ids 122)
+bigha_security_test(forged_answers 123)
+bigha_security_test(fake_daemon 124)
+bigha_security_test(map_takeover 125)
+bigha_security_test(stalled_reader 126 RUN_SERIAL TRUE)  # a latency comparison: alone on the machine
+bigha_security_test(id_flood 127)
+bigha_security_test(large_maps 128)
+# Secure mode: the test PKI of tests/integration (scripts/make_security_ca.sh, in the build tree).
+bigha_security_test(secure_isolation 129 FIXTURES_REQUIRED bigha_security_ca)

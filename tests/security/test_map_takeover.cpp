@@ -1,0 +1,91 @@
+// Attack class 4: map takeover and version edge values. Before: any participant could overwrite
+// any map id, the built-in `city` included, and a version of 2^64-1 froze a map (later updates
+// "not newer") while wait_for_map_version still returned true. Now a map id belongs to its first
+// publisher, built-in maps are read-only, versions advance one by one within an epoch, and a
+// publisher waits for exactly its own version.
+#include <gtest/gtest.h>
+
+#include <thread>
+
+#include "bigha/wire/topics.hpp"
+#include "hostile_peer.hpp"
+#include "security_support.hpp"
+
+using namespace bigha;
+using namespace bigha::security_test;
+
+namespace {
+GridMap open_map(int side) {
+  GridMap m;
+  m.width = m.height = side;
+  m.resolution_m = 0.1;
+  m.traversability.assign(static_cast<std::size_t>(side) * side, 255);
+  return m;
+}
+}  // namespace
+
+TEST(HostileMaps, MapsCannotBeTakenOverOrFrozen) {
+  itest::DaemonProcess daemon(daemon_config("maps"));
+  Client mapper(itest::test_client_options());
+  ASSERT_TRUE(itest::wait_for_daemon(mapper, "maps", 30));
+  HostilePeer attacker(itest::test_domain_id(), "taker");
+  ASSERT_TRUE(attacker.wait_matched(wire::kMapUpdateTopic, 1, std::chrono::seconds(10)));
+
+  ASSERT_TRUE(mapper.wait_for_map_version("yard", mapper.publish_map("yard", open_map(40), 1), 20));
+  // The next version of someone else's map, the built-in city, and the freezing version.
+  RawMap take;
+  take.map_id = "yard";
+  take.version = 2;
+  attacker.send(wire::kMapUpdateTopic, take.encode());
+  RawMap city = take;
+  city.map_id = "city";
+  attacker.send(wire::kMapUpdateTopic, city.encode());
+  RawMap freeze = take;
+  freeze.version = UINT64_MAX;
+  freeze.epoch = 9;
+  attacker.send(wire::kMapUpdateTopic, freeze.encode());
+  // Edge values on a map of its own: version 0, then a start, then a jump and an older epoch.
+  RawMap own = take;
+  own.map_id = "own";
+  own.version = 0;
+  attacker.send(wire::kMapUpdateTopic, own.encode());
+  own.version = UINT64_MAX - 1;
+  attacker.send(wire::kMapUpdateTopic, own.encode());
+  own.version = 5;
+  attacker.send(wire::kMapUpdateTopic, own.encode());
+  own.epoch = 0;
+  own.version = UINT64_MAX;
+  attacker.send(wire::kMapUpdateTopic, own.encode());
+
+  // The owner goes on, one version at a time, and waits for exactly its version.
+  const uint64_t v2 = mapper.publish_map("yard", open_map(40));
+  EXPECT_EQ(v2, 2u);
+  EXPECT_TRUE(mapper.wait_for_map_version("yard", v2, 20));
+  const uint64_t v3 = mapper.publish_map("yard", open_map(40));
+  EXPECT_TRUE(mapper.wait_for_map_version("yard", v3, 20));
+  std::string why;
+  EXPECT_FALSE(mapper.wait_for_map_version("yard", 4, 1.5, &why)) << "version 4 was never sent";
+
+  const DaemonInfo seen = fresh_status(mapper, "maps");
+  const std::string a = attacker.identity();
+  EXPECT_TRUE(lists_map_rejection(seen, "yard", "belongs to " + mapper.identity(), a));
+  EXPECT_TRUE(lists_map_rejection(seen, "city", "read-only", a));
+  EXPECT_TRUE(lists_map_rejection(seen, "own", "versions start at 1", a));
+  EXPECT_TRUE(lists_map_rejection(seen, "own", "does not follow the version", a));
+  EXPECT_TRUE(lists_map_rejection(seen, "own", "epoch 0 is older than the epoch 1", a));
+  for (const auto& m : seen.maps) {
+    if (m.id == "yard") {
+      EXPECT_EQ(m.owner, mapper.identity());
+      EXPECT_EQ(m.version, 3u);
+      EXPECT_EQ(m.epoch, 1u);
+    }
+    if (m.id == "city") {
+      EXPECT_EQ(m.owner, "builtin");
+    }
+    if (m.id == "own") {
+      EXPECT_EQ(m.version, UINT64_MAX - 1) << "its own map, frozen by itself only";
+    }
+  }
+  expect_served_once(mapper.plan(quick_request()).wait());
+  EXPECT_EQ(daemon.terminate(), 0);
+}
