@@ -56,15 +56,18 @@ struct TopicQos {
 TopicQos writer_side(TopicKind kind, bool per_identity) {
   // Secure mode: one answer writer per identity, whose only readers are that identity's (a few
   // requests at a time), so shallow histories bound the memory per identity.
-  if (per_identity && kind == TopicKind::kPlanSolution) return {false, false, 2, 0};
+  if (per_identity && kind == TopicKind::kPlanSolution) return {false, false, 16, 0};
   if (per_identity && kind == TopicKind::kPlanStatus) return {false, false, 64, 0};
   switch (kind) {
     // A burst of 1,000 requests in one second must fit: the excess is rejected by the daemon, not lost.
     case TopicKind::kPlanRequest: return {false, true, 0, 4096};
     case TopicKind::kPlanCancel: return {false, true, 0, 1024};
     case TopicKind::kMapUpdate: return {true, false, 1, 0};
-    // Solutions can be large (paths up to limits.max_path_states states, 6 MB): a few per slot in flight.
-    case TopicKind::kPlanSolution: return {false, false, 16, 0};
+    // Solutions can be large (paths of limits.max_path_states states), and come in bursts: the reply
+    // outbox paces them (solution_pace) so that no sample leaves the history before a healthy reader
+    // had a heartbeat period and a repair to acknowledge it (measured with 16 and no pacing: 196
+    // of ~3,000 solutions lost in 24 of 100 fresh clients' first plans; with 64: none in 60).
+    case TopicKind::kPlanSolution: return {false, false, 64, 0};
     // ACCEPTED, EXECUTING and the terminal status of every request; a burst of rejections must fit.
     case TopicKind::kPlanStatus: return {false, false, 4096, 0};
     case TopicKind::kDaemonStatus: return {true, false, 1, 0};
@@ -156,6 +159,14 @@ dds::DataReaderQos reader_qos(TopicKind kind, const ReaderLimits& limits) {
   // zero pages until written, so a sample costs the memory it fills, not the bound.
   qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_MEMORY_MODE;
   return qos;
+}
+
+SolutionPace solution_pace(bool per_identity) {
+  // A sample leaves a keep-last history of depth D after D newer ones; with at most `burst` at once
+  // and `rate_per_s` after that, that takes (D - burst) / rate: 160 ms for both, above the 100 ms
+  // heartbeat period plus a resend.
+  const int depth = writer_side(TopicKind::kPlanSolution, per_identity).depth;
+  return per_identity ? SolutionPace{75.0, 4} : SolutionPace{300.0, depth / 4};
 }
 
 int32_t writer_max_samples(TopicKind kind, bool per_identity) {

@@ -1,6 +1,7 @@
 #include "daemon.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <map>
 #include <sstream>
@@ -65,6 +66,9 @@ struct Daemon::Impl : SessionSink, ReplyWriters {
   std::unique_ptr<ReplyOutbox> outbox;
   std::unique_ptr<SessionPool> pool;
   std::unique_ptr<DaemonEndpoints> endpoints;  // made last: its listeners use everything above
+  // The endpoints for the other threads (the outbox's, DDS's): null until they are made (DDS calls
+  // back while they are being made) and after they are closed.
+  std::atomic<DaemonEndpoints*> live{nullptr};
 
   std::mutex rate_log_mutex;
   std::map<std::string, uint64_t> rate_limited;  // refused by the rate limit since the last summary, per identity
@@ -90,6 +94,10 @@ struct Daemon::Impl : SessionSink, ReplyWriters {
     ReplyOutbox::Options outbox_options;
     outbox_options.match_timeout = std::chrono::milliseconds(
         static_cast<int64_t>(1000 * options.config.limits().reply_match_timeout_s()));
+    const wire::SolutionPace pace = wire::solution_pace(secure);
+    outbox_options.solutions_per_s = pace.rate_per_s;
+    outbox_options.solution_burst = pace.burst;
+    outbox_options.writer_per_identity = secure;
     outbox = std::make_unique<ReplyOutbox>(*this, outbox_options, [this](const ReplyRoute& r) { on_unmatched(r); });
     pool = std::make_unique<SessionPool>(options.config.slots(), options.config.queue_bound(), *this, PlanFunction{},
                                          options.config.limits().max_queued_per_client(),
@@ -101,6 +109,8 @@ struct Daemon::Impl : SessionSink, ReplyWriters {
     maps.set_on_installed([this](const MapInfo&) { request_status_now(); });
     maps.set_on_rejected([this](const MapRejection&) { request_status_now(); });
     endpoints = std::make_unique<DaemonEndpoints>(endpoints_config(), callbacks(), peers, wire_refusals);
+    live = endpoints.get();
+    outbox->wake();  // answers that came while the endpoints were being made
     status_thread = std::thread([this] { status_loop(); });
     spdlog::info("bighad '{}' serving pool '{}' on DDS domain {}: {} slot(s), queue bound {}, {} map(s); memory {} MB: "
                  "{} MB reserved, {} MB for map samples in flight, {} MB per plan, {} MB for maps",
@@ -134,6 +144,11 @@ struct Daemon::Impl : SessionSink, ReplyWriters {
       on_participant_gone(p, why, lost);
     };
     cb.on_match_change = [this] { outbox->wake(); };
+    cb.on_identity_reader = [this](const std::string& identity) {
+      outbox->post([this, identity] {
+        if (DaemonEndpoints* e = live.load()) e->prepare_identity(identity);
+      });
+    };
     cb.on_incompatible_writer = [this](const std::string& topic, const std::string& policy) {
       refusals.refused(topic, "a writer's QoS cannot match this daemon's reader (" + policy + "; docs/WIRE.md lists the QoS)");
       spdlog::warn("{}: a writer with incompatible {} QoS was found; it cannot match (docs/WIRE.md)", topic, policy);
@@ -223,9 +238,17 @@ struct Daemon::Impl : SessionSink, ReplyWriters {
   void on_participant_gone(const wire::GuidPrefix& participant, const std::string& why, const std::vector<std::string>& lost) {
     const std::string identity = wire::participant_identity(participant);
     const std::size_t n = pool->cancel_from(participant, "the client that sent it is gone (" + why + "); ended by the daemon");
-    if (n > 0) spdlog::warn("{}: its client is gone ({}): {} request(s) canceled", identity, why, n);
+    if (n > 0) {
+      spdlog::warn("{}: its client is gone ({}): {} request(s) canceled", identity, why, n);
+    } else {
+      spdlog::debug("{}: gone ({})", identity, why);
+    }
     if (!secure) maps.release_owner(identity);
-    for (const auto& gone : lost) outbox->post([this, gone] { endpoints->release_identity(gone); });
+    for (const auto& gone : lost) {
+      outbox->post([this, gone] {
+        if (DaemonEndpoints* e = live.load()) e->release_identity(gone);
+      });
+    }
   }
 
   void on_unmatched(const ReplyRoute& r) {
@@ -246,10 +269,22 @@ struct Daemon::Impl : SessionSink, ReplyWriters {
   }
 
   // ReplyWriters: the outbox's thread writes through the endpoints (absent only while starting).
-  bool status_matched(const ReplyRoute& r) override { return endpoints && endpoints->status_matched(r); }
-  bool solution_matched(const ReplyRoute& r) override { return endpoints && endpoints->solution_matched(r); }
-  bool write_status(const ReplyRoute& r, wire::PlanStatus& s) override { return endpoints && endpoints->write_status(r, s); }
-  bool write_solution(const ReplyRoute& r, wire::PlanSolution& s) override { return endpoints && endpoints->write_solution(r, s); }
+  bool status_matched(const ReplyRoute& r) override {
+    DaemonEndpoints* e = live.load();
+    return e && e->status_matched(r);
+  }
+  bool solution_matched(const ReplyRoute& r) override {
+    DaemonEndpoints* e = live.load();
+    return e && e->solution_matched(r);
+  }
+  bool write_status(const ReplyRoute& r, wire::PlanStatus& s) override {
+    DaemonEndpoints* e = live.load();
+    return e && e->write_status(r, s);
+  }
+  bool write_solution(const ReplyRoute& r, wire::PlanSolution& s) override {
+    DaemonEndpoints* e = live.load();
+    return e && e->write_solution(r, s);
+  }
 
   // ---- the daemon's status (its own thread) ------------------------------------------------------
 
@@ -380,6 +415,7 @@ struct Daemon::Impl : SessionSink, ReplyWriters {
       outbox->drain(std::chrono::seconds(1));
       endpoints->wait_for_acknowledgments(1.0);
       outbox->stop();
+      live = nullptr;
       endpoints->close();
       spdlog::info("bighad '{}' stopped", name);
     });

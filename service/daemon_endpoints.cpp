@@ -61,7 +61,8 @@ struct DaemonEndpoints::ReplyPair {
 // Discovery events of the daemon's participant: identities of writers, participants that left.
 class DiscoveryListener : public dds::DomainParticipantListener {
  public:
-  DiscoveryListener(PeerRegistry& peers, EndpointsCallbacks& callbacks) : peers_(peers), callbacks_(callbacks) {}
+  DiscoveryListener(PeerRegistry& peers, EndpointsCallbacks& callbacks, std::string pool)
+      : peers_(peers), callbacks_(callbacks), pool_(std::move(pool)) {}
   void on_participant_discovery(dds::DomainParticipant*, rtps::ParticipantDiscoveryInfo&& info) override {
     try {
       using S = rtps::ParticipantDiscoveryInfo::DISCOVERY_STATUS;
@@ -76,6 +77,17 @@ class DiscoveryListener : public dds::DomainParticipantListener {
       }
     } catch (const std::exception& e) {
       spdlog::error("participant discovery: {}", e.what());
+    } catch (...) {
+    }
+  }
+  void on_subscriber_discovery(dds::DomainParticipant*, rtps::ReaderDiscoveryInfo&& info) override {
+    try {
+      if (info.status != rtps::ReaderDiscoveryInfo::DISCOVERED_READER || !callbacks_.on_identity_reader) return;
+      const std::string topic = info.info.topicName().to_string();
+      if (topic != wire::kPlanStatusTopic && topic != wire::kPlanSolutionTopic) return;
+      for (const auto& p : info.info.m_qos.m_partition.getNames()) {
+        if (auto subject = wire::subject_of_partition(pool_, p)) callbacks_.on_identity_reader(wire::subject_identity(*subject));
+      }
     } catch (...) {
     }
   }
@@ -94,6 +106,7 @@ class DiscoveryListener : public dds::DomainParticipantListener {
  private:
   PeerRegistry& peers_;
   EndpointsCallbacks& callbacks_;
+  const std::string pool_;
 };
 
 struct DaemonEndpoints::Impl {
@@ -112,7 +125,8 @@ struct DaemonEndpoints::Impl {
   dds::DataWriter* daemon_status_writer = nullptr;
   std::vector<dds::DataReader*> readers;
 
-  Impl(EndpointsCallbacks cb, PeerRegistry& peers) : callbacks(std::move(cb)), discovery(peers, callbacks) {}
+  Impl(EndpointsCallbacks cb, PeerRegistry& peers, std::string pool)
+      : callbacks(std::move(cb)), discovery(peers, callbacks, std::move(pool)) {}
 };
 
 namespace {
@@ -128,7 +142,7 @@ std::runtime_error refused(const std::string& what, dds::Topic* topic, const std
 
 DaemonEndpoints::DaemonEndpoints(EndpointsConfig config, EndpointsCallbacks callbacks, PeerRegistry& peers,
                                  std::shared_ptr<wire::RefusalLog> refusals)
-    : config_(std::move(config)), impl_(std::make_unique<Impl>(std::move(callbacks), peers)) {
+    : config_(std::move(config)), impl_(std::make_unique<Impl>(std::move(callbacks), peers, config_.pool)) {
   wire::ParticipantConfig pc;
   pc.domain_id = config_.domain_id;
   pc.name = "bighad/" + config_.name;
@@ -229,6 +243,12 @@ DaemonEndpoints::ReplyPair* DaemonEndpoints::pair_for(const ReplyRoute& route) {
   }
   spdlog::info("answer writers for {} made ({} identities)", route.identity, impl_->pairs.size() + 1);
   return impl_->pairs.emplace(route.identity, std::move(pair)).first->second.get();
+}
+
+void DaemonEndpoints::prepare_identity(const std::string& identity) {
+  ReplyRoute route;
+  route.identity = identity;
+  pair_for(route);
 }
 
 void DaemonEndpoints::release_identity(const std::string& identity) {

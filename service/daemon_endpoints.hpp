@@ -46,6 +46,8 @@ struct EndpointsCallbacks {
   std::function<void(const wire::GuidPrefix&, const std::string& why, const std::vector<std::string>& lost_identities)>
       on_participant_gone;
   std::function<void()> on_match_change;
+  // Secure mode: a reader of answers in an identity's partition appeared (its writers may be made now).
+  std::function<void(const std::string& identity)> on_identity_reader;
   // A writer whose QoS cannot match one of the daemon's readers (e.g. a map writer that is not
   // transient local): Fast DDS never matches them, and says nothing unless asked.
   std::function<void(const std::string& topic, const std::string& policy)> on_incompatible_writer;
@@ -68,8 +70,10 @@ class DaemonEndpoints : public ReplyWriters {
   bool solution_matched(const ReplyRoute& route) override;
   bool write_status(const ReplyRoute& route, wire::PlanStatus& sample) override;
   bool write_solution(const ReplyRoute& route, wire::PlanSolution& sample) override;
-  // Secure mode: deletes the answer writers of an identity no participant uses any more (the
-  // outbox's thread).
+  // Secure mode: makes the answer writers of an identity whose readers appeared, so that they have
+  // matched before its first request (the outbox's thread), and deletes those of an identity no
+  // participant uses any more.
+  void prepare_identity(const std::string& identity);
   void release_identity(const std::string& identity);
   std::size_t reply_identities() const;
 

@@ -30,6 +30,7 @@ struct MapStore::Working {
   uint64_t version = 0;
   bool have_grid = false;  // held, and owned (an unowned map starts over like a new one)
   std::string owner;
+  std::string owner_at_start;  // release_owner() may clear it while the batch is applied
   bool changed = false;
   int applied = 0;
 };
@@ -176,10 +177,8 @@ void MapStore::worker_loop() {
 
 std::string MapStore::apply_to(Working& w, MapUpdateData& u) const {
   std::ostringstream why;
-  if (!w.owner.empty() && w.owner != u.publisher) {
-    return w.owner == kBuiltinOwner ? "map '" + u.map_id + "' is built into the daemon's configuration: read-only"
-                                    : "map '" + u.map_id + "' belongs to " + w.owner + ", which published it first";
-  }
+  if (w.owner == kBuiltinOwner) return "map '" + u.map_id + "' is built into the daemon's configuration: read-only";
+  if (!w.owner.empty() && w.owner != u.publisher) return "map '" + u.map_id + "' belongs to " + w.owner + ", which published it first";
   if (u.version == 0) return "versions start at 1";
   if (!w.have_grid) {
     if (u.is_patch) return "a patch for a map this daemon does not hold (a full map must come first)";
@@ -190,10 +189,10 @@ std::string MapStore::apply_to(Working& w, MapUpdateData& u) const {
     if (u.is_patch) return "a new epoch starts with a full map, not a patch";
   } else if (u.version == w.version && !u.is_patch) {
     return kRepeat;
-  } else if (w.version == UINT64_MAX || u.version != w.version + 1) {
-    why << "version " << u.version << " does not follow the version " << w.version
-        << " the daemon holds: within an epoch every update is the next version (" << w.version + 1
-        << "); start a new epoch with a full map to renumber";
+  } else if (u.is_patch ? (w.version == UINT64_MAX || u.version != w.version + 1) : u.version < w.version) {
+    why << "version " << u.version << (u.is_patch ? " does not follow" : " is older than") << " the version " << w.version
+        << " the daemon holds: within an epoch a patch is the next version and a full map a later one; start a new "
+           "epoch with a full map to renumber";
     return why.str();
   }
   const uint64_t cells = static_cast<uint64_t>(std::max(u.grid.width, 0)) * static_cast<uint64_t>(std::max(u.grid.height, 0));
@@ -280,7 +279,7 @@ void MapStore::apply_batch(std::deque<MapUpdateData> batch) {
       Working w;
       std::lock_guard lock(maps_mutex_);
       if (auto m = maps_.find(u.map_id); m != maps_.end()) {
-        w.owner = m->second.owner;
+        w.owner = w.owner_at_start = m->second.owner;
         w.have_grid = !w.owner.empty();
         w.epoch = m->second.epoch;
         w.version = m->second.snapshot->version;
@@ -345,9 +344,12 @@ void MapStore::apply_batch(std::deque<MapUpdateData> batch) {
       std::lock_guard lock(maps_mutex_);
       Entry& slot = maps_[id];
       remember_locked(snapshot);
+      // An owner that left while its update was applied does not own the map again by it.
+      const bool released = !w.owner_at_start.empty() && slot.owner.empty();
       slot.snapshot = std::move(snapshot);
       slot.epoch = w.epoch;
-      slot.owner = w.owner;
+      if (!released) slot.owner = w.owner;
+      info.owner = slot.owner;
     }
     spdlog::info("map '{}' epoch {} version {} installed for {} ({} x {} cells, {} update(s) applied)", id, info.epoch,
                  info.version, info.owner, info.width, info.height, w.applied);

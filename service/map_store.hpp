@@ -8,11 +8,13 @@
 // Updates queued for one map while the worker is busy are applied in order and built once.
 //
 // Ownership: a map id belongs to the identity that first published it, or to the one the daemon's
-// configuration names; built-in maps are read-only. Versions: within an epoch an update must be
-// exactly one above the version held (the current version again is ignored: a re-sent sample); a
-// full map with a higher epoch starts that epoch; a map the daemon does not hold starts at the
-// version its first full map says. So a publisher that sees its version v (or a later one of the
-// same epoch) reported knows that v itself was applied.
+// configuration names; built-in maps are read-only. Versions only advance: within an epoch a patch
+// is exactly one above the version held (it applies to it), a full map any later version (it needs
+// no predecessor, and DDS's keep-last histories may not deliver every version of a fast publisher:
+// the ones it supersedes), the version held again is ignored (a re-sent sample); a full map with a
+// higher epoch starts that epoch at any version; a map the daemon does not hold starts at the
+// version its first full map says. So a publisher that sees its version v, or a later one of its
+// own in the same epoch, reported knows that its map is in place.
 //
 // Memory: every version still in use (the current ones and those running plans pin) is charged;
 // an update whose snapshot would pass the maps' budget is refused, as is one that does not fit the

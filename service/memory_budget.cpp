@@ -1,6 +1,7 @@
 #include "memory_budget.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include "bigha/wire/bigha.h"
@@ -90,7 +91,8 @@ MemoryBudget plan_memory(const DaemonConfig& c, bool secure) {
   b.intake_bytes = (max_maps + 2 + 1) * largest_map_sample + b.intake_queue_bytes + max_cells * kBuildBytesPerCell;
 
   const uint64_t fixed = b.reserve_bytes + b.intake_bytes;
-  const uint64_t one_map = snapshot_bytes(1, max_cells, true);
+  const uint64_t side = static_cast<uint64_t>(std::ceil(std::sqrt(static_cast<double>(max_cells))));
+  const uint64_t one_map = snapshot_bytes(side, side, true);
   if (b.total_bytes < fixed + one_map + b.slots * kMinPlanBytes) {
     too_small("limits.max_memory_mb", fixed + one_map + b.slots * kMinPlanBytes,
               "reserves for the process and DDS " + std::to_string(b.reserve_bytes / kMiB) + " MB, map samples in flight " +

@@ -1,5 +1,7 @@
 #include "reply_outbox.hpp"
 
+#include <algorithm>
+
 #include <spdlog/spdlog.h>
 
 namespace bigha::service {
@@ -120,6 +122,19 @@ std::size_t ReplyOutbox::outboxes() const {
   return boxes_.size();
 }
 
+bool ReplyOutbox::take_solution_token_locked(const ReplyRoute& route, Clock::time_point now) {
+  const std::string key = options_.writer_per_identity ? route.identity : std::string();
+  auto [it, fresh] = buckets_.try_emplace(key);
+  Bucket& b = it->second;
+  if (fresh) b = {static_cast<double>(options_.solution_burst), now};
+  b.tokens = std::min<double>(options_.solution_burst,
+                              b.tokens + std::chrono::duration<double>(now - b.updated).count() * options_.solutions_per_s);
+  b.updated = now;
+  if (b.tokens < 1.0) return false;
+  b.tokens -= 1.0;
+  return true;
+}
+
 bool ReplyOutbox::gate_open_locked(Box& b, bool is_status, Clock::time_point now, std::vector<ReplyRoute>& unmatched) {
   const bool open = is_status ? b.status_open : b.solution_open;
   if (open || now - b.created < options_.match_timeout) return open;
@@ -191,6 +206,11 @@ void ReplyOutbox::loop() {
         ++it;
         continue;
       }
+      if (!is_status && !take_solution_token_locked(b.route, now)) {
+        gated = true;  // paced: looked at again in a few milliseconds
+        ++it;
+        continue;
+      }
       Message message = std::move(b.messages.front());
       b.messages.pop_front();
       --queued_;
@@ -227,7 +247,11 @@ void ReplyOutbox::loop() {
       for (const auto& route : unmatched) on_unmatched_(route);
       lock.lock();
     }
-    if (queued_ == 0) drained_cv_.notify_all();
+    if (queued_ == 0) {
+      drained_cv_.notify_all();
+      // Buckets of writers without waiting answers are full again soon: forget them.
+      if (buckets_.size() > 64) buckets_.clear();
+    }
     if (!wrote && tasks_.empty()) {
       // Gated answers are looked at again soon: matches are also reported through wake().
       cv_.wait_for(lock, gated ? std::chrono::milliseconds(5) : std::chrono::milliseconds(500),

@@ -8,7 +8,9 @@
 //  - answers wait until the daemon's writers matched a reader of the requesting participant (a
 //    volatile writer delivers only to readers it matched before writing), at most `match_timeout`:
 //    then statuses are written anyway and the daemon is told (on_unmatched: it ends the request
-//    with a clear outcome), and waiting solutions are dropped.
+//    with a clear outcome), and waiting solutions are dropped;
+//  - solutions are paced per writer (a token bucket, wire::solution_pace): the keep-last answer
+//    writers then keep each solution long enough for every healthy reader to acknowledge it.
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
@@ -48,6 +50,9 @@ class ReplyOutbox {
     // Outboxes of one identity at once; beyond, its new answers are dropped (only a peer that sends
     // far more requests than it reads answers gets there: accepted requests are a few per identity).
     std::size_t max_outboxes_per_identity = 256;
+    double solutions_per_s = 300;
+    int solution_burst = 16;
+    bool writer_per_identity = false;  // secure mode: one bucket per identity's writer, else one for all
   };
   using OnUnmatched = std::function<void(const ReplyRoute&)>;
 
@@ -85,6 +90,8 @@ class ReplyOutbox {
   using Key = std::pair<std::string, std::string>;  // (identity, request id)
 
   Box* box_locked(const ReplyRoute& route);
+  // Takes a token of the route's writer; false when its solutions must wait.
+  bool take_solution_token_locked(const ReplyRoute& route, Clock::time_point now);
   bool gate_open_locked(Box& box, bool is_status, Clock::time_point now, std::vector<ReplyRoute>& unmatched);
   void loop();
 
@@ -97,6 +104,11 @@ class ReplyOutbox {
   std::condition_variable drained_cv_;
   std::map<Key, Box> boxes_;
   std::map<std::string, std::size_t> per_identity_;
+  struct Bucket {
+    double tokens = 0;
+    Clock::time_point updated;
+  };
+  std::map<std::string, Bucket> buckets_;  // by writer ("" for the shared one)
   std::size_t queued_ = 0;  // messages in all boxes
   std::deque<std::function<void()>> tasks_;
   bool work_ = false;

@@ -325,8 +325,14 @@ struct Client::Impl {
   }
 
   // A daemon is usable once its request reader matched this client's writer (what a request needs
-  // to reach it); its answer writers match this client's readers when they are made.
-  bool usable(const DaemonDirectory::Seen& d) const { return request_listener.peers.has(d.participant); }
+  // to reach it) and this client's answer readers matched its writers. The daemon holds a request's
+  // answers until its writers matched this client's readers; with both sides matched before the
+  // request leaves, no answer is written before this client can take it (a reader not yet matched
+  // drops it, and the writer's keep-last history may not keep it until the reader asks again).
+  bool usable(const DaemonDirectory::Seen& d) const {
+    return request_listener.peers.has(d.participant) && status_listener && status_listener->peers.has(d.participant) &&
+           solution_listener && solution_listener->peers.has(d.participant);
+  }
 
   std::vector<DaemonInfo> live_infos() const {
     std::vector<DaemonInfo> out;
@@ -369,7 +375,7 @@ struct Client::Impl {
       const bool seen = std::any_of(live.begin(), live.end(), [&](const auto& d) { return options.daemon.empty() || d.info.name == options.daemon; });
       if (seen) {
         throw ClientError("daemon" + (options.daemon.empty() ? std::string("s of pool '") + options.pool + "'" : " '" + options.daemon + "'") +
-                          " publish a status, but none has a request reader that matched this client within " +
+                          " publish a status, but none has a request reader and answer writers that matched this client within " +
                           std::to_string(options.discovery_timeout_s) + " s (an impostor status, or a daemon still starting)");
       }
       throw ClientError(no_daemon_message(options.daemon));
@@ -517,10 +523,10 @@ uint64_t Client::publish_map(const std::string& map_id, const GridMap& map, uint
     }
     local.new_epoch = false;
     if (version == 0) version = local.version + 1;
-    if (local.version > 0 && version != local.version + 1) {
-      throw ClientError("map '" + map_id + "': version " + std::to_string(version) + " does not follow version " +
+    if (local.version > 0 && version <= local.version) {
+      throw ClientError("map '" + map_id + "': version " + std::to_string(version) + " is not after version " +
                         std::to_string(local.version) + " of epoch " + std::to_string(local.epoch) +
-                        ": within an epoch every update is the next version (start_new_map_epoch() renumbers)");
+                        ": versions only advance (start_new_map_epoch() renumbers)");
     }
     sample = to_wire_full_map(map_id, local.epoch, version, map);
     if (!write_sample(map_writer, &sample)) throw ClientError("map '" + map_id + "' could not be written to DDS");

@@ -41,6 +41,7 @@ bigha_integration_test(pool)             # domain 106
 # 107-109: test_security; fairness (issue 7) gets 110.
 set(BIGHA_ITEST_NEXT_DOMAIN 110)
 bigha_integration_test(fairness)         # domain 110
+bigha_integration_test(immediate_replies)  # domain 111
 
 # Secure mode (DDS Security, issue 7): domains 107-109. A fixture makes the test PKI in the build tree
 # (scripts/make_security_ca.sh; keys never leave the build folder).

@@ -168,7 +168,7 @@ TEST_F(Rejections, MapUpdatesTheDaemonDropsAreReportedWithTheReason) {
       << "the refusal should arrive with the next daemon status, not at the timeout";
   EXPECT_NE(why.find("limits.max_maps_per_owner = 2"), std::string::npos) << why;
   EXPECT_NE(why.find("rejections"), std::string::npos) << "names the daemon: " << why;
-  // Within an epoch every version follows the last: the client refuses 3 after 5 itself.
+  // Versions only advance: the client refuses 3 after 5 itself.
   EXPECT_THROW(client_->publish_map("small", small, 3), ClientError);
 
   // Another identity cannot take the map over: its client refuses at once, naming the owner.

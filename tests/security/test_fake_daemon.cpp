@@ -50,7 +50,7 @@ TEST(HostileDaemon, FakeDaemonStatusesCaptureNoRequest) {
     misled.plan(quick_request());
     ADD_FAILURE() << "a request was sent to a daemon without a request reader";
   } catch (const ClientError& e) {
-    EXPECT_NE(std::string(e.what()).find("none has a request reader that matched"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("none has a request reader and answer writers that matched"), std::string::npos) << e.what();
   }
   stop = true;
   statuses.join();

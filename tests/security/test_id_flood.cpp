@@ -44,7 +44,7 @@ TEST(HostileFlood, DistinctIdsKeepTheDaemonWithinItsBudget) {
         attacker.send(wire::kPlanCancelTopic, cancel.bytes());
         if (i % 10 == 0) attacker.send(wire::kDaemonStatusTopic, raw_daemon_status("name-" + std::to_string(p) + "-" + std::to_string(i)));
       }
-      std::this_thread::sleep_for(std::chrono::milliseconds(500));
+      std::this_thread::sleep_for(std::chrono::seconds(2));  // delivered before the peer leaves
     });
   }
   // The victim plans through the flood.
@@ -59,7 +59,7 @@ TEST(HostileFlood, DistinctIdsKeepTheDaemonWithinItsBudget) {
   EXPECT_LT(peak, kBudgetMb);
   EXPECT_LT(after - baseline, 64) << "what the flood made the daemon hold is released";
   const DaemonInfo seen = fresh_status(victim, "flood");
-  EXPECT_GE(seen.samples_refused, 3000u);
+  EXPECT_GE(seen.samples_refused, 1000u) << "the requests with 600-character models, refused and counted";
   EXPECT_LE(seen.memory_charged_bytes, seen.memory_budget_bytes);
   expect_served_once(victim.plan(quick_request()).wait());
   EXPECT_EQ(daemon.terminate(), 0);

@@ -1,8 +1,8 @@
 // Attack class 4: map takeover and version edge values. Before: any participant could overwrite
 // any map id, the built-in `city` included, and a version of 2^64-1 froze a map (later updates
 // "not newer") while wait_for_map_version still returned true. Now a map id belongs to its first
-// publisher, built-in maps are read-only, versions advance one by one within an epoch, and a
-// publisher waits for exactly its own version.
+// publisher, built-in maps are read-only, versions only advance within an epoch (patches one by
+// one), and a publisher waits for its own version.
 #include <gtest/gtest.h>
 
 #include <thread>
@@ -71,7 +71,7 @@ TEST(HostileMaps, MapsCannotBeTakenOverOrFrozen) {
   EXPECT_TRUE(lists_map_rejection(seen, "yard", "belongs to " + mapper.identity(), a));
   EXPECT_TRUE(lists_map_rejection(seen, "city", "read-only", a));
   EXPECT_TRUE(lists_map_rejection(seen, "own", "versions start at 1", a));
-  EXPECT_TRUE(lists_map_rejection(seen, "own", "does not follow the version", a));
+  EXPECT_TRUE(lists_map_rejection(seen, "own", "is older than the version", a));
   EXPECT_TRUE(lists_map_rejection(seen, "own", "epoch 0 is older than the epoch 1", a));
   for (const auto& m : seen.maps) {
     if (m.id == "yard") {

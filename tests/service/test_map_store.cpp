@@ -145,8 +145,8 @@ TEST(MapStore, AMapBelongsToItsFirstPublisher) {
   EXPECT_NE(rejection_of(store, "yard", 2).find("belongs to guid:alice"), std::string::npos);
   EXPECT_EQ(store.recent_rejections().back().publisher, "guid:mallory");
   store.submit(full("yard", 2, flat(50, false), "guid:alice"));
-  store.submit(full("sentinel", 1, flat(10, false), "guid:alice"));
-  ASSERT_TRUE(installed.wait_for("sentinel", 20s));
+  const auto v2 = std::chrono::steady_clock::now() + 20s;
+  while (store.get("yard")->version != 2 && std::chrono::steady_clock::now() < v2) std::this_thread::sleep_for(5ms);
   EXPECT_EQ(store.get("yard")->version, 2u);
   EXPECT_EQ(store.list().front().owner, "guid:alice");
   // Once its owner left, the map is the next publisher's, at whatever version it starts.
@@ -169,24 +169,28 @@ TEST(MapStore, BuiltInAndReservedMapsAreReadOnly) {
   EXPECT_EQ(store.get("survey"), nullptr);
 }
 
-TEST(MapStore, VersionsAdvanceOneByOneWithinAnEpoch) {
+TEST(MapStore, VersionsOnlyAdvanceWithinAnEpoch) {
   MapStore store(limits(8, 4'000'000));
   Installed installed(store);
   store.submit(full("m", 5, flat(20, false)));  // a map the daemon does not hold starts anywhere
   ASSERT_TRUE(installed.wait_for("m", 20s));
-  store.submit(full("m", UINT64_MAX, flat(20, false)));  // the jump that froze a map before
-  EXPECT_NE(rejection_of(store, "m", UINT64_MAX).find("does not follow the version 5"), std::string::npos);
+  store.submit(full("m", 4, flat(20, false)));
+  EXPECT_NE(rejection_of(store, "m", 4).find("is older than the version 5"), std::string::npos);
   store.submit(full("m", 3, flat(20, false), "mapper", 0));
   EXPECT_NE(rejection_of(store, "m", 3).find("epoch 0 is older"), std::string::npos);
+  MapUpdateData patch = full("m", 7, flat(2, false));  // a patch must be the next version
+  patch.is_patch = true;
+  store.submit(patch);
+  EXPECT_NE(rejection_of(store, "m", 7).find("does not follow the version 5"), std::string::npos);
   store.submit(full("m", 5, flat(20, false)));  // the version held, sent again: ignored, not refused
-  store.submit(full("m", 6, flat(20, false)));
+  store.submit(full("m", 9, flat(20, false)));  // a full map supersedes the versions between
   store.submit(full("m", 1, flat(20, false), "mapper", 2));  // a new epoch renumbers
   const auto until = std::chrono::steady_clock::now() + 20s;
   while (store.list().front().epoch != 2 && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(5ms);
   EXPECT_EQ(store.list().front().epoch, 2u);
   EXPECT_EQ(store.get("m")->version, 1u);
-  for (const auto& r : store.recent_rejections()) EXPECT_NE(r.version, 6u) << r.reason;
-  EXPECT_EQ(store.recent_rejections().size(), 2u) << "the repeat of version 5 is not a rejection";
+  for (const auto& r : store.recent_rejections()) EXPECT_NE(r.version, 9u) << r.reason;
+  EXPECT_EQ(store.recent_rejections().size(), 3u) << "the repeat of version 5 is not a rejection";
 }
 
 TEST(MapStore, ChargesEveryVersionInUse) {
@@ -211,6 +215,21 @@ TEST(MapStore, ChargesEveryVersionInUse) {
   const auto later = std::chrono::steady_clock::now() + 20s;
   while (store.get("m")->version != 3 && std::chrono::steady_clock::now() < later) std::this_thread::sleep_for(5ms);
   EXPECT_EQ(store.get("m")->version, 3u);
+}
+
+TEST(MapStore, TheIntakeQueueIsBounded) {
+  MapStoreLimits l = limits(8, 4'000'000);
+  l.max_queued_bytes = 2 * map_sample_bytes(1000 * 1000);
+  MapStore store(l);
+  occupy_worker(store);  // a 2000 x 2000 map building: what follows waits in the queue
+  for (const char* id : {"q0", "q1", "q2", "q3", "q4", "q5"}) store.submit(full(id, 1, flat(1000, false)));
+  bool refused = false;
+  const auto until = std::chrono::steady_clock::now() + 10s;
+  while (!refused && std::chrono::steady_clock::now() < until) {
+    for (const auto& r : store.recent_rejections()) refused |= r.reason.find("map intake queue is full") != std::string::npos;
+    std::this_thread::sleep_for(5ms);
+  }
+  EXPECT_TRUE(refused) << "six 1000 x 1000 maps behind a build do not fit a queue of two";
 }
 
 TEST(MapStore, RefusesFromTheHeaderWhatCannotFit) {

@@ -188,8 +188,8 @@ class Client {
   std::vector<DaemonInfo> daemons(double timeout_s = 0) const;
 
   // Publishes a full map as `version` (0: the next version: one above the highest version a daemon
-  // reports for this client's map, else 1) and returns the version. Within an epoch every update must
-  // be the next version (docs/WIRE.md); a map id another identity owns is refused by the daemons
+  // reports for this client's map, else 1) and returns the version. Versions only advance (within an
+  // epoch a full map takes any later version, docs/WIRE.md); a map id another identity owns is refused by the daemons
   // (ClientError at once when a daemon already reports that owner). With wait_for_ack, first waits
   // for the pool's daemons (ClientError when none is found) and then until they acknowledged the
   // map. Late-joining daemons get it too (transient local), as long as this Client lives. In secure
@@ -201,8 +201,8 @@ class Client {
   // Publishes a rectangular patch over the current version of a map this Client published; its
   // upper-left cell is (col, row). Returns the new version.
   uint64_t publish_patch(const std::string& map_id, int col, int row, const GridMap& patch, bool wait_for_ack = false);
-  // Waits until a daemon reports this client's map at `version` or a later version of the same
-  // epoch (versions advance one by one, so that means `version` was applied); false on timeout, or
+  // Waits until a daemon reports this client's map at `version` or a later version of its own in the
+  // same epoch (one that superseded it); false on timeout, or
   // at once when a daemon reports that it dropped exactly this version of this client's (too big,
   // invalid, stale, a patch that does not fit, another identity's map): then `rejection`, if given,
   // receives "daemon 'NAME': REASON". For a map this client did not publish: any owner and epoch.

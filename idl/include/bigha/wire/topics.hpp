@@ -61,6 +61,14 @@ eprosima::fastdds::dds::DataReaderQos reader_qos(TopicKind kind, const ReaderLim
 int32_t reader_max_samples(TopicKind kind, const ReaderLimits& limits = {});
 int32_t writer_max_samples(TopicKind kind, bool per_identity = false);
 
+// How fast a daemon may write solutions through one writer (a token bucket): slow enough that its
+// keep-last history keeps every solution long enough for a healthy reader to acknowledge it.
+struct SolutionPace {
+  double rate_per_s;
+  int burst;
+};
+SolutionPace solution_pace(bool per_identity);
+
 // Secure mode: the identities a daemon keeps answer writers for at once.
 inline constexpr int kMaxReplyIdentities = 16;
 
