@@ -66,6 +66,7 @@ float pick_float(FuzzedDataProvider& in) {
 wire::MapUpdate full_map(const std::string& id, uint64_t version, uint32_t side) {
   wire::MapUpdate m;
   m.map_id(id);
+  m.epoch(1);
   m.version(version);
   m.kind(wire::MAP_FULL);
   m.resolution_m(0.1);
@@ -81,6 +82,7 @@ wire::MapUpdate fuzzed_update(FuzzedDataProvider& in) {
   std::string id = in.ConsumeBool() ? ids[in.ConsumeIntegralInRange<std::size_t>(0, std::size(ids) - 1)] : in.ConsumeRandomLengthString(40);
   if (id == kSentinel) id += "x";  // the sentinel's id stays the harness's own
   m.map_id(id);
+  m.epoch(in.ConsumeIntegralInRange<uint32_t>(0, 3));
   m.version(pick_u64(in));
   m.kind(in.ConsumeBool() ? wire::MAP_PATCH : wire::MAP_FULL);
   m.base_version(pick_u64(in));
@@ -123,19 +125,27 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, std::size_t size) {
   std::mutex mutex;
   std::condition_variable cv;
   bool sentinel_seen = false;
-  MapStore store(kMaxMaps, kMaxMapCells);
+  MapStoreLimits limits;
+  limits.max_maps = kMaxMaps;
+  limits.max_map_cells = kMaxMapCells;
+  limits.max_maps_per_owner = kMaxMaps;
+  MapStore store(limits);
+  const std::string publishers[] = {"guid:a", "guid:b", "builtin"};
   store.set_on_installed([&](const MapInfo& info) {
     if (info.id != kSentinel || info.version != std::numeric_limits<uint64_t>::max()) return;
     std::lock_guard lock(mutex);
     sentinel_seen = true;
     cv.notify_all();
   });
-  if (in.ConsumeBool()) store.submit(to_map_update(full_map("a", 1, 16)));
+  if (in.ConsumeBool()) store.submit(to_map_update(full_map("a", 1, 16), "guid:a"));
   const int updates = in.ConsumeIntegralInRange<int>(1, 5);
-  for (int i = 0; i < updates && in.remaining_bytes() > 0; ++i) store.submit(to_map_update(fuzzed_update(in)));
-  // The sentinel has the highest version, so no fuzzed update can make the store drop it; when it is
-  // installed every update submitted before it has been handled (they are applied in order).
-  store.submit(to_map_update(full_map(kSentinel, std::numeric_limits<uint64_t>::max(), 2)));
+  for (int i = 0; i < updates && in.remaining_bytes() > 0; ++i) {
+    const std::string& publisher = publishers[in.ConsumeIntegralInRange<std::size_t>(0, std::size(publishers) - 1)];
+    store.submit(to_map_update(fuzzed_update(in), publisher));
+  }
+  // The sentinel is a new map id of a publisher of its own, so no fuzzed update can make the store
+  // drop it; when it is installed every update submitted before it has been handled (in order).
+  store.submit(to_map_update(full_map(kSentinel, std::numeric_limits<uint64_t>::max(), 2), "guid:sentinel"));
   {
     std::unique_lock lock(mutex);
     // No fuzzed update uses the sentinel's id and kMaxMaps leaves room for it, so it always installs.

@@ -63,7 +63,10 @@ World& world() {
   static World* w = [] {
     auto* out = new World;
     out->config = parse_config(default_config_text(), "<embedded>");
-    out->maps = std::make_unique<MapStore>(out->config.limits().max_maps(), out->config.limits().max_map_cells());
+    MapStoreLimits limits;
+    limits.max_maps = out->config.limits().max_maps();
+    limits.max_map_cells = out->config.limits().max_map_cells();
+    out->maps = std::make_unique<MapStore>(limits);
     out->maps->install(MapSnapshot::build(make_map(80, 60, 0.1, -2.0, 1.0, false), "m", 3));
     out->maps->install(MapSnapshot::build(make_map(1, 1, 0.5, 0.0, 0.0, false), "tiny", 1));
     out->maps->install(MapSnapshot::build(make_map(32, 32, 1000.0, 1e9, -1e9, true), "far", 7));
@@ -164,14 +167,13 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, std::size_t size) {
   models.push_back("Kinematic_car");
 
   wire::PlanRequest r;
-  r.request_id(pick_string(in, {"r1", "r2", std::string(limits.max_id_length(), 'x'), std::string(limits.max_id_length() + 1, 'x')}));
-  r.client_id(pick_string(in, {"c", "client-1"}));
+  r.request_id(pick_string(in, {"r1", "r2", std::string(limits.max_id_length() - 1, 'x'), std::string(limits.max_id_length(), 'x')}));
   r.target_daemon(pick_string(in, {"", "bighad"}));
   r.model(pick_string(in, models));
   r.map_id(pick_string(in, {"m", "tiny", "far", "fine", "none"}));
   r.replaces(pick_string(in, {"", "r1", "r0"}));
   r.min_map_version(pick_count(in, 3));
-  const int dim = std::max(model_state_dim(r.model()), 2);
+  const int dim = std::max(model_state_dim(r.model().to_string()), 2);
   // Coordinates around the map the request names, so that some requests get past the range checks.
   double lo = -3.0, hi = 7.0;
   if (r.map_id() == "far") lo = 1e9 - 1000, hi = 1e9 + 33000;

@@ -30,7 +30,7 @@ cmake -G Ninja -S . -B "$BUILD" -DCMAKE_CXX_COMPILER=clang++ -DBIGHA_FUZZ=ON -DB
 rm -f "$BUILD.configure.log"
 cmake --build "$BUILD" -j "$JOBS" --target bigha_fuzz_all
 
-TARGETS=${BIGHA_FUZZ_TARGETS:-"fuzz_movingai fuzz_png fuzz_npy fuzz_ros_map fuzz_config fuzz_request fuzz_map_update"}
+TARGETS=${BIGHA_FUZZ_TARGETS:-"fuzz_movingai fuzz_png fuzz_npy fuzz_ros_map fuzz_config fuzz_request fuzz_map_update fuzz_wire_guard"}
 WORK=$BUILD/run
 ARTIFACTS=$BUILD/artifacts
 rm -rf "$WORK"
