@@ -11,4 +11,10 @@ add_subdirectory(experiments)
 # The closed-loop driving study needs the client library and a daemon to start.
 if(TARGET bigha_client AND TARGET bighad AND TARGET bigha_child_daemon)
   add_subdirectory(closed_loop)
+  # How often a live client is taken for dead while maps flood the host (participant leases).
+  add_executable(bigha-lease-flood lease_flood.cpp)
+  target_link_libraries(bigha-lease-flood PRIVATE bigha_client bigha_core bigha_child_daemon)
+  target_compile_definitions(bigha-lease-flood PRIVATE BIGHA_BIGHAD_PATH="$<TARGET_FILE:bighad>")
+  add_dependencies(bigha-lease-flood bighad)
+  bigha_warnings(bigha-lease-flood)
 endif()
