@@ -13,6 +13,7 @@ PACKAGES=(
   libompl-dev libboost-filesystem-dev libboost-system-dev libboost-serialization-dev
   python3-matplotlib python3-numpy
   clang libclang-rt-14-dev
+  cyclonedds-dev cyclonedds-tools iproute2
 )
 missing=()
 for p in "${PACKAGES[@]}"; do
