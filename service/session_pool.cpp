@@ -201,11 +201,13 @@ bool SessionPool::cancel_session(const std::shared_ptr<Session>& session, const 
     const std::string& client = session->job.route.identity;
     if (!running_by_client_.count(client) && queued_of_client_locked(client) == 0) last_start_of_client_.erase(client);
   }
-  session->stop.store(true);
+  // CANCELED first, then stop: a search that sees the stop flag ends at once, and its own terminal
+  // status (ABORTED "stopped", or SUCCEEDED with what it found) must not overtake the cancel's.
   StatusEvent e;
   e.status = wire::CANCELED;
   e.message = message;
   finish(*session, e);
+  session->stop.store(true);
   return true;
 }
 
