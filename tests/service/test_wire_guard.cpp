@@ -135,7 +135,7 @@ Payload string_first(std::size_t length, const std::vector<uint8_t>& rest = {}) 
   std::memset(d + 8, 'a', length);
   d[8 + length] = 0;
   std::size_t at = (4 + length + 1 + 3) / 4 * 4 + 4;
-  std::memcpy(d + at, rest.data(), rest.size());
+  if (!rest.empty()) std::memcpy(d + at, rest.data(), rest.size());  // memcpy of a null vector's data is undefined
   p.length = static_cast<uint32_t>(at + rest.size());
   return p;
 }
