@@ -238,6 +238,7 @@ struct Daemon::Impl : SessionSink, ReplyWriters {
   void on_participant_gone(const wire::GuidPrefix& participant, const std::string& why, const std::vector<std::string>& lost) {
     const std::string identity = wire::participant_identity(participant);
     const std::size_t n = pool->cancel_from(participant, "the client that sent it is gone (" + why + "); ended by the daemon");
+    outbox->forget(participant);
     if (n > 0) {
       spdlog::warn("{}: its client is gone ({}): {} request(s) canceled", identity, why, n);
     } else {

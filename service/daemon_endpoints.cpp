@@ -194,9 +194,11 @@ DaemonEndpoints::DaemonEndpoints(EndpointsConfig config, EndpointsCallbacks call
              std::make_unique<DaemonReaderListener<wire::DaemonStatus>>(cb.on_daemon_status, cb.on_error, nullptr),
              BIGHA_MAX_MAPS_LISTED);
 
-  impl_->daemon_status_writer = impl_->pool_publisher->create_datawriter(impl_->topics.daemon_status,
-                                                                         wire::writer_qos(wire::TopicKind::kDaemonStatus));
-  if (!impl_->daemon_status_writer) throw refused("writer", impl_->topics.daemon_status, security_subject_, config_.security_dir);
+  // The answer writers before the daemon_status writer: DDS announces a participant's writers in
+  // the order they are made, on one reliable stream, so a peer that has seen this daemon's status
+  // already knows its answer writers. A reader that learns of a writer only after the writer sent
+  // it samples loses them (Cyclone DDS takes its first heartbeat as the start), so a client that
+  // writes its request the moment it sees the status must already know them.
   if (!secure()) {
     ReplyPair& s = impl_->shared;
     s.publisher = impl_->pool_publisher;
@@ -208,6 +210,9 @@ DaemonEndpoints::DaemonEndpoints(EndpointsConfig config, EndpointsCallbacks call
                                                 s.solution_listener.get(), dds::StatusMask::publication_matched());
     if (!s.status || !s.solution) throw std::runtime_error("cannot create the writers of plan statuses and solutions");
   }
+  impl_->daemon_status_writer = impl_->pool_publisher->create_datawriter(impl_->topics.daemon_status,
+                                                                         wire::writer_qos(wire::TopicKind::kDaemonStatus));
+  if (!impl_->daemon_status_writer) throw refused("writer", impl_->topics.daemon_status, security_subject_, config_.security_dir);
 }
 
 DaemonEndpoints::~DaemonEndpoints() { close(); }

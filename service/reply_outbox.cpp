@@ -135,8 +135,14 @@ bool ReplyOutbox::take_solution_token_locked(const ReplyRoute& route, Clock::tim
   return true;
 }
 
+void ReplyOutbox::forget(const wire::GuidPrefix& participant) {
+  std::lock_guard lock(mutex_);
+  answered_.erase(participant);
+}
+
 bool ReplyOutbox::gate_open_locked(Box& b, bool is_status, Clock::time_point now, std::vector<ReplyRoute>& unmatched) {
-  const bool open = is_status ? b.status_open : b.solution_open;
+  const bool open = (is_status ? b.status_open : b.solution_open) &&
+                    (answered_.count(b.route.participant) > 0 || now - b.created >= options_.first_contact_settle);
   if (open || now - b.created < options_.match_timeout) return open;
   if (is_status && !b.unmatched_reported) {
     b.unmatched_reported = true;
@@ -215,6 +221,10 @@ void ReplyOutbox::loop() {
       b.messages.pop_front();
       --queued_;
       const ReplyRoute route = b.route;
+      // Bounded by the participants live at once (forget() on leaving); a flood of short-lived
+      // participants only costs them the settle again.
+      if (answered_.size() >= 4096) answered_.clear();
+      answered_.insert(route.participant);
       auto next = std::next(it);
       if (is_status) {
         auto& status = std::get<wire::PlanStatus>(message);

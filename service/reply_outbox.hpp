@@ -9,6 +9,11 @@
 //    volatile writer delivers only to readers it matched before writing), at most `match_timeout`:
 //    then statuses are written anyway and the daemon is told (on_unmatched: it ends the request
 //    with a clear outcome), and waiting solutions are dropped;
+//  - the first answers to a participant also wait `first_contact_settle` after the request arrived:
+//    a writer matched on this side may not be known yet on the reader's, and a reader that learns
+//    of a writer after its first samples were sent loses them (Cyclone DDS 0.10 starts a new volatile
+//    reader at the writer's first heartbeat it processes). The settle lets the reader's first
+//    handshake with the writer finish; later requests of that participant do not wait;
 //  - solutions are paced per writer (a token bucket, wire::solution_pace): the keep-last answer
 //    writers then keep each solution long enough for every healthy reader to acknowledge it.
 #include <chrono>
@@ -18,6 +23,7 @@
 #include <functional>
 #include <map>
 #include <mutex>
+#include <set>
 #include <string>
 #include <thread>
 #include <variant>
@@ -46,6 +52,7 @@ class ReplyOutbox {
   using Clock = std::chrono::steady_clock;
   struct Options {
     std::chrono::milliseconds match_timeout{2000};
+    std::chrono::milliseconds first_contact_settle{100};
     std::size_t max_pending_solutions = 4;
     // Outboxes of one identity at once; beyond, its new answers are dropped (only a peer that sends
     // far more requests than it reads answers gets there: accepted requests are a few per identity).
@@ -72,6 +79,8 @@ class ReplyOutbox {
   bool drain(std::chrono::milliseconds timeout);
   // Stops the writer thread; what is still queued is dropped. Idempotent.
   void stop();
+  // `participant` is gone: its next first contact settles again (and the table stays small).
+  void forget(const wire::GuidPrefix& participant);
 
   uint64_t solutions_dropped() const;
   uint64_t answers_dropped() const;  // statuses and solutions that could not be written or queued
@@ -104,6 +113,7 @@ class ReplyOutbox {
   std::condition_variable drained_cv_;
   std::map<Key, Box> boxes_;
   std::map<std::string, std::size_t> per_identity_;
+  std::set<wire::GuidPrefix> answered_;  // participants already written an answer: no settle for them
   struct Bucket {
     double tokens = 0;
     Clock::time_point updated;

@@ -5,8 +5,9 @@
  *
  *   cyclone_client DOMAIN DAEMON PLANS SX SY STHETA GX GY GTHETA
  *
- * Writes PLANS city requests the moment it sees DAEMON's status (before the daemon's writers can
- * have matched its readers: the race that lost replies), then checks that each request saw ACCEPTED,
+ * Writes PLANS city requests the moment it sees DAEMON's status and its writer matched DAEMON's
+ * request reader (before the daemon's writers can have matched its readers: the race that lost
+ * replies), then checks that each request saw ACCEPTED,
  * every solution the terminal status counts and one terminal status; publishes a map and waits for
  * the daemon to list it. Prints one line
  *   cyclone: plans=N accepted=N terminal=N complete=N lost_replies=K foreign_answers=F map=ok|missing
@@ -137,6 +138,25 @@ int main(int argc, char** argv) {
     return 2;
   }
 
+  /* A request reaches only the readers its writer matched when it is written: wait (bounded) until
+     the daemon's plan_request reader is one of them (docs/WIRE.md; a fake status has none). */
+  bool reader_matched = false;
+  while (!reader_matched && now_s() < give_up) {
+    dds_instance_handle_t handles[16];
+    const dds_return_t n = dds_get_matched_subscriptions(w_req, handles, 16);
+    for (dds_return_t k = 0; k < n && k < 16 && !reader_matched; ++k) {
+      dds_builtintopic_endpoint_t* ep = dds_get_matched_subscription_data(w_req, handles[k]);
+      if (ep == NULL) continue;
+      reader_matched = memcmp(ep->participant_key.v, daemon_prefix, 12) == 0;
+      dds_builtintopic_free_endpoint(ep);
+    }
+    if (!reader_matched) dds_sleepfor(DDS_MSECS(1));
+  }
+  if (!reader_matched) {
+    fprintf(stderr, "cyclone: daemon '%s' has no plan_request reader matched to this client\n", daemon);
+    return 2;
+  }
+
   /* At once: PLANS requests, before anything else. */
   static track_t tracks[MAX_PLANS];
   for (int i = 0; i < plans; ++i) {
@@ -168,6 +188,7 @@ int main(int argc, char** argv) {
 
   /* Every answer, from the daemon's participant only. */
   int done = 0, foreign = 0;
+  double all_ended_at = 0;
   const double deadline = now_s() + 60;
   while (done < plans && now_s() < deadline) {
     void* samples[16] = {NULL};
@@ -215,10 +236,16 @@ int main(int argc, char** argv) {
     }
     if (n > 0) dds_return_loan(r_sol, samples, n);
     done = 0;
+    int ended = 0;
     for (int i = 0; i < plans; ++i) {
       const track_t* t = &tracks[i];
       done += t->terminal && t->received + t->dropped >= t->solutions_counted;
+      ended += t->terminal;
     }
+    /* Solutions travel on their own topic and may trail the terminal status a little; 3 s after
+       the last terminal status, what has not come is lost. */
+    if (ended == plans && all_ended_at == 0) all_ended_at = now_s();
+    if (all_ended_at != 0 && now_s() > all_ended_at + 3) break;
     if (done < plans) dds_sleepfor(DDS_MSECS(2));
   }
   int accepted = 0, terminal = 0, complete = 0, lost = 0;
