@@ -131,10 +131,12 @@ struct LatencySeries {
   }
 };
 
+// max_memory_mb: paths of up to 100,000 states make a secure daemon reserve ~1.9 GB for its
+// per-identity answer histories (service/memory_budget.cpp), more than the default 2048 MB leaves.
 const char* kBenchConfig =
     "name: \"bench\" pool: \"default\" slots: 2 queue_bound: 64\n"
     "limits { max_map_cells: 4194304 max_maps: 8 max_path_states: 100000 max_expansions: 5000000 "
-    "max_deadline_ms: 60000 max_id_length: 128 }\n"
+    "max_deadline_ms: 60000 max_id_length: 64 max_memory_mb: 4096 }\n"
     "defaults { max_expansions_per_direction: 50000 deadline_ms: 20000 }\n"
     "builtin_maps { id: \"city\" generated: \"city\" resolution_m: 0.1 seed: 7 }\n"
     "status_period_s: 1.0 log_level: \"warn\"\n";
