@@ -43,7 +43,7 @@ int main(int argc, char** argv) {
   }
   std::ostringstream config;
   config << "name: \"flood\" pool: \"default\" slots: 2 queue_bound: 16\n"
-         << "limits { max_map_cells: 4194304 max_maps: 8 max_path_states: 20000 max_expansions: 5000000 max_deadline_ms: 60000 }\n"
+         << "limits { max_map_cells: 4194304 max_maps: 8 max_path_states: 20000 max_expansions: 5000000 max_deadline_ms: 60000 max_id_length: 64 }\n"
          << "defaults { max_expansions_per_direction: 50000 deadline_ms: 10000 }\n"
          << "builtin_maps { id: \"city\" generated: \"city\" resolution_m: 0.1 seed: 7 }\n"
          << "status_period_s: 0.5 log_level: \"warn\"\n";
