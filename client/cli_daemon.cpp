@@ -11,6 +11,7 @@
 #include "bigha/core/map_io.hpp"
 #include "bigha/core/render.hpp"
 #include "json_text.hpp"
+#include "path_json.hpp"
 #include "plan_args.hpp"
 #include "plan_offline.hpp"
 
@@ -24,10 +25,12 @@ constexpr int kExitNoPath = 3;
 constexpr int kExitNoDaemon = 4;
 
 const char* kMapPublishUsage =
-    "usage: bigha map publish FILE --id ID [--resolution M_PER_CELL] [--version V] [--domain-id N]\n"
-    "                         [--pool POOL] [--timeout S] [--security DIR]\n"
+    "usage: bigha map publish FILE --id ID [--resolution M_PER_CELL] [--allow-unknown] [--version V]\n"
+    "                         [--domain-id N] [--pool POOL] [--timeout S] [--security DIR]\n"
     "Sends a map file (.map, .png, .pgm, .npy, .yaml) to the daemons of a pool and waits until they\n"
     "hold it. Without --version the map gets one above the newest version any daemon reports.\n"
+    "--allow-unknown: plans on this map may cross its unknown cells (a map.yaml's pixels between the\n"
+    "thresholds); by default they are obstacles.\n"
     "--security DIR: secure mode (DDS Security) with this participant's files (a map publisher's).\n";
 const char* kStatusUsage =
     "usage: bigha status [--domain-id N] [--pool POOL] [--timeout S] [--json] [--security DIR]\n"
@@ -76,21 +79,6 @@ std::string pool_from_env() {
 }
 
 // ---- bigha plan --daemon -------------------------------------------------------------------------
-PlanSolutionEvent to_event(const Solution& s) {
-  PlanSolutionEvent e;
-  e.sequence = s.sequence;
-  e.cost = s.cost;
-  e.source = s.source;
-  e.path = s.path;
-  e.times_s = s.times_s;
-  e.level_forward = s.level_forward;
-  e.level_backward = s.level_backward;
-  e.expansions_forward = s.expansions_forward;
-  e.expansions_backward = s.expansions_backward;
-  e.elapsed_ms = s.elapsed_ms;
-  return e;
-}
-
 void print_status(const StatusUpdate& u, bool json) {
   if (json) {
     std::printf("{\"event\":\"status\",\"request_id\":\"%s\",\"daemon\":\"%s\",\"status\":\"%s\",\"error\":\"%s\","
@@ -124,7 +112,11 @@ void print_status(const StatusUpdate& u, bool json) {
 
 // The map the daemon plans on, when this machine can have it too (for the demo defaults and --png).
 MapSnapshotPtr local_copy_of_map(const PlanArgs& a) {
-  if (!a.map_path.empty()) return MapSnapshot::build(load_map(a.map_path, a.resolution_m), a.map_id);
+  if (!a.map_path.empty()) {
+    GridMap grid = load_map(a.map_path, a.resolution_m);
+    grid.allow_unknown = a.allow_unknown;
+    return MapSnapshot::build(std::move(grid), a.map_id);
+  }
   // The daemon's embedded configuration generates these with seed 7, as `bigha plan` does offline.
   if (a.map_id == "city") return MapSnapshot::build(generate_city_map(7), a.map_id);
   if (a.map_id == "terrain") return MapSnapshot::build(generate_terrain_map(7), a.map_id);
@@ -173,7 +165,7 @@ int run_plan(const std::vector<std::string>& words) {
   PlanHandle handle;
   try {
     handle = client.plan(
-        request, [&](const Solution& s) { print_solution(to_event(s), model, json); },
+        request, [&](const Solution& s) { print_solution(as_plan_event(s), model, json); },
         [&](const StatusUpdate& u) {
           if (!is_terminal(u.status)) print_status(u, json);
         });
@@ -183,6 +175,14 @@ int run_plan(const std::vector<std::string>& words) {
   }
   const PlanOutcome& outcome = handle.wait();
   print_status(outcome.final_status, json);
+  if (!a.path_out.empty()) {
+    if (auto best = outcome.best()) {
+      write_path_json(a.path_out, model, as_plan_event(*best));
+      if (!json) std::printf("wrote %s\n", a.path_out.c_str());
+    } else {
+      std::fprintf(stderr, "bigha: --path-out %s: no path to write\n", a.path_out.c_str());
+    }
+  }
 
   if (!a.png_path.empty()) {
     MapSnapshotPtr map = local_copy_of_map(a);
@@ -192,7 +192,7 @@ int run_plan(const std::vector<std::string>& words) {
     } else {
       PlanResult r;
       r.status = outcome.final_status.status == RequestStatus::kSucceeded ? PlanStatus::kSolved : PlanStatus::kNoPathInBudget;
-      if (auto best = outcome.best()) r.best = to_event(*best);
+      if (auto best = outcome.best()) r.best = as_plan_event(*best);
       r.solutions = static_cast<uint32_t>(outcome.solutions.size());
       r.expansions_forward = outcome.final_status.expansions_forward;
       r.expansions_backward = outcome.final_status.expansions_backward;
@@ -212,6 +212,7 @@ int run_plan(const std::vector<std::string>& words) {
 int run_map_publish(const std::vector<std::string>& words) {
   std::string file, id, pool = pool_from_env(), security_dir;
   double resolution_m = 0.1, timeout_s = 10.0;
+  bool allow_unknown = false;
   uint64_t version = 0;
   int domain_id = -1;
   for (std::size_t i = 0; i < words.size(); ++i) {
@@ -223,6 +224,7 @@ int run_map_publish(const std::vector<std::string>& words) {
     if (w == "--id") id = value();
     else if (w == "--resolution") resolution_m = parse_seconds("--resolution", value());
     else if (w == "--version") version = parse_unsigned("--version", value());
+    else if (w == "--allow-unknown") allow_unknown = true;
     else if (w == "--domain-id") domain_id = domain_from(value());
     else if (w == "--pool") pool = value();
     else if (w == "--timeout") timeout_s = parse_seconds("--timeout", value());
@@ -236,6 +238,7 @@ int run_map_publish(const std::vector<std::string>& words) {
   GridMap grid;
   try {
     grid = load_map(file, resolution_m);
+    grid.allow_unknown = allow_unknown;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bigha: %s\n", e.what());
     return kExitRefused;

@@ -4,6 +4,7 @@ add_library(bigha_client STATIC
   ${CMAKE_CURRENT_LIST_DIR}/src/client.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/daemon_directory.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/plan_handle.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/solution_event.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/status_names.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/wire_messages.cpp)
 target_include_directories(bigha_client PUBLIC ${CMAKE_CURRENT_LIST_DIR}/include)

@@ -68,7 +68,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, std::size_t size) {
     case 3: {
       // As a daemon with a lowered cell limit decodes maps: possibly without their layers.
       const wire::WireSchema lowered =
-          wire::with_bound(wire::with_bound(wire::map_update_schema(), "traversability", 64), "elevation_m", 64);
+          wire::map_update_schema_within(64);
       decode<wire::MapUpdatePubSubType, wire::MapUpdate>(lowered, payload, check_map);
       break;
     }

@@ -29,7 +29,11 @@ const WireSchema& plan_budget() {
 }
 const WireSchema& plan_request_options() {
   static const WireSchema s{"PlanRequestOptions",
-                            {{"bidirectional", K::kBool}, u32("hysteresis"), doubles("lcr", BIGHA_MAX_STATE_DIM)}};
+                            {{"bidirectional", K::kBool}, u32("hysteresis"), doubles("lcr", BIGHA_MAX_STATE_DIM), u32("near_meet")}};
+  return s;
+}
+const WireSchema& path_piece() {
+  static const WireSchema s{"PathPiece", {u32("kind"), u32("control"), u32("first_state"), u32("last_state"), f64("cost")}};
   return s;
 }
 const WireSchema& path_state() {
@@ -66,7 +70,8 @@ const WireSchema& plan_request_schema() {
                              str("model", BIGHA_MAX_MODEL_LENGTH), doubles("start", BIGHA_MAX_STATE_DIM), doubles("goal", BIGHA_MAX_STATE_DIM),
                              nested("tolerance", goal_tolerance()), nested("footprint", vehicle_footprint()),
                              str("map_id", BIGHA_MAX_ID_LENGTH), u64("min_map_version"), nested("budget", plan_budget()),
-                             nested("options", plan_request_options()), str("replaces", BIGHA_MAX_ID_LENGTH)}};
+                             nested("options", plan_request_options()), str("replaces", BIGHA_MAX_ID_LENGTH),
+                             nested("start_tolerance", goal_tolerance())}};
   return s;
 }
 
@@ -79,8 +84,15 @@ const WireSchema& map_update_schema() {
   static const WireSchema s{"MapUpdate",
                             {str("map_id", BIGHA_MAX_ID_LENGTH), u32("epoch"), u64("version"), u32("kind"), u64("base_version"),
                              f64("resolution_m"), f64("origin_x_m"), f64("origin_y_m"), u32("width"), u32("height"),
-                             u32("patch_col"), u32("patch_row"), {"traversability", K::kOctets, BIGHA_MAX_MAP_CELLS},
-                             {"elevation_m", K::kFloats, BIGHA_MAX_MAP_CELLS}}};
+                             u32("patch_col"), u32("patch_row"), {"allow_unknown", K::kBool},
+                             {"traversability", K::kOctets, BIGHA_MAX_MAP_CELLS}, {"elevation_m", K::kFloats, BIGHA_MAX_MAP_CELLS},
+                             {"unknown", K::kOctets, BIGHA_MAX_MAP_CELLS}}};
+  return s;
+}
+
+WireSchema map_update_schema_within(uint32_t max_cells) {
+  WireSchema s = map_update_schema();
+  for (const char* layer : {"traversability", "elevation_m", "unknown"}) s = with_bound(std::move(s), layer, max_cells);
   return s;
 }
 
@@ -91,7 +103,8 @@ const WireSchema& plan_solution_schema() {
                              {"path", K::kStructSeq, BIGHA_MAX_PATH_STATES, &path_state()}, u32("source"),
                              u32("level_forward"), u32("level_backward"), u64("expansions_forward"),
                              u64("expansions_backward"), f64("elapsed_ms"), u64("map_version"),
-                             u32("path_states_planned")}};
+                             u32("path_states_planned"), {"executable", K::kBool},
+                             {"pieces", K::kStructSeq, BIGHA_MAX_PATH_STATES, &path_piece()}}};
   return s;
 }
 

@@ -32,8 +32,7 @@ dds::Topic* make_topic(dds::DomainParticipant* participant, const char* name, Wi
 }  // namespace
 
 WireTopics make_wire_topics(dds::DomainParticipant* participant, std::shared_ptr<RefusalLog> log, const TypeBounds& bounds) {
-  WireSchema maps = with_bound(with_bound(map_update_schema(), "traversability", bounds.max_map_cells), "elevation_m",
-                               bounds.max_map_cells);
+  WireSchema maps = map_update_schema_within(bounds.max_map_cells);
   WireTopics t;
   t.request = make_topic<PlanRequestPubSubType>(participant, kPlanRequestTopic, plan_request_schema(), log);
   t.cancel = make_topic<PlanCancelPubSubType>(participant, kPlanCancelTopic, plan_cancel_schema(), log);

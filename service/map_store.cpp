@@ -200,7 +200,8 @@ std::string MapStore::apply_to(Working& w, MapUpdateData& u) const {
     why << u.grid.width << " x " << u.grid.height << " cells is empty or exceeds limits.max_map_cells = " << limits_.max_map_cells;
     return why.str();
   }
-  if (u.grid.traversability.size() != cells || (!u.grid.elevation_m.empty() && u.grid.elevation_m.size() != cells)) {
+  if (u.grid.traversability.size() != cells || (!u.grid.elevation_m.empty() && u.grid.elevation_m.size() != cells) ||
+      (!u.grid.unknown.empty() && u.grid.unknown.size() != cells)) {
     why << "layer sizes do not match " << u.grid.width << " x " << u.grid.height;
     return why.str();
   }
@@ -233,14 +234,7 @@ std::string MapStore::apply_to(Working& w, MapUpdateData& u) const {
         return why.str();
       }
     }
-    for (int r = 0; r < u.grid.height; ++r) {
-      const std::size_t src = static_cast<std::size_t>(r) * u.grid.width;
-      const std::size_t dst = grid.index(u.patch_col, u.patch_row + r);
-      std::copy_n(u.grid.traversability.begin() + src, u.grid.width, grid.traversability.begin() + dst);
-      if (!u.grid.elevation_m.empty()) {
-        std::copy_n(u.grid.elevation_m.begin() + src, u.grid.width, grid.elevation_m.begin() + dst);
-      }
-    }
+    write_patch(grid, u.patch_col, u.patch_row, u.grid);
   }
   w.epoch = u.epoch;
   w.version = u.version;
@@ -316,7 +310,8 @@ void MapStore::apply_batch(std::deque<MapUpdateData> batch) {
   for (auto& [id, w] : work) {
     if (!w.changed) continue;
     MapUpdateData as_rejected{id, w.owner, w.epoch, w.version, false, 0, {}, 0, 0};
-    const uint64_t bytes = snapshot_bytes(static_cast<uint64_t>(w.grid.width), static_cast<uint64_t>(w.grid.height), w.grid.has_elevation());
+    const uint64_t bytes = snapshot_bytes(static_cast<uint64_t>(w.grid.width), static_cast<uint64_t>(w.grid.height), w.grid.has_elevation(),
+                                        w.grid.has_unknown());
     {
       std::lock_guard lock(maps_mutex_);
       if (!maps_.count(id) && maps_.size() >= limits_.max_maps) {

@@ -17,6 +17,7 @@ namespace {
 constexpr uint64_t kProcessBytes = 128 * kMiB;
 // A path state on the wire: a sequence of up to 6 doubles, its length and padding, and time_s.
 constexpr uint64_t kPathStateBytes = 4 + 4 + 6 * 8 + 8;
+constexpr uint64_t kPathPieceBytes = 4 + 4 + 4 + 4 + 8;  // at most one piece per state
 constexpr uint64_t kSolutionHeaderBytes = 4096;
 // Solutions a request's outbox keeps while its reader lags (reply_outbox.hpp), plus the one being written.
 constexpr uint64_t kOutboxSolutions = 5;
@@ -27,7 +28,7 @@ constexpr uint64_t kIntakeQueueMaps = 2;
 constexpr uint64_t kBuildBytesPerCell = 8;
 constexpr uint64_t kMinPlanBytes = 16 * kMiB;
 
-uint64_t solution_sample_bytes(uint32_t max_path_states) { return kSolutionHeaderBytes + uint64_t{max_path_states} * kPathStateBytes; }
+uint64_t solution_sample_bytes(uint32_t max_path_states) { return kSolutionHeaderBytes + uint64_t{max_path_states} * (kPathStateBytes + kPathPieceBytes); }
 
 [[noreturn]] void too_small(const char* field, uint64_t need_bytes, const std::string& why) {
   throw std::invalid_argument(std::string("field '") + field + "': must be at least " +
@@ -36,19 +37,20 @@ uint64_t solution_sample_bytes(uint32_t max_path_states) { return kSolutionHeade
 
 }  // namespace
 
-uint64_t snapshot_bytes(uint64_t width, uint64_t height, bool elevation) {
+uint64_t snapshot_bytes(uint64_t width, uint64_t height, bool elevation, bool unknown) {
   const uint64_t cells = width * height;
   // The obstacle mask: one bit per cell of the map and a 64-cell frame, rows padded to bytes.
   const uint64_t mask = (width + 128 + 7) / 8 * (height + 128) + 8;
-  return cells * (1 + (elevation ? 4 : 0) + 8) + mask;
+  return cells * (1 + (elevation ? 4 : 0) + (unknown ? 1 : 0) + 8) + mask;
 }
 
 uint64_t snapshot_bytes(const MapSnapshot& s) {
-  return snapshot_bytes(static_cast<uint64_t>(s.grid.width), static_cast<uint64_t>(s.grid.height), s.grid.has_elevation());
+  return snapshot_bytes(static_cast<uint64_t>(s.grid.width), static_cast<uint64_t>(s.grid.height), s.grid.has_elevation(),
+                        s.grid.has_unknown());
 }
 
-// As accepted_payload_bytes() of the daemon's map type: the header, both layers and 64 KiB.
-uint64_t map_sample_bytes(uint64_t cells) { return 256 + cells * 5 + (64 << 10); }
+// As accepted_payload_bytes() of the daemon's map type: the header, the three layers and 64 KiB.
+uint64_t map_sample_bytes(uint64_t cells) { return 256 + cells * 6 + (64 << 10); }
 
 uint64_t bytes_per_vertex(std::string_view model) {
   // Peak RSS growth over stored vertices of one bidirectional plan run to a 1,000,000-expansion
@@ -92,7 +94,7 @@ MemoryBudget plan_memory(const DaemonConfig& c, bool secure) {
 
   const uint64_t fixed = b.reserve_bytes + b.intake_bytes;
   const uint64_t side = static_cast<uint64_t>(std::ceil(std::sqrt(static_cast<double>(max_cells))));
-  const uint64_t one_map = snapshot_bytes(side, side, true);
+  const uint64_t one_map = snapshot_bytes(side, side, true, true);
   if (b.total_bytes < fixed + one_map + b.slots * kMinPlanBytes) {
     too_small("limits.max_memory_mb", fixed + one_map + b.slots * kMinPlanBytes,
               "reserves for the process and DDS " + std::to_string(b.reserve_bytes / kMiB) + " MB, map samples in flight " +

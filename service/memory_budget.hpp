@@ -38,7 +38,7 @@ inline constexpr uint64_t kMiB = 1024 * 1024;
 MemoryBudget plan_memory(const DaemonConfig& config, bool secure);
 
 // Bytes of a snapshot: its layers, the distance field (two floats per cell) and the obstacle mask.
-uint64_t snapshot_bytes(uint64_t width, uint64_t height, bool elevation);
+uint64_t snapshot_bytes(uint64_t width, uint64_t height, bool elevation, bool unknown = false);
 uint64_t snapshot_bytes(const MapSnapshot& snapshot);
 // The largest serialized map update of `cells` cells (both layers).
 uint64_t map_sample_bytes(uint64_t cells);

@@ -26,6 +26,8 @@ MapUpdateData to_map_update(wire::MapUpdate&& s, const std::string& publisher) {
   u.grid.origin_y_m = s.origin_y_m();
   u.grid.traversability = std::move(s.traversability());
   u.grid.elevation_m = std::move(s.elevation_m());
+  u.grid.unknown = std::move(s.unknown());
+  u.grid.allow_unknown = s.allow_unknown();
   u.patch_col = static_cast<int>(std::min<uint32_t>(s.patch_col(), 1u << 30));
   u.patch_row = static_cast<int>(std::min<uint32_t>(s.patch_row(), 1u << 30));
   return u;
@@ -61,6 +63,19 @@ wire::PlanSolution to_wire_solution(const std::string& daemon, const ReplyRoute&
   s.elapsed_ms(e.elapsed_ms);
   s.map_version(map_version);
   s.path_states_planned(static_cast<uint32_t>(std::min<std::size_t>(n, UINT32_MAX)));
+  s.executable(e.executable);
+  if (keep == n) {  // a thinned path's states no longer match the pieces' indices
+    s.pieces().reserve(e.pieces.size());
+    for (const PathPiece& p : e.pieces) {
+      wire::PathPiece w;
+      w.kind(static_cast<wire::PathPieceKind>(p.kind));
+      w.control(p.control);
+      w.first_state(p.first);
+      w.last_state(p.last);
+      w.cost(p.cost);
+      s.pieces().push_back(w);
+    }
+  }
   return s;
 }
 

@@ -5,8 +5,12 @@
 #include <cmath>
 #include <vector>
 
+#include <filesystem>
+
 #include "bigha/core/angles.hpp"
+#include "bigha/core/map_io.hpp"
 #include "bigha/core/map_snapshot.hpp"
+#include "mission.hpp"
 #include "vehicle.hpp"
 #include "window.hpp"
 
@@ -73,6 +77,37 @@ TEST(ClosedLoopVehicle, ModelEdgesAreRecognisedAndFollowedExactly) {
   for (int k = 0; k < 12; ++k) ASSERT_EQ(v.advance(0.04).violation, Violation::kNone);
   const CarState at = integrate(t.states[10], car.curvature(7), car.acceleration(7), 0.02);
   for (int k = 0; k < 4; ++k) EXPECT_NEAR(v.state()[k], at[k], 1e-6);
+}
+
+// An exact connection's steps hold controls between the model's discrete ones: recognised as
+// connection steps (not bridges) and driven exactly, also inside a step.
+TEST(ClosedLoopVehicle, ConnectionStepsAreRecognisedAndFollowedExactly) {
+  const MapSnapshotPtr map = flat_map();
+  const KinodynamicCar car = car_on(map);
+  const KinodynamicCar::State u{10, 20, 0.1, 3.0};
+  KinodynamicCar::State v = u;
+  for (int i = 0; i < 8; ++i) v = car.steer_step(v, {0.07, 1.3, 0.05}, Direction::kForward);
+  const auto c = car.connect(u, v, Direction::kForward, 1e9);
+  ASSERT_TRUE(c.has_value());
+  std::vector<std::vector<double>> path;
+  std::vector<double> times = {0.0};
+  for (std::size_t i = 0; i < c->states.size(); ++i) {
+    path.push_back({c->states[i][0], c->states[i][1], c->states[i][2], c->states[i][3]});
+    if (i > 0) times.push_back(times.back() + c->steers[i - 1].dt_s);
+  }
+  const Trajectory t = classify_path(car, path, times);
+  for (std::size_t i = 1; i < t.control.size(); ++i) {
+    ASSERT_EQ(t.control[i], Trajectory::kConnection) << "segment " << i;
+    EXPECT_NEAR(t.curvature[i], c->steers[i - 1].curvature, 1e-9);
+    EXPECT_NEAR(t.accel[i], c->steers[i - 1].accel_mps2, 1e-9);
+  }
+  EXPECT_EQ(first_undrivable_bridge_s(car, t), INFINITY);
+  Vehicle veh(car, t.states.front(), BridgePolicy::kDrivable);
+  veh.follow(t);
+  const double tau = 0.6 * c->steers[0].dt_s;
+  ASSERT_EQ(veh.advance(tau).violation, Violation::kNone);
+  const CarState expected = integrate(t.states[0], c->steers[0].curvature, c->steers[0].accel_mps2, tau);
+  for (int k = 0; k < 4; ++k) EXPECT_NEAR(veh.state()[k], expected[k], 1e-12);
 }
 
 TEST(ClosedLoopVehicle, BridgesAreFoundAndUndrivableOnesRefusedUnderTheDrivablePolicy) {
@@ -179,6 +214,31 @@ TEST(ClosedLoopWindow, GoalsOutsideTheWindowAreProjectedTowardsTheWaypoint) {
   EXPECT_NEAR(g->state[1], 20.0, 1e-9);
   EXPECT_NEAR(g->state[2], 0.0, 1e-9);
   EXPECT_TRUE(car.is_valid({g->state[0], g->state[1], g->state[2], g->state[3]}));
+}
+
+// The stored missions (converted once to REP 103) stand on race-2 as loaded now: every start and
+// waypoint is a valid state of the car on the full map, and each waypoint is one leg of 12 to 40 m.
+TEST(ClosedLoopMissions, StoredMissionsStandOnRace2) {
+  const std::string race2 = std::string(BIGHA_DATA_DIR) + "/maps/offroad/race-2.npy";
+  if (!std::filesystem::exists(race2)) GTEST_SKIP() << race2 << " not found";
+  const MapSnapshotPtr map = MapSnapshot::build(load_map(race2, 0.1), "race-2");
+  const KinodynamicCar car = car_on(map);
+  for (const char* file : {"race-2_study.csv", "race-2_smoke.csv"}) {
+    SCOPED_TRACE(file);
+    const std::vector<Mission> missions = read_missions_file(std::string(BIGHA_MISSIONS_DIR) + "/" + file);
+    EXPECT_EQ(missions.size(), std::string(file) == "race-2_study.csv" ? 15u : 1u);
+    for (const Mission& m : missions) {
+      EXPECT_TRUE(car.is_valid(m.start)) << "mission " << m.index << " start";
+      CarState prev = m.start;
+      for (const CarState& w : m.waypoints) {
+        EXPECT_TRUE(car.is_valid(w)) << "mission " << m.index;
+        const double leg = std::hypot(w[0] - prev[0], w[1] - prev[1]);
+        EXPECT_GE(leg, 12.0 - 1e-9);
+        EXPECT_LE(leg, 40.0 + 1e-9);
+        prev = w;
+      }
+    }
+  }
 }
 
 }  // namespace

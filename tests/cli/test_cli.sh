@@ -33,7 +33,7 @@ if "$BIGHA" plan --builtin terrain --max-expansions 3000 >"$TMP/out" 2>&1 && gre
   pass=$((pass + 1)); else echo "FAIL: builtin terrain"; cat "$TMP/out"; failures=$((failures + 1)); fi
 
 # JSON: every line parses; solutions then exactly one done event.
-"$BIGHA" plan --map "$DATA/maps/street/Berlin_0_1024.map" --start 94.5,19.5,2.828 --goal 38.7,81.6,0.632 \
+"$BIGHA" plan --map "$DATA/maps/street/Berlin_0_1024.map" --start 94.5,82.9,-2.828 --goal 38.7,20.8,-0.632 \
   --max-expansions 4000 --json >"$TMP/json" 2>"$TMP/err"
 if python3 - "$TMP/json" <<'PY'
 import json, sys
@@ -50,6 +50,52 @@ for e in sol:
 PY
 then pass=$((pass + 1)); else echo "FAIL: --json output"; cat "$TMP/json"; failures=$((failures + 1)); fi
 
+# A map.yaml in block style (ROS map_server semantics): 80 x 60 px at 0.1 m, origin (-2, -1); an
+# obstacle in the image's top-left corner (x -2..1, y 3..5) and a band of unknown grey (205) over
+# x 4..5. A start in the obstacle is refused, one below it plans; the unknown band is an obstacle
+# unless --allow-unknown.
+python3 - "$TMP" <<'PY'
+import sys
+w, h = 80, 60
+px = bytearray([254] * (w * h))
+for r in range(h):
+    for c in range(w):
+        if r < 20 and c < 30: px[r * w + c] = 0
+        elif 60 <= c < 70: px[r * w + c] = 205
+open(sys.argv[1] + "/room.pgm", "wb").write(b"P5\n%d %d\n255\n" % (w, h) + bytes(px))
+open(sys.argv[1] + "/room.yaml", "w").write("image: room.pgm\nresolution: 0.1\norigin:\n  - -2.0\n  - -1.0\n  - 0.0\n"
+                                             "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n")
+PY
+expect 1 "in collision" -- "$BIGHA" plan --map "$TMP/room.yaml" --start -0.5,4.0,0 --goal 1.5,1.0,0
+if "$BIGHA" plan --map "$TMP/room.yaml" --start -0.5,1.0,0 --goal 2.0,1.0,0 --tolerance 0.5,0.5,0.3 >"$TMP/out" 2>&1; then
+  pass=$((pass + 1)); else echo "FAIL: map.yaml plan below the obstacle"; cat "$TMP/out"; failures=$((failures + 1)); fi
+expect 1 "in collision" -- "$BIGHA" plan --map "$TMP/room.yaml" --start 4.5,1.0,1.5708 --goal 4.5,3.5,1.5708
+if "$BIGHA" plan --map "$TMP/room.yaml" --allow-unknown --start 4.5,1.0,1.5708 --goal 4.5,3.5,1.5708 \
+     --tolerance 0.5,0.5,0.3 >"$TMP/out" 2>&1; then
+  pass=$((pass + 1)); else echo "FAIL: --allow-unknown plan in the unknown band"; cat "$TMP/out"; failures=$((failures + 1)); fi
+
+# --path-out: the best path as JSON with the model's own state keys, starting at the exact start;
+# paper mode says when a path holds a bridge.
+"$BIGHA" plan --map "$DATA/maps/offroad/race-2.npy" --model kinodynamic_car --start 5.6,42.3,-1.584,4.94 \
+  --goal 21.1,5.1,-0.608,4.52 --tolerance 2,2,0.2,1 --max-expansions 3000 --path-out "$TMP/path.json" >"$TMP/out" 2>"$TMP/err"
+"$BIGHA" plan --map "$DATA/maps/street/Berlin_0_1024.map" --start 94.5,82.9,-2.828 --goal 38.7,20.8,-0.632 \
+  --max-expansions 1000 --near-meet paper --json >"$TMP/paper" 2>>"$TMP/err"
+if python3 - "$TMP/path.json" "$TMP/paper" <<'PY'
+import json, sys
+doc = json.load(open(sys.argv[1]))
+assert doc["model"] == "kinodynamic_car" and doc["cost_unit"] == "s" and doc["executable"] is True, doc.keys()
+states = doc["states"]
+assert len(states) > 2
+assert all(set(s) == {"t", "x", "y", "theta", "v"} for s in states), states[0]
+assert states[0] == {"t": 0.0, "x": 5.6, "y": 42.3, "theta": -1.584, "v": 4.94}, states[0]
+assert all(b["t"] > a["t"] for a, b in zip(states, states[1:]))
+paper = [json.loads(l) for l in open(sys.argv[2])]
+sol = [e for e in paper if e["event"] == "solution"]
+assert sol and any(e["executable"] is False for e in sol), "paper mode reported no bridged solution"
+assert all((e["source"] == "near-meet") or e["executable"] for e in sol)
+PY
+then pass=$((pass + 1)); else echo "FAIL: --path-out / --near-meet paper"; cat "$TMP/err" "$TMP/path.json"; failures=$((failures + 1)); fi
+
 # Bad input: one line, non-zero status.
 printf 'type octile\nheight 2\nwidth 3\nmap\n...\n.\n' >"$TMP/broken.map"
 expect 1 "broken.map.*row" -- "$BIGHA" plan --map "$TMP/broken.map" --start 0.1,0.1,0 --goal 0.2,0.1,0
@@ -59,14 +105,17 @@ expect 1 "fake.png" -- "$BIGHA" plan --map "$TMP/fake.png" --start 1,1,0 --goal 
 expect 2 "not a finite number" -- "$BIGHA" plan --start nan,1,0
 expect 2 "not a finite number" -- "$BIGHA" plan --goal 1,inf,0
 expect 2 "not a number" -- "$BIGHA" plan --start 1,abc,0
-expect 1 "outside the map" -- "$BIGHA" plan --map "$DATA/maps/street/Berlin_0_1024.map" --start 500,19.5,0 --goal 38.7,81.6,0.632
-expect 1 "in collision" -- "$BIGHA" plan --map "$DATA/maps/street/Berlin_0_1024.map" --start 0.5,0.5,0 --goal 38.7,81.6,0.632
-expect 1 "needs 3 values" -- "$BIGHA" plan --map "$DATA/maps/street/Berlin_0_1024.map" --start 94.5,19.5 --goal 38.7,81.6,0.632
+expect 1 "outside the map" -- "$BIGHA" plan --map "$DATA/maps/street/Berlin_0_1024.map" --start 500,82.9,0 --goal 38.7,20.8,-0.632
+expect 1 "in collision" -- "$BIGHA" plan --map "$DATA/maps/street/Berlin_0_1024.map" --start 0.5,101.9,0 --goal 38.7,20.8,-0.632
+expect 1 "needs 3 values" -- "$BIGHA" plan --map "$DATA/maps/street/Berlin_0_1024.map" --start 94.5,82.9 --goal 38.7,20.8,-0.632
 expect 2 "unknown model" -- "$BIGHA" plan --model submarine
 expect 2 "unknown option" -- "$BIGHA" plan --frobnicate
 expect 2 "required with --map" -- "$BIGHA" plan --map "$DATA/maps/street/Berlin_0_1024.map"
 expect 2 "--max-expansions: '-5'" -- "$BIGHA" plan --max-expansions -5
 expect 2 "--security applies only with --daemon" -- "$BIGHA" plan --security "$TMP"
+expect 2 "--near-meet takes exact or paper" -- "$BIGHA" plan --near-meet bridges
+expect 2 "--start-tolerance values must be >= 0" -- "$BIGHA" plan --start-tolerance 1,1,-0.1
+expect 2 "--start-tolerance takes" -- "$BIGHA" plan --start-tolerance 1,1
 # Secure mode with an incomplete folder fails before joining any DDS domain (builds with the client).
 if ! "$BIGHA" status --help 2>&1 | grep -q "no DDS client"; then
   expect 4 "identity_ca.pem is missing" -- "$BIGHA" status --security "$TMP" --domain-id 232 --timeout 1

@@ -186,7 +186,7 @@ TEST(WireGuard, GuardedTypeRefusesOnBothWaysAndCounts) {
 TEST(WireGuard, AMapBeyondALoweredBoundIsDecodedWithoutItsLayers) {
   auto log = std::make_shared<wire::RefusalLog>();
   const wire::WireSchema lowered =
-      wire::with_bound(wire::with_bound(wire::map_update_schema(), "traversability", 100), "elevation_m", 100);
+      wire::map_update_schema_within(100);
   wire::GuardedType<wire::MapUpdatePubSubType> guarded(lowered, log);
   wire::MapUpdate m;
   m.map_id("big");

@@ -8,30 +8,24 @@
 #include "../../bench/problem_sampler.hpp"
 #include "bigha/core/map_io.hpp"
 #include "bigha/core/planner.hpp"
+#include "real_maps.hpp"
 
 namespace bigha {
 namespace {
 
-std::string data(const std::string& rel) { return std::string(BIGHA_DATA_DIR) + "/maps/" + rel; }
-
-const MapSnapshotPtr& berlin() {
-  static const MapSnapshotPtr m = MapSnapshot::build(load_map(data("street/Berlin_0_1024.map"), 0.1), "berlin");
-  return m;
-}
-const MapSnapshotPtr& race2() {
-  static const MapSnapshotPtr m = MapSnapshot::build(load_map(data("offroad/race-2.npy"), 0.1), "race-2");
-  return m;
-}
+using testing::berlin;
+using testing::data;
+using testing::race2;
 
 PlanProblem berlin_case(int i) {
   PlanProblem p;
   p.model = "kinematic_car";
   if (i == 0) {
-    p.start = {94.5, 19.5, 2.828};
-    p.goal = {38.7, 81.6, 0.632};
+    p.start = {94.5, 82.9, -2.828};
+    p.goal = {38.7, 20.8, -0.632};
   } else {
-    p.start = {17.6, 72.0, 0.940};
-    p.goal = {40.3, 16.9, 1.091};
+    p.start = {17.6, 30.4, -0.940};
+    p.goal = {40.3, 85.5, -1.091};
   }
   return p;
 }
@@ -98,8 +92,8 @@ TEST(Planner, BerlinKinematicCarSolutionsAreValid) {
 TEST(Planner, Race2KinodynamicCarSolutionsAreValid) {
   PlanProblem p;
   p.model = "kinodynamic_car";
-  p.start = {5.6, 8.9, 1.584, 4.94};
-  p.goal = {21.1, 46.1, 0.608, 4.52};
+  p.start = {5.6, 42.3, -1.584, 4.94};
+  p.goal = {21.1, 5.1, -0.608, 4.52};
   PlanOptions o;
   o.max_expansions_per_direction = 10000;
   const Collected c = solve(race2(), p, o);

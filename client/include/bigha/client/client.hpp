@@ -69,7 +69,7 @@ struct PlanRequest {
   std::string map_id;
   uint64_t min_map_version = 0;
   PlanProblem problem;
-  PlanOptions options;            // planner (bidirectional or forward), budgets, hysteresis, lcr; the daemon picks the schedule
+  PlanOptions options;            // planner (bidirectional or forward), budgets, hysteresis, lcr, near_meet; the daemon picks the schedule
   std::string replaces;           // this client's previous request that this one supersedes
 };
 
@@ -88,7 +88,13 @@ struct Solution {
   // The planned path's states: more than path.size() when the daemon thinned the path to its
   // limits.max_path_states (evenly, keeping the first and last state).
   uint32_t path_states_planned = 0;
+  bool executable = true;          // false when the path holds a paper-mode bridge
+  std::vector<PathPiece> pieces;   // edges, connections, bridges (planned_path.hpp); empty when thinned
 };
+
+// The solution as the core's event (path, times, pieces, source, counts), e.g. for
+// validate_solution (bigha/core/planner.hpp).
+PlanSolutionEvent as_plan_event(const Solution& s);
 
 struct StatusUpdate {
   std::string request_id;
@@ -199,7 +205,8 @@ class Client {
   // unless given): for a publisher that lost track of its versions.
   void start_new_map_epoch(const std::string& map_id);
   // Publishes a rectangular patch over the current version of a map this Client published; its
-  // upper-left cell is (col, row). Returns the new version.
+  // lower-left (south-west) cell is (col, row), rows counting from the south (grid_map.hpp). Its
+  // cells are known unless its unknown layer says otherwise. Returns the new version.
   uint64_t publish_patch(const std::string& map_id, int col, int row, const GridMap& patch, bool wait_for_ack = false);
   // Waits until a daemon reports this client's map at `version` or a later version of its own in the
   // same epoch (one that superseded it); false on timeout, or

@@ -10,6 +10,9 @@ namespace bigha::wire {
 const WireSchema& plan_request_schema();
 const WireSchema& plan_cancel_schema();
 const WireSchema& map_update_schema();
+// The map update schema of a participant that takes at most `max_cells` cells: its three cell
+// layers lowered to that bound (with_bound).
+WireSchema map_update_schema_within(uint32_t max_cells);
 const WireSchema& plan_solution_schema();
 const WireSchema& plan_status_schema();
 const WireSchema& daemon_status_schema();
