@@ -86,8 +86,9 @@ std::vector<uint8_t> RawRequest::encode() const {
   b.f64(0).f64(0);                         // footprint: default
   b.string(map_id).u64(0);                 // map, min version
   b.u64(max_expansions_per_direction).u64(0).f64(0);  // budget
-  b.u8(1).u32(static_cast<uint32_t>(-1)).doubles({});  // options: bidirectional, hysteresis, lcr
+  b.u8(1).u32(static_cast<uint32_t>(-1)).doubles({}).u32(0);  // options: bidirectional, hysteresis, lcr, near_meet EXACT
   b.string(replaces);
+  b.f64(0).f64(0).f64(0).f64(0);  // start_tolerance: the start itself
   return b.bytes();
 }
 
@@ -95,7 +96,8 @@ std::vector<uint8_t> RawMap::encode() const {
   CdrBuilder b;
   b.string(map_id).u32(epoch).u64(version).u32(0 /*MAP_FULL*/).u64(0);
   b.f64(0.1).f64(0).f64(0).u32(width).u32(height).u32(0).u32(0);
-  b.octets(cells, 255).floats(elevation_cells, 0.0f);
+  b.u8(0);  // allow_unknown
+  b.octets(cells, 255).floats(elevation_cells, 0.0f).octets(0, 0);  // no unknown layer
   return b.bytes();
 }
 

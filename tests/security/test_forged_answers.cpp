@@ -29,6 +29,7 @@ std::vector<uint8_t> forged_solution(const std::string& request_id, const std::s
   b.string(request_id).string(requester).string("forged").u32(0).f64(1.0);
   b.u32(2).doubles({0, 0, 0}).f64(0).doubles({1, 1, 0}).f64(1);  // a 2-state path
   b.u32(0).u32(0).u32(0).u64(1).u64(1).f64(1).u64(1).u32(2);
+  b.u8(1).u32(0);  // executable, no pieces
   return b.bytes();
 }
 
