@@ -21,21 +21,27 @@ using namespace bigha;
 using namespace bigha::service;
 using namespace std::chrono_literals;
 
+// Declared after the store it watches, so destroyed first: it stops the store's worker (which calls
+// it) before its own members go.
 class Installed {
  public:
-  explicit Installed(MapStore& store) {
+  explicit Installed(MapStore& store) : store_(store) {
     store.set_on_installed([this](const MapInfo& info) {
       std::lock_guard lock(mutex_);
       seen_.insert(info.id);
       cv_.notify_all();
     });
   }
+  ~Installed() { store_.stop(); }
+  Installed(const Installed&) = delete;
+  Installed& operator=(const Installed&) = delete;
   bool wait_for(const std::string& id, std::chrono::seconds timeout) {
     std::unique_lock lock(mutex_);
     return cv_.wait_for(lock, timeout, [&] { return seen_.count(id) > 0; });
   }
 
  private:
+  MapStore& store_;
   std::mutex mutex_;
   std::condition_variable cv_;
   std::set<std::string> seen_;
