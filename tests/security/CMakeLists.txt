@@ -33,7 +33,9 @@ bigha_security_test(forged_answers 123)
 bigha_security_test(fake_daemon 124)
 bigha_security_test(map_takeover 125)
 bigha_security_test(stalled_reader 126 RUN_SERIAL TRUE)  # a latency comparison: alone on the machine
-bigha_security_test(id_flood 127)
-bigha_security_test(large_maps 128)
+# The floods time the victim's answer (10 s): next to another DDS test on two cores the 6000-request
+# flood took 40 s and the victim timed out (measured under ctest -j2), so they run alone too.
+bigha_security_test(id_flood 127 RUN_SERIAL TRUE)
+bigha_security_test(large_maps 128 RUN_SERIAL TRUE)
 # Secure mode: the test PKI of tests/integration (scripts/make_security_ca.sh, in the build tree).
 bigha_security_test(secure_isolation 129 FIXTURES_REQUIRED bigha_security_ca)
