@@ -58,13 +58,15 @@ TEST(SecureIsolation, IdentitiesAreCertificateSubjectsAndStayApart) {
   EXPECT_THROW(intruder.read(wire::kPlanStatusTopic, [](const std::vector<uint8_t>&, const HostilePeer::Info&) {}),
                std::runtime_error);
 
+  // planner2's cancel writer matches first: the secure handshake can take longer than the plan below
+  // (measured: planner2 was matched 70 ms after a 0.8 s plan had ended, and its cancel found nothing).
+  ASSERT_TRUE(snoop.wait_matched(wire::kPlanCancelTopic, 1, std::chrono::seconds(10)));
   PlanRequest slow = quick_request();
   slow.options.max_expansions_per_direction = 60000;
   std::atomic<bool> executing{false};
   PlanHandle handle = planner.plan(slow, {}, [&](const StatusUpdate& u) { executing = executing || u.status == RequestStatus::kExecuting; });
   for (int i = 0; i < 500 && !executing; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
   // Even knowing the id, planner2 cannot cancel planner's request.
-  ASSERT_TRUE(snoop.wait_matched(wire::kPlanCancelTopic, 1, std::chrono::seconds(10)));
   CdrBuilder cancel;
   cancel.string(handle.request_id());
   snoop.send(wire::kPlanCancelTopic, cancel.bytes());

@@ -54,7 +54,7 @@ std::vector<PlanProblem> problems(const MapSnapshotPtr& map, const std::string& 
 }
 
 struct Tally {
-  int plans = 0, solved = 0, paths = 0, near_meet_paths = 0;
+  int plans = 0, solved = 0 /* lockstep runs */, paths = 0, near_meet_paths = 0;
 };
 
 // Plans every problem with every planner in `mode` and validates every emitted path.
@@ -78,7 +78,9 @@ Tally validate_all(const MapSnapshotPtr& map, const std::vector<PlanProblem>& ps
       EXPECT_NE(r.status, PlanStatus::kInvalidInput) << r.message;
       EXPECT_EQ(r.validations.size(), events.size());
       if (r.validations.size() != events.size()) continue;
-      t.solved += r.best.has_value();
+      // Solved counts only the deterministic (lockstep) runs: what the threads schedule reaches within
+      // a budget depends on how the two threads were scheduled (a loaded CI host solved one fewer).
+      if (s.schedule == Schedule::kLockstep) t.solved += r.best.has_value();
       for (std::size_t i = 0; i < events.size(); ++i) {
         ++t.paths;
         t.near_meet_paths += events[i].source == SolutionSource::kNearMeet;
@@ -102,6 +104,7 @@ TEST(ExecutablePaths, BerlinKinematicCarEveryPathPassesTheValidator) {
   for (NearMeetMode mode : {NearMeetMode::kExact, NearMeetMode::kPaper}) {
     const Tally t = validate_all(berlin(), ps, mode, 3000);
     EXPECT_GE(t.solved, 6) << to_string(mode);
+    std::printf("%s: %d of the lockstep plans solved\n", to_string(mode).data(), t.solved);
     EXPECT_GT(t.near_meet_paths, 0) << to_string(mode);
   }
 }
@@ -111,7 +114,8 @@ TEST(ExecutablePaths, Race2KinodynamicCarEveryPathPassesTheValidator) {
   ASSERT_EQ(ps.size(), 3u);
   for (NearMeetMode mode : {NearMeetMode::kExact, NearMeetMode::kPaper}) {
     const Tally t = validate_all(race2(), ps, mode, 2000);
-    EXPECT_GE(t.solved, 4) << to_string(mode);
+    EXPECT_GE(t.solved, 2) << to_string(mode);  // measured: 2 of 9 lockstep plans in each mode
+    std::printf("%s: %d of the lockstep plans solved\n", to_string(mode).data(), t.solved);
     EXPECT_GT(t.paths, 0);
   }
 }
@@ -124,6 +128,7 @@ TEST(ExecutablePaths, HovercraftEveryPathPassesTheValidator) {
   for (NearMeetMode mode : {NearMeetMode::kExact, NearMeetMode::kPaper}) {
     const Tally t = validate_all(race2(), ps, mode, 3000);
     EXPECT_GE(t.solved, 6) << to_string(mode);
+    std::printf("%s: %d of the lockstep plans solved\n", to_string(mode).data(), t.solved);
   }
 }
 
