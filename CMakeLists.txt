@@ -55,6 +55,7 @@ find_package(GTest REQUIRED)
 
 enable_testing()
 add_subdirectory(core)
+add_subdirectory(cli_support)
 if(BIGHA_BUILD_SERVICE)
   find_package(fastcdr REQUIRED)
   find_package(fastrtps 2.9 REQUIRED)

@@ -1,6 +1,5 @@
 #include "cli_daemon.hpp"
 
-#include <charconv>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -10,32 +9,14 @@
 #include "bigha/core/map_generator.hpp"
 #include "bigha/core/map_io.hpp"
 #include "bigha/core/render.hpp"
-#include "json_text.hpp"
+#include "bigha/cli_support/app.hpp"
+#include "events.hpp"
 #include "path_json.hpp"
 #include "plan_args.hpp"
 #include "plan_offline.hpp"
 
 namespace bigha::cli {
 namespace {
-
-constexpr int kExitOk = 0;
-constexpr int kExitRefused = 1;
-constexpr int kExitUsage = 2;
-constexpr int kExitNoPath = 3;
-constexpr int kExitNoDaemon = 4;
-
-const char* kMapPublishUsage =
-    "usage: bigha map publish FILE --id ID [--resolution M_PER_CELL] [--allow-unknown] [--version V]\n"
-    "                         [--domain-id N] [--pool POOL] [--timeout S] [--security DIR]\n"
-    "Sends a map file (.map, .png, .pgm, .npy, .yaml) to the daemons of a pool and waits until they\n"
-    "hold it. Without --version the map gets one above the newest version any daemon reports.\n"
-    "--allow-unknown: plans on this map may cross its unknown cells (a map.yaml's pixels between the\n"
-    "thresholds); by default they are obstacles.\n"
-    "--security DIR: secure mode (DDS Security) with this participant's files (a map publisher's).\n";
-const char* kStatusUsage =
-    "usage: bigha status [--domain-id N] [--pool POOL] [--timeout S] [--json] [--security DIR]\n"
-    "Shows every live daemon of the pool: uptime, requests, maps and versions, expansions/s.\n"
-    "--security DIR: secure mode (DDS Security) with this participant's files.\n";
 
 // In secure mode, says on stderr which certificate the client uses.
 void announce_secure_mode(const Client& client, const ClientOptions& options) {
@@ -45,48 +26,51 @@ void announce_secure_mode(const Client& client, const ClientOptions& options) {
 }
 
 
-double parse_seconds(const std::string& flag, const std::string& text) {
-  double v = 0;
-  auto [p, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-  if (ec != std::errc() || p != text.data() + text.size() || !(v > 0)) {
-    throw UsageError(flag + ": '" + text + "' is not a positive number of seconds");
-  }
-  return v;
-}
-
-uint64_t parse_unsigned(const std::string& flag, const std::string& text) {
-  uint64_t v = 0;
-  auto [p, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-  if (ec != std::errc() || p != text.data() + text.size()) throw UsageError(flag + ": '" + text + "' is not a non-negative integer");
-  return v;
-}
-
-int domain_from(const std::string& text) {
-  const uint64_t v = parse_unsigned("--domain-id", text);
-  if (v > 232) throw UsageError("--domain-id must be in 0..232");
-  return static_cast<int>(v);
-}
-
 std::string pool_from_env() {
   const char* env = std::getenv("BIGHA_POOL");
   return env != nullptr && *env != '\0' ? env : "default";
 }
 
 // ---- bigha plan --daemon -------------------------------------------------------------------------
+// The outcome word of a terminal status, in the vocabulary of offline "done" events.
+std::string request_outcome(const StatusUpdate& u) {
+  switch (u.status) {
+    case RequestStatus::kSucceeded: return std::string(to_string(PlanStatus::kSolved));
+    case RequestStatus::kCanceled: return std::string(to_string(PlanStatus::kStopped));
+    case RequestStatus::kRejected: return "rejected";
+    case RequestStatus::kTimedOut: return "timed_out";
+    default: return u.code == ErrorCode::kNoPathInBudget ? std::string(to_string(PlanStatus::kNoPathInBudget)) : "aborted";
+  }
+}
+
+Json status_event(const StatusUpdate& u) {
+  Json j;
+  if (!is_terminal(u.status)) {
+    j["event"] = "status";
+    j["status"] = to_string(u.status);
+  } else {
+    j["event"] = "done";
+    j["status"] = request_outcome(u);
+    j["solutions"] = u.solutions;
+    j["best_cost"] = u.solutions > 0 ? Json(u.best_cost) : Json(nullptr);
+    j["expansions"] = u.expansions_forward + u.expansions_backward;
+    j["expansions_forward"] = u.expansions_forward;
+    j["expansions_backward"] = u.expansions_backward;
+    j["elapsed_ms"] = u.planning_ms;
+    j["message"] = u.message;
+    j["error"] = to_string(u.code);
+    j["request_status"] = to_string(u.status);
+    j["total_ms"] = u.total_ms;
+  }
+  j["request_id"] = u.request_id;
+  j["daemon"] = u.daemon;
+  j["map_version"] = u.map_version;
+  return j;
+}
+
 void print_status(const StatusUpdate& u, bool json) {
   if (json) {
-    std::printf("{\"event\":\"status\",\"request_id\":\"%s\",\"daemon\":\"%s\",\"status\":\"%s\",\"error\":\"%s\","
-                "\"message\":\"%s\",\"map_version\":%llu",
-                json_escape(u.request_id).c_str(), json_escape(u.daemon).c_str(), std::string(to_string(u.status)).c_str(),
-                std::string(to_string(u.code)).c_str(), json_escape(u.message).c_str(),
-                static_cast<unsigned long long>(u.map_version));
-    if (is_terminal(u.status)) {
-      std::printf(",\"solutions\":%u,\"best_cost\":%.6f,\"expansions_forward\":%llu,\"expansions_backward\":%llu,"
-                  "\"planning_ms\":%.3f,\"total_ms\":%.3f",
-                  u.solutions, u.best_cost, static_cast<unsigned long long>(u.expansions_forward),
-                  static_cast<unsigned long long>(u.expansions_backward), u.planning_ms, u.total_ms);
-    }
-    std::printf("}\n");
+    emit(status_event(u));
   } else if (!is_terminal(u.status)) {
     std::printf("request %s %s by %s (map version %llu)\n", u.request_id.c_str(), std::string(to_string(u.status)).c_str(),
                 u.daemon.c_str(), static_cast<unsigned long long>(u.map_version));
@@ -104,6 +88,19 @@ void print_status(const StatusUpdate& u, bool json) {
   std::fflush(stdout);
 }
 
+void print_daemon_solution(const Solution& s, const std::string& model, bool json, bool with_path) {
+  if (!json) {
+    print_solution(as_plan_event(s), model, false);
+    return;
+  }
+  Json j = solution_event(as_plan_event(s), model, with_path);
+  j["path_states_planned"] = s.path_states_planned;
+  j["request_id"] = s.request_id;
+  j["daemon"] = s.daemon;
+  j["map_version"] = s.map_version;
+  emit(j);
+}
+
 // The map the daemon plans on, when this machine can have it too (for the demo defaults and --png).
 MapSnapshotPtr local_copy_of_map(const PlanArgs& a) {
   if (!a.map_path.empty()) {
@@ -117,12 +114,100 @@ MapSnapshotPtr local_copy_of_map(const PlanArgs& a) {
   return nullptr;
 }
 
-int run_plan(const std::vector<std::string>& words) {
-  PlanArgs a = parse_plan_args(words);
-  if (a.map_id.empty()) throw UsageError("plan --daemon needs --map-id ID (a map the daemon holds, e.g. city)");
+// ---- bigha map publish ---------------------------------------------------------------------------
+int run_map_publish(const MapPublishArgs& args) {
+  const std::string& file = args.file;
+  const std::string& id = args.id;
+  const double timeout_s = args.timeout_s;
+  const bool json = args.json;
+  uint64_t version = args.version;
+  GridMap grid;
+  try {
+    grid = load_map(file, args.resolution_m);
+    grid.allow_unknown = args.allow_unknown;
+  } catch (const std::exception& e) {
+    return fail(json, kExitInput, e.what());
+  }
+  ClientOptions options;
+  options.domain_id = args.domain_id;
+  options.pool = args.pool;
+  options.discovery_timeout_s = timeout_s;
+  options.security_dir = args.security_dir;
+  try {
+    Client client(options);
+    announce_secure_mode(client, options);
+    const auto t0 = std::chrono::steady_clock::now();
+    version = client.publish_map(id, grid, version);
+    std::string rejection;
+    const bool applied = client.wait_for_map_version(id, version, timeout_s, &rejection);
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    if (!applied && !rejection.empty()) {
+      return fail(json, kExitInput, "map '" + id + "' version " + std::to_string(version) + " was refused by " + rejection);
+    }
+    if (!applied) {
+      return fail(json, kExitInput, "map '" + id + "' version " + std::to_string(version) +
+                                        " was delivered but no daemon reported it within " + std::to_string(timeout_s) +
+                                        " s; see the daemon's log");
+    }
+    std::printf("map '%s' version %llu published (%d x %d cells, %.3f m/cell%s) and applied in %.1f ms\n", id.c_str(),
+                static_cast<unsigned long long>(version), grid.width, grid.height, grid.resolution_m,
+                grid.has_elevation() ? ", with elevation" : "", ms);
+  } catch (const ClientError& e) {
+    return fail(json, kExitNoDaemon, e.what());
+  }
+  return kExitOk;
+}
+
+int run_status(const StatusArgs& args) {
+  ClientOptions options;
+  options.pool = args.pool;
+  options.domain_id = args.domain_id;
+  options.security_dir = args.security_dir;
+  const double timeout_s = args.timeout_s;
+  const bool json = args.json;
+  Client client(options);
+  announce_secure_mode(client, options);
+  auto daemons = client.daemons(timeout_s);
+  if (daemons.empty()) {
+    return fail(json, kExitNoDaemon, "no bighad answered on DDS domain " + std::to_string(client.domain_id()) + ", pool '" +
+                                         options.pool + "' within " + std::to_string(timeout_s) + " s");
+  }
+  for (const auto& d : daemons) {
+    if (json) {
+      Json j;
+      j["event"] = "daemon";
+      j["daemon"] = d.name;
+      j["pool"] = d.pool;
+      j["uptime_s"] = d.uptime_s;
+      j["slots"] = d.slots;
+      j["active"] = d.active_requests;
+      j["queued"] = d.queued_requests;
+      j["requests_total"] = d.requests_total;
+      j["expansions_per_s"] = d.expansions_per_s;
+      j["maps"] = Json::array();
+      for (const auto& m : d.maps) j["maps"].push_back({{"id", m.id}, {"version", m.version}, {"width", m.width}, {"height", m.height}});
+      emit(j);
+    } else {
+      std::printf("%s (pool %s): up %.0f s, %u/%u slots busy, %u queued, %llu requests, %.0f expansions/s\n",
+                  d.name.c_str(), d.pool.c_str(), d.uptime_s, d.active_requests, d.slots, d.queued_requests,
+                  static_cast<unsigned long long>(d.requests_total), d.expansions_per_s);
+      for (const auto& m : d.maps) {
+        std::printf("  map %-16s version %-6llu %u x %u cells\n", m.id.c_str(), static_cast<unsigned long long>(m.version),
+                    m.width, m.height);
+      }
+    }
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+int run_daemon_plan(PlanArgs a) {
+  const bool json = a.json;
+  if (a.map_id.empty()) throw UsageError("--map-id: plan --daemon needs --map-id ID (a map the daemon holds, e.g. city)");
   // Checked before planning, not after: the picture needs a local copy of the map.
   if (!a.png_path.empty() && a.map_path.empty() && a.map_id != "city" && a.map_id != "terrain") {
-    throw UsageError("--png needs the map on this machine: add --map FILE (the file the daemon holds as '" + a.map_id + "')");
+    throw UsageError("--png: needs the map on this machine: add --map FILE (the file the daemon holds as '" + a.map_id + "')");
   }
   if (!a.have_start || !a.have_goal) {
     DemoProblem demo;
@@ -147,25 +232,24 @@ int run_plan(const std::vector<std::string>& words) {
   options.discovery_timeout_s = a.timeout_s;
   options.answer_timeout_s = a.timeout_s;
   options.security_dir = a.security_dir;
-  Client client(options);
-  announce_secure_mode(client, options);
-
   PlanRequest request;
   request.map_id = a.map_id;
   request.problem = a.problem;
   request.options = a.options;
   const std::string model = a.problem.model;
-  const bool json = a.json;
+  const bool with_path = a.json_path;
+  std::optional<Client> client;
   PlanHandle handle;
   try {
-    handle = client.plan(
-        request, [&](const Solution& s) { print_solution(as_plan_event(s), model, json); },
+    client.emplace(options);
+    announce_secure_mode(*client, options);
+    handle = client->plan(
+        request, [&](const Solution& s) { print_daemon_solution(s, model, json, with_path); },
         [&](const StatusUpdate& u) {
           if (!is_terminal(u.status)) print_status(u, json);
         });
   } catch (const ClientError& e) {
-    std::fprintf(stderr, "bigha: %s\n", e.what());
-    return kExitNoDaemon;
+    return fail(json, kExitNoDaemon, e.what());
   }
   const PlanOutcome& outcome = handle.wait();
   print_status(outcome.final_status, json);
@@ -174,174 +258,74 @@ int run_plan(const std::vector<std::string>& words) {
       write_path_json(a.path_out, model, as_plan_event(*best));
       if (!json) std::printf("wrote %s\n", a.path_out.c_str());
     } else {
-      std::fprintf(stderr, "bigha: --path-out %s: no path to write\n", a.path_out.c_str());
+      fail(json, kExitNoPath, "--path-out " + a.path_out + ": no path to write");
     }
   }
 
   if (!a.png_path.empty()) {
     MapSnapshotPtr map = local_copy_of_map(a);
-    if (!map) {
-      std::fprintf(stderr, "bigha: --png needs the map on this machine: add --map FILE (the file the daemon holds as '%s')\n",
-                   a.map_id.c_str());
-    } else {
-      PlanResult r;
-      r.status = outcome.final_status.status == RequestStatus::kSucceeded ? PlanStatus::kSolved : PlanStatus::kNoPathInBudget;
-      if (auto best = outcome.best()) r.best = as_plan_event(*best);
-      r.solutions = static_cast<uint32_t>(outcome.solutions.size());
-      r.expansions_forward = outcome.final_status.expansions_forward;
-      r.expansions_backward = outcome.final_status.expansions_backward;
-      r.elapsed_ms = outcome.final_status.planning_ms;
-      write_plan_png(a.png_path, *map, a.problem, r, model + " on '" + a.map_id + "' via " + outcome.final_status.daemon);
-      if (!json) std::printf("wrote %s\n", a.png_path.c_str());
-    }
+    PlanResult r;
+    r.status = outcome.final_status.status == RequestStatus::kSucceeded ? PlanStatus::kSolved : PlanStatus::kNoPathInBudget;
+    if (auto best = outcome.best()) r.best = as_plan_event(*best);
+    r.solutions = static_cast<uint32_t>(outcome.solutions.size());
+    r.expansions_forward = outcome.final_status.expansions_forward;
+    r.expansions_backward = outcome.final_status.expansions_backward;
+    r.elapsed_ms = outcome.final_status.planning_ms;
+    write_plan_png(a.png_path, *map, a.problem, r, model + " on '" + a.map_id + "' via " + outcome.final_status.daemon);
+    if (!json) std::printf("wrote %s\n", a.png_path.c_str());
   }
   switch (outcome.final_status.status) {
     case RequestStatus::kSucceeded: return kExitOk;
     case RequestStatus::kTimedOut: return kExitNoDaemon;
-    default: return outcome.final_status.code == ErrorCode::kNoPathInBudget ? kExitNoPath : kExitRefused;
+    default: return outcome.final_status.code == ErrorCode::kNoPathInBudget ? kExitNoPath : kExitInput;
   }
 }
 
-// ---- bigha map publish ---------------------------------------------------------------------------
-int run_map_publish(const std::vector<std::string>& words) {
-  std::string file, id, pool = pool_from_env(), security_dir;
-  double resolution_m = 0.1, timeout_s = 10.0;
-  bool allow_unknown = false;
-  uint64_t version = 0;
-  int domain_id = -1;
-  for (std::size_t i = 0; i < words.size(); ++i) {
-    const std::string& w = words[i];
-    auto value = [&]() -> const std::string& {
-      if (i + 1 >= words.size()) throw UsageError(w + " needs a value\n" + kMapPublishUsage);
-      return words[++i];
-    };
-    if (w == "--id") id = value();
-    else if (w == "--resolution") resolution_m = parse_seconds("--resolution", value());
-    else if (w == "--version") version = parse_unsigned("--version", value());
-    else if (w == "--allow-unknown") allow_unknown = true;
-    else if (w == "--domain-id") domain_id = domain_from(value());
-    else if (w == "--pool") pool = value();
-    else if (w == "--timeout") timeout_s = parse_seconds("--timeout", value());
-    else if (w == "--security") security_dir = value();
-    else if (w == "--help" || w == "-h") throw UsageError(kMapPublishUsage);
-    else if (!w.empty() && w[0] == '-') throw UsageError("unknown option '" + w + "'\n" + kMapPublishUsage);
-    else if (file.empty()) file = w;
-    else throw UsageError("only one FILE, got '" + file + "' and '" + w + "'");
-  }
-  if (file.empty() || id.empty()) throw UsageError(std::string("map publish needs FILE and --id ID\n") + kMapPublishUsage);
-  GridMap grid;
+void add_daemon_commands(CLI::App& app, DaemonCommands& c) {
+  namespace cs = bigha::cli_support;
+  c.publish.pool = c.status_args.pool = pool_from_env();
+  c.map = app.add_subcommand("map", "maps of the daemons: bigha map publish --help");
+  c.map->require_subcommand(1);
+  c.map->footer(kExitStatusHelp);
+  CLI::App* pub = c.map_publish = c.map->add_subcommand("publish", "send a map file to the daemons of a pool and wait until they hold it");
+  pub->footer(std::string("Without --version the map gets one above the newest version any daemon reports.\n"
+                          "--allow-unknown: plans on this map may cross its unknown cells (a map.yaml's pixels\n"
+                          "between the thresholds); by default they are obstacles.\n") + kExitStatusHelp);
+  pub->add_option("FILE", c.publish.file, "map file: .map, .png, .pgm, .npy, map.yaml")->required();
+  pub->add_option("--id", c.publish.id, "the map's id on the daemons")->required();
+  pub->add_option("--resolution", c.publish.resolution_m, "metres per cell, for formats that carry none")
+      ->check(cs::positive("metres per cell"))->capture_default_str();
+  pub->add_flag("--allow-unknown", c.publish.allow_unknown, "plans may cross the map's unknown cells");
+  pub->add_option("--version", c.publish.version, "the map version (default: above the newest any daemon holds)")
+      ->check(cs::count("(version)"));
+  pub->add_option("--domain-id", c.publish.domain_id, "DDS domain (default $BIGHA_DOMAIN_ID, else 0)")->check(cs::domain_id());
+  pub->add_option("--pool", c.publish.pool, "daemon pool (default $BIGHA_POOL, else default)");
+  pub->add_option("--timeout", c.publish.timeout_s, "seconds to wait for the daemons")->check(cs::positive("seconds"))
+      ->capture_default_str();
+  pub->add_option("--security", c.publish.security_dir, "secure mode (DDS Security) with a map publisher's files");
+  pub->add_flag("--json", c.publish.json, "errors as JSON events on stdout");
+
+  CLI::App* st = c.status = app.add_subcommand("status", "show every live daemon of the pool: uptime, requests, maps");
+  st->footer(kExitStatusHelp);
+  st->add_option("--domain-id", c.status_args.domain_id, "DDS domain (default $BIGHA_DOMAIN_ID, else 0)")->check(cs::domain_id());
+  st->add_option("--pool", c.status_args.pool, "daemon pool (default $BIGHA_POOL, else default)");
+  st->add_option("--timeout", c.status_args.timeout_s, "seconds to wait for answers")->check(cs::positive("seconds"))
+      ->capture_default_str();
+  st->add_flag("--json", c.status_args.json, "one JSON event per daemon (docs/EVENTS.md)");
+  st->add_option("--security", c.status_args.security_dir, "secure mode (DDS Security) with this participant's files");
+}
+
+bool daemon_command_json(const DaemonCommands& c) {
+  return (c.status != nullptr && c.status->parsed() && c.status_args.json) ||
+         (c.map_publish != nullptr && c.map_publish->parsed() && c.publish.json);
+}
+
+int run_daemon_command(const DaemonCommands& c) {
   try {
-    grid = load_map(file, resolution_m);
-    grid.allow_unknown = allow_unknown;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "bigha: %s\n", e.what());
-    return kExitRefused;
-  }
-  ClientOptions options;
-  options.domain_id = domain_id;
-  options.pool = pool;
-  options.discovery_timeout_s = timeout_s;
-  options.security_dir = security_dir;
-  try {
-    Client client(options);
-  announce_secure_mode(client, options);
-    const auto t0 = std::chrono::steady_clock::now();
-    version = client.publish_map(id, grid, version);
-    std::string rejection;
-    const bool applied = client.wait_for_map_version(id, version, timeout_s, &rejection);
-    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    if (!applied && !rejection.empty()) {
-      std::fprintf(stderr, "bigha: map '%s' version %llu was refused by %s\n", id.c_str(),
-                   static_cast<unsigned long long>(version), rejection.c_str());
-      return kExitRefused;
-    }
-    if (!applied) {
-      std::fprintf(stderr, "bigha: map '%s' version %llu was delivered but no daemon reported it within %.1f s; see the daemon's log\n",
-                   id.c_str(), static_cast<unsigned long long>(version), timeout_s);
-      return kExitRefused;
-    }
-    std::printf("map '%s' version %llu published (%d x %d cells, %.3f m/cell%s) and applied in %.1f ms\n", id.c_str(),
-                static_cast<unsigned long long>(version), grid.width, grid.height, grid.resolution_m,
-                grid.has_elevation() ? ", with elevation" : "", ms);
+    if (c.map_publish->parsed()) return run_map_publish(c.publish);
+    return run_status(c.status_args);
   } catch (const ClientError& e) {
-    std::fprintf(stderr, "bigha: %s\n", e.what());
-    return kExitNoDaemon;
-  }
-  return kExitOk;
-}
-
-// ---- bigha status --------------------------------------------------------------------------------
-int run_status(const std::vector<std::string>& words) {
-  ClientOptions options;
-  options.pool = pool_from_env();
-  double timeout_s = 5.0;
-  bool json = false;
-  for (std::size_t i = 0; i < words.size(); ++i) {
-    const std::string& w = words[i];
-    auto value = [&]() -> const std::string& {
-      if (i + 1 >= words.size()) throw UsageError(w + " needs a value\n" + kStatusUsage);
-      return words[++i];
-    };
-    if (w == "--domain-id") options.domain_id = domain_from(value());
-    else if (w == "--pool") options.pool = value();
-    else if (w == "--timeout") timeout_s = parse_seconds("--timeout", value());
-    else if (w == "--json") json = true;
-    else if (w == "--security") options.security_dir = value();
-    else if (w == "--help" || w == "-h") throw UsageError(kStatusUsage);
-    else throw UsageError("unknown option '" + w + "'\n" + kStatusUsage);
-  }
-  Client client(options);
-  announce_secure_mode(client, options);
-  auto daemons = client.daemons(timeout_s);
-  if (daemons.empty()) {
-    std::fprintf(stderr, "bigha: no bighad answered on DDS domain %d, pool '%s' within %.1f s\n", client.domain_id(),
-                 options.pool.c_str(), timeout_s);
-    return kExitNoDaemon;
-  }
-  for (const auto& d : daemons) {
-    if (json) {
-      std::printf("{\"daemon\":\"%s\",\"pool\":\"%s\",\"uptime_s\":%.1f,\"slots\":%u,\"active\":%u,\"queued\":%u,"
-                  "\"requests_total\":%llu,\"expansions_per_s\":%.1f,\"maps\":[",
-                  json_escape(d.name).c_str(), json_escape(d.pool).c_str(), d.uptime_s, d.slots, d.active_requests,
-                  d.queued_requests, static_cast<unsigned long long>(d.requests_total), d.expansions_per_s);
-      for (std::size_t i = 0; i < d.maps.size(); ++i) {
-        std::printf("%s{\"id\":\"%s\",\"version\":%llu,\"width\":%u,\"height\":%u}", i ? "," : "",
-                    json_escape(d.maps[i].id).c_str(), static_cast<unsigned long long>(d.maps[i].version),
-                    d.maps[i].width, d.maps[i].height);
-      }
-      std::printf("]}\n");
-    } else {
-      std::printf("%s (pool %s): up %.0f s, %u/%u slots busy, %u queued, %llu requests, %.0f expansions/s\n",
-                  d.name.c_str(), d.pool.c_str(), d.uptime_s, d.active_requests, d.slots, d.queued_requests,
-                  static_cast<unsigned long long>(d.requests_total), d.expansions_per_s);
-      for (const auto& m : d.maps) {
-        std::printf("  map %-16s version %-6llu %u x %u cells\n", m.id.c_str(), static_cast<unsigned long long>(m.version),
-                    m.width, m.height);
-      }
-    }
-  }
-  return kExitOk;
-}
-
-}  // namespace
-
-int run_daemon_subcommand(const std::vector<std::string>& args) {
-  try {
-    if (args.empty()) throw UsageError("expected plan, map publish or status");
-    const std::vector<std::string> rest(args.begin() + 1, args.end());
-    if (args[0] == "plan") return run_plan(rest);
-    if (args[0] == "status") return run_status(rest);
-    if (args[0] == "map") {
-      if (rest.empty() || rest[0] != "publish") throw UsageError(std::string("map takes the subcommand publish\n") + kMapPublishUsage);
-      return run_map_publish({rest.begin() + 1, rest.end()});
-    }
-    throw UsageError("unknown command '" + args[0] + "'");
-  } catch (const UsageError& e) {
-    std::fprintf(stderr, "bigha: %s\n", e.what());
-    return kExitUsage;
-  } catch (const ClientError& e) {
-    std::fprintf(stderr, "bigha: %s\n", e.what());
-    return kExitNoDaemon;
+    return fail(daemon_command_json(c), kExitNoDaemon, e.what());
   }
 }
 

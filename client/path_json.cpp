@@ -20,10 +20,11 @@ std::vector<std::string> state_keys(const std::string& model) {
   return {};
 }
 
-std::string path_json(const std::string& model, const PlanSolutionEvent& path) {
+nlohmann::ordered_json path_document(const std::string& model, const PlanSolutionEvent& path) {
   const std::vector<std::string> keys = state_keys(model);
   nlohmann::ordered_json doc;
   doc["model"] = model;
+  doc["frame"] = kPathFrame;
   doc["cost"] = path.cost;
   doc["cost_unit"] = cost_unit(model);
   doc["executable"] = path.executable;
@@ -35,7 +36,11 @@ std::string path_json(const std::string& model, const PlanSolutionEvent& path) {
     states.push_back(std::move(s));
   }
   doc["states"] = std::move(states);
-  return doc.dump(2) + "\n";
+  return doc;
+}
+
+std::string path_json(const std::string& model, const PlanSolutionEvent& path) {
+  return path_document(model, path).dump(2) + "\n";
 }
 
 void write_path_json(const std::string& file, const std::string& model, const PlanSolutionEvent& path) {

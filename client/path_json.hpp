@@ -1,11 +1,13 @@
 #pragma once
 // `bigha plan --path-out FILE`: the best path as one JSON document,
-//   {"model": ..., "cost": ..., "cost_unit": "m"|"s", "executable": ...,
+//   {"model": ..., "frame": "map", "cost": ..., "cost_unit": "m"|"s", "executable": ...,
 //    "states": [{"t": ..., "x": ..., "y": ..., ...}, ...]}
 // with the model's own state keys only: point2d x, y; kinematic_car x, y, theta; kinodynamic_car
 // x, y, theta, v; hovercraft x, y, theta, vx, vy, omega. Metres, radians, seconds, m/s, rad/s.
 #include <string>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "bigha/core/planner.hpp"
 
@@ -16,6 +18,13 @@ const char* cost_unit(const std::string& model);
 
 // The state keys of a model, in state order (empty for an unknown model).
 std::vector<std::string> state_keys(const std::string& model);
+
+// The frame every state is in: the map's, REP 103 (x east, y north, theta counter-clockwise; t seconds
+// from the start).
+inline constexpr const char* kPathFrame = "map";
+
+// The document (also the "path" of --json-path solution events).
+nlohmann::ordered_json path_document(const std::string& model, const PlanSolutionEvent& path);
 
 // The document as text (two-space indentation).
 std::string path_json(const std::string& model, const PlanSolutionEvent& path);

@@ -1,192 +1,137 @@
 #include "plan_args.hpp"
 
-#include <charconv>
-#include <cmath>
 #include <cstdlib>
-#include <sstream>
+
+#include "bigha/cli_support/app.hpp"
 
 namespace bigha::cli {
+
+const char* const kExitStatusHelp =
+    "Exit status: 0 solved (or done), 1 bad input (a file, a state, a refusal by the daemon), 2 usage\n"
+    "(a flag or value), 3 no path within the budget, 4 no daemon answered in time (or the DDS / security\n"
+    "set-up failed).";
+
 namespace {
 
-double parse_number(const std::string& flag, std::string_view text) {
-  double v = 0;
-  const char* end = text.data() + text.size();
-  auto [p, ec] = std::from_chars(text.data(), end, v);
-  if (ec != std::errc() || p != end) throw UsageError(flag + ": '" + std::string(text) + "' is not a number");
-  if (!std::isfinite(v)) throw UsageError(flag + ": " + std::string(text) + " is not a finite number");
-  return v;
-}
+namespace cs = bigha::cli_support;
 
-std::vector<double> parse_list(const std::string& flag, const std::string& text) {
-  std::vector<double> out;
-  std::size_t start = 0;
-  while (start <= text.size()) {
-    const std::size_t comma = text.find(',', start);
-    const std::size_t stop = comma == std::string::npos ? text.size() : comma;
-    out.push_back(parse_number(flag, std::string_view(text).substr(start, stop - start)));
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
-  return out;
-}
+const char* const kStateFormat = "x_m,y_m,theta_rad[,...] (the model's state: point2d x,y; cars x,y,theta[,v_mps]; "
+                                 "hovercraft x,y,theta,vx_mps,vy_mps,omega_radps)";
+const char* const kRegionFormat = "ALONG_M,CROSS_M,HEADING_RAD[,SPEED_MPS]";
 
-uint64_t parse_count(const std::string& flag, const std::string& text) {
-  uint64_t v = 0;
-  auto [p, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-  if (ec != std::errc() || p != text.data() + text.size())
-    throw UsageError(flag + ": '" + text + "' is not a non-negative integer");
-  return v;
+const char* const kPlanFooter =
+    "States are in metres, radians and metres per second in REP 103: x east (right on the map's picture),\n"
+    "y north (up), theta counter-clockwise from +x. The map's origin is its lower-left corner: map.yaml's\n"
+    "`origin`, (0, 0) for .map, .png, .pgm and .npy files. Unknown cells of a map.yaml are obstacles unless\n"
+    "--allow-unknown. Without --map the embedded generated map is used (no files needed) with its demo\n"
+    "start and goal. --max-expansions is per direction (default 50000; 0 = unlimited offline, the daemon's\n"
+    "limit through it). --start-tolerance: where the backward search may stop around the start (default\n"
+    "0,0,0,0: the start itself); every path still begins at the exact start. --near-meet exact (default):\n"
+    "the two searches join through an exact motion of the model, so every path is drivable; paper: the\n"
+    "paper's straight bridges within the LCR (for reproduction; such solutions say \"executable\": false).\n"
+    "--path-out FILE writes the best path as JSON: model, cost, cost_unit, executable and its states with\n"
+    "the model's own keys (t, x, y[, theta][, v][, vx, vy, omega]; s, m, rad, m/s, rad/s). --json prints\n"
+    "one event per line (docs/EVENTS.md, docs/events.schema.json), errors included; --json-path adds the\n"
+    "path to every solution event. --security DIR plans through a daemon in secure mode (DDS Security)\n"
+    "with the certificate, key, CAs and signed governance and permissions in DIR.\n";
+
+void set_region(const std::string& text, auto& region) {
+  const auto t = cs::numbers(text);
+  region.along_track_m = t[0];
+  region.cross_track_m = t[1];
+  region.heading_rad = t[2];
+  if (t.size() == 4) region.speed_mps = t[3];
 }
 
 }  // namespace
 
-std::string plan_usage() {
-  return R"(usage: bigha plan [--map FILE [--resolution M_PER_CELL] [--allow-unknown] | --builtin city|terrain]
-                  [--model point2d|kinematic_car|kinodynamic_car|hovercraft]
-                  [--start x,y,theta[,...]] [--goal x,y,theta[,...]]
-                  [--tolerance ALONG_M,CROSS_M,HEADING_RAD[,SPEED_MPS]] [--footprint LENGTH_M,WIDTH_M]
-                  [--start-tolerance ALONG_M,CROSS_M,HEADING_RAD[,SPEED_MPS]]
-                  [--planner forward|backward|bi] [--schedule lockstep|threads] [--near-meet exact|paper]
-                  [--variant igha|hastar|hastar-m] [--fixed-level L] [--levels N]
-                  [--lcr a,b,c[,...]] [--hysteresis N|inf] [--goal-samples N] [--seed N]
-                  [--max-expansions N] [--max-total-expansions N] [--deadline-ms T]
-                  [--png out.png] [--json] [--path-out FILE.json]
-                  [--daemon --map-id ID [--domain-id N] [--timeout S] [--security DIR]]
-States are in metres, radians and metres per second in REP 103: x east (right on the map's picture),
-y north (up), theta counter-clockwise from +x. The map's origin is its lower-left corner: map.yaml's
-`origin`, (0, 0) for .map, .png, .pgm and .npy files. Unknown cells of a map.yaml are obstacles unless
---allow-unknown. Without --map the embedded generated map is used (no files needed) with
-its demo start and goal. --max-expansions is per direction (default 50000; 0 = unlimited).
---start-tolerance: where the backward search may stop around the start (default 0,0,0,0: the start
-state itself); every path still begins at the exact start. --near-meet exact (default): the two
-searches join through an exact motion of the model, so every path is drivable; paper: the paper's
-straight bridges within the LCR (for reproduction; such solutions say "executable": false).
---path-out FILE writes the best path as JSON: model, cost, cost_unit, executable and its states
-with the model's own keys (t, x, y[, theta][, v][, vx, vy, omega]; s, m, rad, m/s, rad/s).
---security DIR plans through a daemon in secure mode (DDS Security) with the certificate, key, CAs
-and signed governance and permissions in DIR (scripts/make_security_ca.sh makes a test set).
-)";
+void add_plan_options(CLI::App& cmd, PlanArgs& a) {
+  cmd.footer(std::string(kPlanFooter) + kExitStatusHelp);
+  // The map.
+  cmd.add_option("--map", a.map_path, "map file: .map, .png, .pgm, .npy, map.yaml");
+  cmd.add_option("--resolution", a.resolution_m, "metres per cell, for formats that carry none")
+      ->check(cs::positive("metres per cell"))->capture_default_str();
+  cmd.add_flag("--allow-unknown", a.allow_unknown, "paths may cross the map's unknown cells");
+  cmd.add_option("--builtin", a.builtin_map, "generated map without --map")->check(cs::one_of({"city", "terrain"}))
+      ->capture_default_str();
+  // The problem.
+  cmd.add_option("--model", a.text.model, "vehicle model (default kinematic_car; kinodynamic_car on terrain)")
+      ->check(cs::one_of(model_names()));
+  cmd.add_option("--start", a.text.start, "start state")->check(cs::number_list(2, 6, kStateFormat));
+  cmd.add_option("--goal", a.text.goal, "goal state")->check(cs::number_list(2, 6, kStateFormat));
+  cmd.add_option("--tolerance", a.text.tolerance, "goal region (default 2,2,0.2)")
+      ->check(cs::number_list(3, 4, kRegionFormat));
+  cmd.add_option("--start-tolerance", a.text.start_tolerance, "where the backward search may stop around the start")
+      ->check(cs::number_list(3, 4, kRegionFormat, true));
+  cmd.add_option("--footprint", a.text.footprint, "vehicle rectangle LENGTH_M,WIDTH_M (default 2.6,1.6)")
+      ->check(cs::number_list(2, 2, "LENGTH_M,WIDTH_M (positive)", true));
+  // The planner.
+  cmd.add_option("--planner", a.text.planner, "search direction(s)")->check(cs::one_of({"forward", "backward", "bi"}));
+  cmd.add_option("--schedule", a.text.schedule, "how the two searches share time")->check(cs::one_of({"lockstep", "threads"}));
+  cmd.add_option("--near-meet", a.text.near_meet, "how the searches join")->check(cs::one_of({"exact", "paper"}));
+  cmd.add_option("--variant", a.text.variant, "search variant")->check(cs::one_of({"igha", "hastar", "hastar-m"}));
+  cmd.add_option("--fixed-level", a.options.fixed_level, "level of --variant hastar")->check(cs::count("levels"))
+      ->capture_default_str();
+  cmd.add_option("--levels", a.options.num_levels, "resolution levels")->check(cs::count("levels"))->capture_default_str();
+  cmd.add_option("--lcr", a.text.lcr, "local controllability radius per state dimension (default: the model's)")
+      ->check(cs::number_list(1, 6, "one radius per state dimension, in the state's units", true));
+  cmd.add_option("--hysteresis", a.text.hysteresis, "pops before dropping a level, N or inf (default inf)")
+      ->check(cs::one_of({"inf", "infinity"}) | cs::count("pops"));
+  cmd.add_option("--goal-samples", a.options.goal_samples, "extra backward roots sampled in the goal region")
+      ->check(cs::count("samples"));
+  cmd.add_option("--seed", a.options.seed, "random seed (goal samples)")->check(cs::count("(seed)"))->capture_default_str();
+  // Budgets.
+  cmd.add_option("--max-expansions", a.options.max_expansions_per_direction, "expansions per direction; 0 = unlimited")
+      ->check(cs::count("expansions"))->capture_default_str();
+  cmd.add_option("--max-total-expansions", a.options.max_expansions_total, "expansions of both directions; 0 = unlimited")
+      ->check(cs::count("expansions"));
+  cmd.add_option("--deadline-ms", a.options.deadline_ms, "wall-clock budget in milliseconds; 0 = none")
+      ->check(cs::non_negative("milliseconds"));
+  // Output.
+  cmd.add_option("--png", a.png_path, "draw the map, both search trees and the best path");
+  cmd.add_flag("--json", a.json, "one JSON event per line on stdout (docs/EVENTS.md)");
+  cmd.add_flag("--json-path", a.json_path, "solution events carry the path (with --json)");
+  cmd.add_option("--path-out", a.path_out, "write the best path as JSON to FILE");
+  // Through the daemon.
+  cmd.add_flag("--daemon", a.daemon, "plan through a running bighad instead of in-process");
+  cmd.add_option("--map-id", a.map_id, "the daemon's map (with --daemon)");
+  cmd.add_option("--domain-id", a.domain_id, "DDS domain (default $BIGHA_DOMAIN_ID, else 0)")
+      ->envname("BIGHA_DOMAIN_ID")->check(cs::domain_id());
+  cmd.add_option("--timeout", a.timeout_s, "seconds to wait for the daemon")->check(cs::positive("seconds"))
+      ->capture_default_str();
+  cmd.add_option("--security", a.security_dir, "secure mode (DDS Security) with this participant's files");
 }
 
-PlanArgs parse_plan_args(const std::vector<std::string>& args) {
-  PlanArgs a;
-  if (const char* env = std::getenv("BIGHA_DOMAIN_ID")) {
-    a.domain_id = static_cast<int>(parse_count("BIGHA_DOMAIN_ID", env));
+void finish_plan_args(PlanArgs& a) {
+  const auto& t = a.text;
+  if (!t.model.empty()) a.problem.model = t.model;
+  else if (a.map_path.empty() && a.builtin_map == "terrain") a.problem.model = "kinodynamic_car";
+  a.have_start = !t.start.empty();
+  a.have_goal = !t.goal.empty();
+  if (a.have_start) a.problem.start = cli_support::numbers(t.start);
+  if (a.have_goal) a.problem.goal = cli_support::numbers(t.goal);
+  if (!t.tolerance.empty()) set_region(t.tolerance, a.problem.tolerance);
+  if (!t.start_tolerance.empty()) set_region(t.start_tolerance, a.problem.start_tolerance);
+  if (!t.footprint.empty()) {
+    const auto f = cli_support::numbers(t.footprint);
+    if (f[0] <= 0 || f[1] <= 0) throw UsageError("--footprint: takes LENGTH_M,WIDTH_M, both > 0 metres");
+    a.problem.footprint.length_m = f[0];
+    a.problem.footprint.width_m = f[1];
   }
-  bool model_given = false;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& flag = args[i];
-    auto value = [&]() -> const std::string& {
-      if (i + 1 >= args.size()) throw UsageError(flag + " needs a value");
-      return args[++i];
-    };
-    if (flag == "--map") {
-      a.map_path = value();
-    } else if (flag == "--resolution") {
-      a.resolution_m = parse_number(flag, value());
-      if (a.resolution_m <= 0) throw UsageError("--resolution must be a positive number of metres per cell");
-    } else if (flag == "--allow-unknown") {
-      a.allow_unknown = true;
-    } else if (flag == "--builtin") {
-      a.builtin_map = value();
-      if (a.builtin_map != "city" && a.builtin_map != "terrain") throw UsageError("--builtin takes city or terrain");
-    } else if (flag == "--model") {
-      a.problem.model = value();
-      model_given = true;
-      if (model_state_dim(a.problem.model) == 0) throw UsageError("--model: unknown model '" + a.problem.model + "'");
-    } else if (flag == "--start") {
-      a.problem.start = parse_list(flag, value());
-      a.have_start = true;
-    } else if (flag == "--goal") {
-      a.problem.goal = parse_list(flag, value());
-      a.have_goal = true;
-    } else if (flag == "--tolerance") {
-      const auto t = parse_list(flag, value());
-      if (t.size() < 3 || t.size() > 4) throw UsageError("--tolerance takes ALONG_M,CROSS_M,HEADING_RAD[,SPEED_MPS]");
-      a.problem.tolerance.along_track_m = t[0];
-      a.problem.tolerance.cross_track_m = t[1];
-      a.problem.tolerance.heading_rad = t[2];
-      if (t.size() == 4) a.problem.tolerance.speed_mps = t[3];
-    } else if (flag == "--start-tolerance") {
-      const auto t = parse_list(flag, value());
-      if (t.size() < 3 || t.size() > 4) throw UsageError("--start-tolerance takes ALONG_M,CROSS_M,HEADING_RAD[,SPEED_MPS]");
-      for (double v : t)
-        if (v < 0) throw UsageError("--start-tolerance values must be >= 0 (metres, metres, radians, metres per second)");
-      a.problem.start_tolerance.along_track_m = t[0];
-      a.problem.start_tolerance.cross_track_m = t[1];
-      a.problem.start_tolerance.heading_rad = t[2];
-      if (t.size() == 4) a.problem.start_tolerance.speed_mps = t[3];
-    } else if (flag == "--near-meet") {
-      const auto m = parse_near_meet_mode(value());
-      if (!m) throw UsageError("--near-meet takes exact or paper");
-      a.options.near_meet = *m;
-    } else if (flag == "--path-out") {
-      a.path_out = value();
-      if (a.path_out.empty()) throw UsageError("--path-out needs a file name");
-    } else if (flag == "--footprint") {
-      const auto f = parse_list(flag, value());
-      if (f.size() != 2 || f[0] <= 0 || f[1] <= 0) throw UsageError("--footprint takes LENGTH_M,WIDTH_M (positive)");
-      a.problem.footprint.length_m = f[0];
-      a.problem.footprint.width_m = f[1];
-    } else if (flag == "--planner") {
-      const auto k = parse_planner_kind(value());
-      if (!k) throw UsageError("--planner takes forward, backward or bi");
-      a.options.planner = *k;
-    } else if (flag == "--schedule") {
-      const auto s = parse_schedule(value());
-      if (!s) throw UsageError("--schedule takes lockstep or threads");
-      a.options.schedule = *s;
-    } else if (flag == "--variant") {
-      const std::string& v = value();
-      if (v == "igha") a.options.variant = SearchVariant::kIgha;
-      else if (v == "hastar") a.options.variant = SearchVariant::kHybridAStar;
-      else if (v == "hastar-m") a.options.variant = SearchVariant::kRestartPerLevel;
-      else throw UsageError("--variant takes igha, hastar or hastar-m");
-    } else if (flag == "--fixed-level") {
-      a.options.fixed_level = static_cast<int>(parse_count(flag, value()));
-    } else if (flag == "--levels") {
-      a.options.num_levels = static_cast<int>(parse_count(flag, value()));
-    } else if (flag == "--lcr") {
-      a.options.lcr = parse_list(flag, value());
-    } else if (flag == "--hysteresis") {
-      const std::string& v = value();
-      a.options.hysteresis = (v == "inf" || v == "infinity") ? -1 : static_cast<int>(parse_count(flag, v));
-    } else if (flag == "--goal-samples") {
-      a.options.goal_samples = static_cast<int>(parse_count(flag, value()));
-    } else if (flag == "--seed") {
-      a.options.seed = parse_count(flag, value());
-    } else if (flag == "--max-expansions") {
-      a.options.max_expansions_per_direction = parse_count(flag, value());
-    } else if (flag == "--max-total-expansions") {
-      a.options.max_expansions_total = parse_count(flag, value());
-    } else if (flag == "--deadline-ms") {
-      a.options.deadline_ms = parse_number(flag, value());
-      if (a.options.deadline_ms < 0) throw UsageError("--deadline-ms must not be negative");
-    } else if (flag == "--png") {
-      a.png_path = value();
-    } else if (flag == "--json") {
-      a.json = true;
-    } else if (flag == "--daemon") {
-      a.daemon = true;
-    } else if (flag == "--map-id") {
-      a.map_id = value();
-    } else if (flag == "--domain-id") {
-      a.domain_id = static_cast<int>(parse_count(flag, value()));
-      if (a.domain_id > 232) throw UsageError("--domain-id must be in 0..232");
-    } else if (flag == "--timeout") {
-      a.timeout_s = parse_number(flag, value());
-    } else if (flag == "--security") {
-      a.security_dir = value();
-      if (a.security_dir.empty()) throw UsageError("--security needs a folder");
-    } else if (flag == "--help" || flag == "-h") {
-      throw UsageError(plan_usage());
-    } else {
-      throw UsageError("unknown option '" + flag + "' (see bigha plan --help)");
-    }
+  if (!t.planner.empty()) a.options.planner = *parse_planner_kind(t.planner);
+  if (!t.schedule.empty()) a.options.schedule = *parse_schedule(t.schedule);
+  if (!t.near_meet.empty()) a.options.near_meet = *parse_near_meet_mode(t.near_meet);
+  if (t.variant == "hastar") a.options.variant = SearchVariant::kHybridAStar;
+  else if (t.variant == "hastar-m") a.options.variant = SearchVariant::kRestartPerLevel;
+  if (!t.lcr.empty()) a.options.lcr = cli_support::numbers(t.lcr);
+  if (!t.hysteresis.empty() && t.hysteresis != "inf" && t.hysteresis != "infinity") {
+    const unsigned long long pops = std::stoull(t.hysteresis);
+    if (pops > 1000000000ULL) throw UsageError("--hysteresis: at most 1000000000 pops, or inf");
+    a.options.hysteresis = static_cast<int>(pops);
   }
-  if (!a.security_dir.empty() && !a.daemon) throw UsageError("--security applies only with --daemon (offline planning uses no DDS)");
-  if (!model_given && a.map_path.empty() && a.builtin_map == "terrain") a.problem.model = "kinodynamic_car";
-  return a;
+  if (!a.security_dir.empty() && !a.daemon)
+    throw UsageError("--security: applies only with --daemon (offline planning uses no DDS)");
+  if (a.json_path && !a.json) throw UsageError("--json-path: applies only with --json");
 }
 
 }  // namespace bigha::cli

@@ -1,14 +1,25 @@
 #pragma once
-// Arguments of `bigha plan`, shared by offline planning and planning through the daemon.
+// Arguments of `bigha plan`, shared by offline planning and planning through the daemon: one option
+// set (add_plan_options) that both paths parse, so the daemon sees every option the offline planner has.
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include <CLI/CLI.hpp>
 
 #include "bigha/core/planner.hpp"
 
 namespace bigha::cli {
 
-// A command-line mistake; main() prints "bigha: <message>" and exits with status 2.
+// The exit statuses of every bigha command (also in --help and the README).
+constexpr int kExitOk = 0;        // solved / done
+constexpr int kExitInput = 1;     // bad input: a file, a state, a refusal by the daemon
+constexpr int kExitUsage = 2;     // a flag or value on the command line
+constexpr int kExitNoPath = 3;    // no path within the budget
+constexpr int kExitNoDaemon = 4;  // no daemon answered in time, or DDS / security set-up failed
+extern const char* const kExitStatusHelp;
+
+// A command-line mistake found after parsing; reported like a parse error, exit status 2.
 struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
@@ -27,13 +38,21 @@ struct PlanArgs {
   PlanOptions options;            // --planner, --schedule, --near-meet, --max-expansions, --deadline-ms, --lcr, ...
   std::string png_path;           // --png FILE
   std::string path_out;           // --path-out FILE: the best path as JSON (path_json.hpp)
-  bool json = false;              // --json: one JSON object per line
+  bool json = false;              // --json: one JSON event per line (docs/EVENTS.md)
+  bool json_path = false;         // --json-path: solution events carry the path
   bool have_start = false, have_goal = false;
+
+  // The option texts before conversion (lists, words); finish_plan_args() turns them into the above.
+  struct Text {
+    std::string model, start, goal, tolerance, start_tolerance, footprint, planner, schedule, near_meet,
+        variant, lcr, hysteresis;
+  } text;
 };
 
-// Parses the words after "plan". Throws UsageError naming the bad flag or value.
-PlanArgs parse_plan_args(const std::vector<std::string>& args);
-// The usage text of `bigha plan`.
-std::string plan_usage();
+// Adds the options of `bigha plan` to `cmd`, writing into `a` when parsed.
+void add_plan_options(CLI::App& cmd, PlanArgs& a);
+// Converts what add_plan_options() parsed; throws UsageError naming the flag for what the parser
+// alone cannot see (combinations of flags).
+void finish_plan_args(PlanArgs& a);
 
 }  // namespace bigha::cli

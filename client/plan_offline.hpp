@@ -8,7 +8,7 @@ namespace bigha::cli {
 int run_offline_plan(PlanArgs args);
 
 // Shared by offline and daemon planning: how solutions and the final line are printed.
-void print_solution(const PlanSolutionEvent& e, const std::string& model, bool json);
+void print_solution(const PlanSolutionEvent& e, const std::string& model, bool json, bool with_path = false);
 void print_done(const PlanResult& r, bool json);
 
 }  // namespace bigha::cli

@@ -11,7 +11,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libpng-dev
   libyaml-cpp-dev libcairo2-dev fonts-dejavu-core
-  nlohmann-json3-dev
+  nlohmann-json3-dev libcli11-dev python3-jsonschema
   libompl-dev libboost-filesystem-dev libboost-system-dev libboost-serialization-dev
   python3-matplotlib python3-numpy
   clang libclang-rt-14-dev

@@ -20,5 +20,13 @@ if(BIGHA_BUILD_SERVICE)
 endif()
 
 # The command line, end to end (real maps, embedded default, bad input).
-add_test(NAME cli.bigha COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.sh $<TARGET_FILE:bigha> ${BIGHA_DATA_DIR})
+add_test(NAME cli.bigha COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.sh $<TARGET_FILE:bigha> ${BIGHA_DATA_DIR}
+                                 ${PROJECT_SOURCE_DIR}/docs/events.schema.json)
 set_tests_properties(cli.bigha PROPERTIES LABELS "core;cli" TIMEOUT 120)
+if(BIGHA_BUILD_SERVICE AND TARGET bighad)
+  # The same event schema through a real daemon (DDS domain 197, loopback).
+  add_test(NAME cli.bigha_daemon COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli_daemon.sh $<TARGET_FILE:bigha>
+                                         $<TARGET_FILE:bighad> ${PROJECT_SOURCE_DIR}/docs/events.schema.json)
+  set_tests_properties(cli.bigha_daemon PROPERTIES LABELS "cli;integration" TIMEOUT 90
+                       ENVIRONMENT "BIGHA_DOMAIN_ID=197;SKIP_DEFAULT_XML_FILE=1")
+endif()

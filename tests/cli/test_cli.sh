@@ -5,6 +5,8 @@
 set -u
 BIGHA=$1
 DATA=$2
+SCHEMA=${3:-$(dirname "$0")/../../docs/events.schema.json}
+VALIDATE="/usr/bin/python3 $(dirname "$0")/validate_events.py $SCHEMA"
 TMP=$(mktemp -d)
 trap 'rm -rf "$TMP"' EXIT
 failures=0
@@ -108,14 +110,52 @@ expect 2 "not a number" -- "$BIGHA" plan --start 1,abc,0
 expect 1 "outside the map" -- "$BIGHA" plan --map "$DATA/maps/street/Berlin_0_1024.map" --start 500,82.9,0 --goal 38.7,20.8,-0.632
 expect 1 "in collision" -- "$BIGHA" plan --map "$DATA/maps/street/Berlin_0_1024.map" --start 0.5,101.9,0 --goal 38.7,20.8,-0.632
 expect 1 "needs 3 values" -- "$BIGHA" plan --map "$DATA/maps/street/Berlin_0_1024.map" --start 94.5,82.9 --goal 38.7,20.8,-0.632
-expect 2 "unknown model" -- "$BIGHA" plan --model submarine
-expect 2 "unknown option" -- "$BIGHA" plan --frobnicate
+expect 2 "--model: .submarine. is not one of" -- "$BIGHA" plan --model submarine
+expect 2 "not expected: --frobnicate" -- "$BIGHA" plan --frobnicate
 expect 2 "required with --map" -- "$BIGHA" plan --map "$DATA/maps/street/Berlin_0_1024.map"
 expect 2 "--max-expansions: '-5'" -- "$BIGHA" plan --max-expansions -5
-expect 2 "--security applies only with --daemon" -- "$BIGHA" plan --security "$TMP"
-expect 2 "--near-meet takes exact or paper" -- "$BIGHA" plan --near-meet bridges
-expect 2 "--start-tolerance values must be >= 0" -- "$BIGHA" plan --start-tolerance 1,1,-0.1
-expect 2 "--start-tolerance takes" -- "$BIGHA" plan --start-tolerance 1,1
+expect 2 "--security: applies only with --daemon" -- "$BIGHA" plan --security "$TMP"
+expect 2 "--near-meet: 'bridges' is not one of exact\|paper" -- "$BIGHA" plan --near-meet bridges
+expect 2 "--start-tolerance: values must be >= 0" -- "$BIGHA" plan --start-tolerance 1,1,-0.1
+expect 2 "--start-tolerance: takes 3 to 4" -- "$BIGHA" plan --start-tolerance 1,1
+# Every error names the unit or the valid words.
+expect 2 "--resolution: '0.1x' is not a positive number of metres per cell" -- "$BIGHA" plan --resolution 0.1x
+expect 2 "--model: 'car' is not one of point2d\|kinematic_car\|kinodynamic_car\|hovercraft" -- "$BIGHA" plan --model car
+expect 2 "--deadline-ms: '-1' is not a number of milliseconds >= 0" -- "$BIGHA" plan --deadline-ms -1
+expect 2 "--json-path: applies only with --json" -- "$BIGHA" plan --json-path
+
+# --help and --version of every command: stdout, exit status 0; the help names the exit statuses.
+for words in "" "plan" "map" "map publish" "status"; do
+  # shellcheck disable=SC2086
+  if "$BIGHA" $words --help >"$TMP/out" 2>"$TMP/err" && [ ! -s "$TMP/err" ] && grep -q "Exit status: 0" "$TMP/out" \
+     && grep -q "4 no daemon" "$TMP/out"; then pass=$((pass + 1)); else
+    if [ -n "$words" ] && [ "${words%% *}" != plan ] && grep -q "not expected" "$TMP/err"; then pass=$((pass + 1)); continue; fi  # no DDS client
+    echo "FAIL: bigha $words --help"; cat "$TMP/out" "$TMP/err"; failures=$((failures + 1)); fi
+done
+if "$BIGHA" --version >"$TMP/out" 2>"$TMP/err" && grep -qE "^bigha [0-9]+\.[0-9]+\.[0-9]+ \(git [0-9a-f]{7,}" "$TMP/out"; then
+  pass=$((pass + 1)); else echo "FAIL: bigha --version"; cat "$TMP/out" "$TMP/err"; failures=$((failures + 1)); fi
+
+# One event schema (docs/events.schema.json): solutions with their path, done, and errors as events
+# on stdout (usage, input, no path), each line valid; nothing on stderr.
+"$BIGHA" plan --max-expansions 3000 --json --json-path >"$TMP/ev_solved" 2>"$TMP/err"
+"$BIGHA" plan --start 1,abc,0 --json >"$TMP/ev_usage" 2>>"$TMP/err"; usage_rc=$?
+"$BIGHA" plan --map "$TMP/missing.map" --start 1,1,0 --goal 2,2,0 --json >"$TMP/ev_input" 2>>"$TMP/err"; input_rc=$?
+"$BIGHA" plan --max-expansions 3 --json >"$TMP/ev_nopath" 2>>"$TMP/err"; nopath_rc=$?
+if [ "$usage_rc" -eq 2 ] && [ "$input_rc" -eq 1 ] && [ "$nopath_rc" -eq 3 ] && [ ! -s "$TMP/err" ] \
+   && $VALIDATE "$TMP/ev_solved:solution,done" "$TMP/ev_usage:error" "$TMP/ev_input:error" "$TMP/ev_nopath:done" \
+   && /usr/bin/python3 - "$TMP/ev_solved" "$TMP/ev_nopath" <<'PY'
+import json, sys
+events = [json.loads(l) for l in open(sys.argv[1])]
+sol = [e for e in events if e["event"] == "solution"]
+for e in sol:
+    p = e["path"]
+    assert p["frame"] == "map" and len(p["states"]) == e["path_states"], e
+    assert abs(p["cost"] - e["cost"]) < 1e-9
+    assert p["states"][0]["t"] == 0.0 and all(b["t"] > a["t"] for a, b in zip(p["states"], p["states"][1:]))
+nopath = [json.loads(l) for l in open(sys.argv[2])]
+assert nopath[-1]["status"] == "no_path_in_budget" and nopath[-1]["best_cost"] is None, nopath[-1]
+PY
+then pass=$((pass + 1)); else echo "FAIL: event schema (offline) rc $usage_rc $input_rc $nopath_rc"; cat "$TMP/err"; failures=$((failures + 1)); fi
 # Secure mode with an incomplete folder fails before joining any DDS domain (builds with the client).
 if ! "$BIGHA" status --help 2>&1 | grep -q "no DDS client"; then
   expect 4 "identity_ca.pem is missing" -- "$BIGHA" status --security "$TMP" --domain-id 232 --timeout 1

@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# bigha through a real bighad (its own DDS domain, loopback): the daemon's JSON Lines follow the same
+# event schema as offline planning (docs/events.schema.json): status, solutions with their path, done
+# (solved and rejected), daemon (bigha status) and error events, every line valid.
+set -u
+BIGHA=$1
+BIGHAD=$2
+SCHEMA=$3
+VALIDATE="/usr/bin/python3 $(dirname "$0")/validate_events.py $SCHEMA"
+TMP=$(mktemp -d)
+"$BIGHAD" --name cli-test >"$TMP/daemon.log" 2>&1 &
+DAEMON=$!
+trap 'kill -TERM $DAEMON 2>/dev/null; wait $DAEMON 2>/dev/null; rm -rf "$TMP"' EXIT
+failures=0
+pass=0
+check() {  # check NAME WANT_STATUS GOT_STATUS
+  if [ "$2" -eq "$3" ]; then pass=$((pass + 1)); else echo "FAIL: $1: status $3 (want $2)"; failures=$((failures + 1)); fi
+}
+
+"$BIGHA" status --json --timeout 10 >"$TMP/ev_status"; check "status --json" 0 $?
+"$BIGHA" plan --daemon --map-id city --max-expansions 3000 --json --json-path --timeout 20 >"$TMP/ev_plan"
+check "plan --daemon --json --json-path" 0 $?
+"$BIGHA" plan --daemon --map-id city --start 500,10,0 --goal 20,20,0 --json --timeout 20 >"$TMP/ev_rejected"
+check "plan --daemon outside the map" 1 $?
+"$BIGHA" plan --daemon --map-id city --json --timeout 1 --domain-id 0 --security "$TMP" >"$TMP/ev_error"
+check "plan --daemon with a bad security folder" 4 $?
+if $VALIDATE "$TMP/ev_status:daemon" "$TMP/ev_plan:status,solution,done" "$TMP/ev_rejected:done" "$TMP/ev_error:error" \
+   && /usr/bin/python3 - "$TMP/ev_plan" "$TMP/ev_rejected" <<'PY'
+import json, sys
+plan = [json.loads(l) for l in open(sys.argv[1])]
+assert plan[-1]["event"] == "done" and plan[-1]["status"] == "solved", plan[-1]
+sol = [e for e in plan if e["event"] == "solution"]
+assert abs(plan[-1]["best_cost"] - min(e["cost"] for e in sol)) < 1e-6
+assert all(e["path"]["frame"] == "map" and e["daemon"] == plan[-1]["daemon"] for e in sol)
+rejected = [json.loads(l) for l in open(sys.argv[2])]
+assert rejected[-1]["status"] == "rejected" and rejected[-1]["error"] == "START_OUTSIDE_MAP", rejected[-1]
+assert rejected[-1]["best_cost"] is None
+PY
+then pass=$((pass + 1)); else echo "FAIL: daemon events against the schema"; failures=$((failures + 1)); fi
+[ "$failures" -eq 0 ] || { for f in "$TMP"/ev_*; do echo "== $f"; cat "$f"; done; cat "$TMP/daemon.log"; }
+echo "cli-daemon: $pass passed, $failures failed"
+[ "$failures" -eq 0 ]
