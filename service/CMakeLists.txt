@@ -32,7 +32,7 @@ target_link_libraries(bigha_service PUBLIC bigha_core bigha_idl bigha_config_pro
 bigha_warnings(bigha_service)
 
 add_executable(bighad bighad_main.cpp)
-target_link_libraries(bighad PRIVATE bigha_service)
+target_link_libraries(bighad PRIVATE bigha_service bigha_cli_support)
 bigha_warnings(bighad)
 
 # The service benchmark (bench/service_bench.cpp): not a test; run it by hand.

@@ -11,81 +11,68 @@
 
 #include <spdlog/spdlog.h>
 
+#include "bigha/cli_support/app.hpp"
 #include "bigha/wire/participant.hpp"
+#include "builtin_maps.hpp"
 #include "config_loader.hpp"
 #include "daemon.hpp"
 #include "signals.hpp"
 
 namespace {
 
-const char* kUsage =
-    "usage: bighad [--config FILE] [--domain-id N] [--log-level LEVEL] [--name NAME] [--pool POOL]\n"
-    "              [--security DIR] [--check-config] [--print-default-config]\n"
-    "\n"
-    "Serves Bi-IGHA* planning requests over DDS until SIGINT or SIGTERM.\n"
-    "  --config FILE          daemon configuration (protobuf text, see configs/bighad.pbtxt);\n"
-    "                         without it the embedded default is used\n"
-    "  --domain-id N          DDS domain 0..232 (default $BIGHA_DOMAIN_ID, else 0)\n"
-    "  --log-level LEVEL      trace|debug|info|warn|error|critical|off (overrides the configuration)\n"
-    "  --name NAME, --pool P  override the configuration's daemon name and pool\n"
-    "  --security DIR         secure mode (DDS Security): authenticate with DIR/cert.pem and key.pem under\n"
-    "                         DIR/identity_ca.pem, enforce DIR/governance.p7s and permissions.p7s (signed by\n"
-    "                         DIR/permissions_ca.pem), encrypt everything; only clients with certificates of\n"
-    "                         the same identity CA are served (scripts/make_security_ca.sh makes a test set)\n"
-    "  --check-config         validate the configuration and exit\n"
-    "  --print-default-config print the embedded configuration and exit\n"
-    "Environment: BIGHA_DDS_INTERFACE=ADDR lets DDS use that interface instead of 127.0.0.1 (containers).\n";
+// Exit statuses of bighad (also in --help and the README).
+constexpr int kExitOk = 0;         // stopped by SIGINT / SIGTERM, or the configuration is fine
+constexpr int kExitRuntime = 1;    // the daemon could not start or failed while serving
+constexpr int kExitBadConfig = 2;  // a command-line mistake or a configuration that does not hold
+const char* const kFooter =
+    "Serves Bi-IGHA* planning requests over DDS until SIGINT or SIGTERM. Without --config the embedded\n"
+    "default (configs/bighad.pbtxt, docs/CONFIG.md) is used.\n"
+    "--security DIR: secure mode (DDS Security): authenticate with DIR/cert.pem and key.pem under\n"
+    "DIR/identity_ca.pem, enforce DIR/governance.p7s and permissions.p7s (signed by DIR/permissions_ca.pem),\n"
+    "encrypt everything; only clients with certificates of the same identity CA are served\n"
+    "(scripts/make_security_ca.sh makes a test set).\n"
+    "Environment: BIGHA_DOMAIN_ID (default domain), BIGHA_DDS_INTERFACE=ADDR lets DDS use that interface\n"
+    "instead of 127.0.0.1 (containers).\n"
+    "Exit status: 0 stopped by a signal (or --check-config found the configuration fine), 1 the daemon\n"
+    "could not start or failed while serving, 2 a command-line mistake or a bad configuration.";
 
 struct Args {
   std::optional<std::string> config_path;
   std::optional<int> domain_id;
   std::optional<std::string> log_level, name, pool, security_dir;
-  bool check_only = false;
+  bool check_only = false, print_default = false;
 };
 
-struct UsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+void add_options(CLI::App& app, Args& a) {
+  namespace cs = bigha::cli_support;
+  bigha::cli_support::add_version_flag(app);
+  app.footer(kFooter);
+  app.add_option("--config", a.config_path, "daemon configuration (protobuf text, docs/CONFIG.md)");
+  app.add_option("--domain-id", a.domain_id, "DDS domain (default $BIGHA_DOMAIN_ID, else 0)")->check(cs::domain_id());
+  app.add_option("--log-level", a.log_level, "overrides the configuration's log_level")
+      ->check(cs::one_of({"trace", "debug", "info", "warn", "error", "critical", "off"}));
+  app.add_option("--name", a.name, "overrides the configuration's daemon name");
+  app.add_option("--pool", a.pool, "overrides the configuration's pool");
+  app.add_option("--security", a.security_dir, "secure mode (DDS Security) with the files in DIR (below)");
+  app.add_flag("--check-config", a.check_only, "validate the configuration, build its built-in maps, and exit");
+  app.add_flag("--print-default-config", a.print_default, "print the embedded configuration and exit");
+}
 
-Args parse_args(int argc, char** argv) {
-  Args a;
-  std::vector<std::string> words(argv + 1, argv + argc);
-  for (std::size_t i = 0; i < words.size(); ++i) {
-    const std::string& w = words[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= words.size()) throw UsageError(w + " needs a value");
-      return words[++i];
-    };
-    if (w == "--help" || w == "-h") {
-      std::cout << kUsage;
-      std::exit(0);
-    } else if (w == "--print-default-config") {
-      std::cout << bigha::service::default_config_text();
-      std::exit(0);
-    } else if (w == "--config") {
-      a.config_path = value();
-    } else if (w == "--domain-id") {
-      try {
-        a.domain_id = bigha::wire::parse_domain_id(value());
-      } catch (const std::invalid_argument& e) {
-        throw UsageError(std::string("--domain-id: ") + e.what());
-      }
-    } else if (w == "--log-level") {
-      a.log_level = value();
-    } else if (w == "--name") {
-      a.name = value();
-    } else if (w == "--pool") {
-      a.pool = value();
-    } else if (w == "--security") {
-      a.security_dir = value();
-      if (a.security_dir->empty()) throw UsageError("--security needs a folder");
-    } else if (w == "--check-config") {
-      a.check_only = true;
-    } else {
-      throw UsageError("unknown argument '" + w + "'");
+// --check-config: the configuration holds and every built-in map can be built within the limits.
+int check_config(const bigha::service::DaemonOptions& options) {
+  const auto maps = bigha::service::load_builtin_maps(options.config, options.config_dir);
+  const uint64_t max_cells = options.config.limits().max_map_cells();
+  for (const auto& m : maps) {
+    const uint64_t cells = static_cast<uint64_t>(m->grid.width) * static_cast<uint64_t>(m->grid.height);
+    if (max_cells > 0 && cells > max_cells) {
+      throw std::runtime_error("builtin map '" + m->id + "': " + std::to_string(cells) +
+                               " cells, more than limits.max_map_cells " + std::to_string(max_cells));
     }
   }
-  return a;
+  std::cout << "bighad: configuration OK; " << maps.size() << " built-in map(s) built:";
+  for (const auto& m : maps) std::cout << " " << m->id << " (" << m->grid.width << " x " << m->grid.height << " cells)";
+  std::cout << "\n";
+  return kExitOk;
 }
 
 }  // namespace
@@ -93,9 +80,19 @@ Args parse_args(int argc, char** argv) {
 int main(int argc, char** argv) {
   using namespace bigha::service;
   Args args;
+  CLI::App app{"bighad: the bigha planning daemon", "bighad"};
+  add_options(app, args);
+  if (auto status = bigha::cli_support::parse(app, argc, argv, kExitBadConfig)) return *status;
+  if (args.print_default) {
+    std::cout << default_config_text();
+    return kExitOk;
+  }
+  if (args.security_dir && args.security_dir->empty()) {
+    std::cerr << "bighad: --security: needs a folder (see --help)\n";
+    return kExitBadConfig;
+  }
   DaemonOptions options;
   try {
-    args = parse_args(argc, argv);
     options.config = args.config_path ? load_config_file(*args.config_path) : parse_config(default_config_text(), "<embedded default>");
     if (args.name) options.config.set_name(*args.name);
     if (args.pool) options.config.set_pool(*args.pool);
@@ -111,16 +108,17 @@ int main(int argc, char** argv) {
     if (const char* iface = std::getenv("BIGHA_DDS_INTERFACE"); iface != nullptr && *iface != '\0') {
       options.udp_interface = iface;
     }
-  } catch (const UsageError& e) {
-    std::cerr << "bighad: " << e.what() << "\n" << kUsage;
-    return 2;
   } catch (const std::exception& e) {
     std::cerr << "bighad: " << e.what() << "\n";
-    return 2;
+    return kExitBadConfig;
   }
   if (args.check_only) {
-    std::cout << "bighad: configuration OK\n";
-    return 0;
+    try {
+      return check_config(options);
+    } catch (const std::exception& e) {
+      std::cerr << "bighad: " << e.what() << "\n";
+      return kExitBadConfig;
+    }
   }
 
   spdlog::set_pattern("%Y-%m-%d %H:%M:%S.%e %^%l%$ %v");
@@ -138,7 +136,7 @@ int main(int argc, char** argv) {
                     " and is shutting down; resend the request to another daemon or after a restart");
   } catch (const std::exception& e) {
     spdlog::critical("{}", e.what());
-    return 1;
+    return kExitRuntime;
   }
-  return 0;
+  return kExitOk;
 }

@@ -30,3 +30,8 @@ if(BIGHA_BUILD_SERVICE AND TARGET bighad)
   set_tests_properties(cli.bigha_daemon PROPERTIES LABELS "cli;integration" TIMEOUT 90
                        ENVIRONMENT "BIGHA_DOMAIN_ID=197;SKIP_DEFAULT_XML_FILE=1")
 endif()
+if(BIGHA_BUILD_SERVICE AND TARGET bighad)
+  # bighad's command line and --check-config (no DDS: nothing joins a domain).
+  add_test(NAME cli.bighad COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_bighad.sh $<TARGET_FILE:bighad>)
+  set_tests_properties(cli.bighad PROPERTIES LABELS "cli" TIMEOUT 60)
+endif()
