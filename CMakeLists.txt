@@ -12,7 +12,10 @@ endif()
 option(BIGHA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(BIGHA_TSAN "Build with ThreadSanitizer" OFF)
 option(BIGHA_BUILD_SERVICE "Build the DDS wire layer, daemon and client" ON)
-option(BIGHA_BUILD_BENCH "Build the benchmarks" ON)
+# Tests and benchmarks are optional, as CTest does it: -DBUILD_TESTING=OFF builds and installs the
+# libraries and programs without GoogleTest, Google Benchmark or anything under tests/ and bench/.
+include(CTest)
+option(BIGHA_BUILD_BENCH "Build the benchmarks (with BUILD_TESTING)" ON)
 option(BIGHA_BUILD_INTEGRATION_TESTS "Build the integration tests (real daemons over DDS)" ON)
 # libFuzzer targets (fuzz/, scripts/fuzz.sh): needs clang and libclang-rt-14-dev. Instruments every
 # project library with ASan + UBSan + fuzzer coverage and builds only core, the wire types, the service
@@ -50,10 +53,11 @@ find_package(yaml-cpp REQUIRED)  # target yaml-cpp (0.7: not namespaced); map.ya
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)  # PkgConfig::CAIRO: PNG pictures and their text
 find_package(Threads REQUIRED)
-find_package(nlohmann_json 3.11 REQUIRED)  # bigha plan --path-out
-find_package(GTest REQUIRED)
+find_package(nlohmann_json 3.11 REQUIRED)  # every JSON the C++ reads or writes
+if(BUILD_TESTING)
+  find_package(GTest REQUIRED)
+endif()
 
-enable_testing()
 add_subdirectory(core)
 add_subdirectory(cli_support)
 if(BIGHA_BUILD_SERVICE)
@@ -72,8 +76,11 @@ if(BIGHA_FUZZ)
   return()
 endif()
 add_subdirectory(client)
-add_subdirectory(tests)
-if(BIGHA_BUILD_BENCH)
-  find_package(benchmark REQUIRED)
-  add_subdirectory(bench)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+  if(BIGHA_BUILD_BENCH)
+    find_package(benchmark REQUIRED)
+    add_subdirectory(bench)
+  endif()
 endif()
+include(cmake/bigha_install.cmake)

@@ -5,7 +5,7 @@ add_library(bigha_client STATIC
   ${CMAKE_CURRENT_LIST_DIR}/src/solution_event.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/status_names.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/wire_messages.cpp)
-target_include_directories(bigha_client PUBLIC ${CMAKE_CURRENT_LIST_DIR}/include)
+target_include_directories(bigha_client PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_LIST_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(bigha_client PUBLIC bigha_core PRIVATE bigha_idl Threads::Threads)
 bigha_warnings(bigha_client)
 

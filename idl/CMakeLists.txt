@@ -18,13 +18,13 @@ add_custom_command(
 
 # Generated code: no project warnings on it.
 add_library(bigha_idl_types STATIC ${BIGHA_IDL_GEN_DIR}/bigha.cxx ${BIGHA_IDL_GEN_DIR}/bighaPubSubTypes.cxx)
-target_include_directories(bigha_idl_types SYSTEM PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_include_directories(bigha_idl_types SYSTEM PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>)
 target_link_libraries(bigha_idl_types PUBLIC fastrtps fastcdr)
 set_target_properties(bigha_idl_types PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # OpenSSL (which Fast DDS's security plugins use too) to check a secure-mode folder with clear messages.
 find_package(OpenSSL REQUIRED)
 add_library(bigha_idl STATIC client_filter.cpp participant.cpp security_files.cpp topics.cpp)
-target_include_directories(bigha_idl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(bigha_idl PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(bigha_idl PUBLIC bigha_idl_types fastrtps fastcdr PRIVATE OpenSSL::Crypto)
 bigha_warnings(bigha_idl)

@@ -35,3 +35,9 @@ if(BIGHA_BUILD_SERVICE AND TARGET bighad)
   add_test(NAME cli.bighad COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_bighad.sh $<TARGET_FILE:bighad>)
   set_tests_properties(cli.bighad PROPERTIES LABELS "cli" TIMEOUT 60)
 endif()
+
+# The installed package and examples/ built against it from a separate CMake project (DDS domain 198).
+add_test(NAME install.examples COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/test_install_examples.sh ${CMAKE_COMMAND}
+                                       ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(install.examples PROPERTIES LABELS "install" TIMEOUT 300
+                     ENVIRONMENT "BIGHA_DOMAIN_ID=198;SKIP_DEFAULT_XML_FILE=1")
