@@ -41,3 +41,7 @@ add_test(NAME install.examples COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/test_
                                        ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(install.examples PROPERTIES LABELS "install" TIMEOUT 300
                      ENVIRONMENT "BIGHA_DOMAIN_ID=198;SKIP_DEFAULT_XML_FILE=1")
+
+# The generated reference pages (docs/CLIENT_API.md, docs/CONFIG.md) match their sources.
+add_test(NAME docs.current COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/gen_docs.py --check)
+set_tests_properties(docs.current PROPERTIES LABELS "docs" TIMEOUT 30)
