@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "bi_compare_rows.hpp"
+#include "bigha/cli_support/app.hpp"
 #include "bigha/core/map_io.hpp"
 #include "problem_sampler.hpp"
 
@@ -78,74 +79,45 @@ CompareRow run(const MapSnapshotPtr& map, const PlanProblem& p, PlanOptions o, d
   return r;
 }
 
-std::vector<double> parse_list(const std::string& s) {
-  std::vector<double> out;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t c = s.find(',', start);
-    out.push_back(std::stod(s.substr(start, c - start)));
-    if (c == std::string::npos) break;
-    start = c + 1;
-  }
-  return out;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string map_path, model = "kinematic_car", csv_path;
+  namespace cs = bigha::cli_support;
+  std::string map_path, model = "kinematic_car", csv_path, lcr_text, tolerance_text, mode_text = "exact";
   int count = 50;
   uint64_t seed = 1, budget = 50000;
   double resolution = 0.1, min_distance = 20.0;
-  std::vector<double> lcr, tolerance;
-  NearMeetMode mode = NearMeetMode::kExact;
-  bool resume = false, summary_only = false;
+  bool resume = false, summary_only = false, replay = false, connect = false;
+  CLI::App app{"bigha-bi-compare: forward, backward and Bi-IGHA* on the same seeded random problems", "bigha-bi-compare"};
+  cs::add_version_flag(app);
+  app.footer("One CSV row per problem and run is appended as it ends; the summary is computed from the file.\n"
+             "Exit status: 0 done, 1 a map or CSV file could not be read or written, 2 usage.");
+  app.add_option("--map", map_path, "map file")->required();
+  app.add_option("--csv", csv_path, "rows go here (the summary reads them back)")->required();
+  app.add_flag("--resume", resume, "continue an interrupted comparison in --csv");
+  app.add_flag("--summary-only", summary_only, "only print the summary of --csv");
+  app.add_option("--model", model, "vehicle model")->check(cs::one_of(model_names()))->capture_default_str();
+  app.add_option("--count", count, "problems")->check(cs::count("problems"))->capture_default_str();
+  app.add_option("--seed", seed, "problem sampler seed")->check(cs::count("(seed)"))->capture_default_str();
+  app.add_option("--max-expansions", budget, "expansions per direction")->check(cs::count("expansions"))
+      ->capture_default_str();
+  app.add_option("--resolution", resolution, "metres per cell, for formats that carry none")
+      ->check(cs::positive("metres per cell"))->capture_default_str();
+  app.add_option("--min-distance", min_distance, "metres between start and goal")->check(cs::non_negative("metres"))
+      ->capture_default_str();
+  app.add_option("--lcr", lcr_text, "local controllability radius per state dimension")
+      ->check(cs::number_list(1, 6, "one radius per state dimension", true));
+  app.add_option("--tolerance", tolerance_text, "goal region")->check(cs::number_list(3, 4, "ALONG_M,CROSS_M,HEADING_RAD[,SPEED_MPS]"));
+  app.add_option("--near-meet", mode_text, "how the searches join")->check(cs::one_of({"exact", "paper"}))->capture_default_str();
+  auto* replay_flag = app.add_flag("--replay-first", replay, "exact joins replay the backward branch's controls first");
+  app.add_flag("--connect-first", connect, "exact joins connect first")->excludes(replay_flag);
+  if (auto status = cs::parse(app, argc, argv)) return *status;
+  const std::vector<double> lcr = lcr_text.empty() ? std::vector<double>{} : cs::numbers(lcr_text);
+  const std::vector<double> tolerance = tolerance_text.empty() ? std::vector<double>{} : cs::numbers(tolerance_text);
+  const NearMeetMode mode = *parse_near_meet_mode(mode_text);
   std::optional<bool> replay_first;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto next = [&]() -> std::string {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "%s needs a value\n", a.c_str());
-        std::exit(2);
-      }
-      return argv[++i];
-    };
-    if (a == "--map") map_path = next();
-    else if (a == "--model") model = next();
-    else if (a == "--count") count = std::stoi(next());
-    else if (a == "--seed") seed = std::stoull(next());
-    else if (a == "--max-expansions") budget = std::stoull(next());
-    else if (a == "--resolution") resolution = std::stod(next());
-    else if (a == "--lcr") lcr = parse_list(next());
-    else if (a == "--tolerance") tolerance = parse_list(next());
-    else if (a == "--min-distance") min_distance = std::stod(next());
-    else if (a == "--csv") csv_path = next();
-    else if (a == "--resume") resume = true;
-    else if (a == "--summary-only") summary_only = true;
-    else if (a == "--replay-first") replay_first = true;
-    else if (a == "--connect-first") replay_first = false;
-    else if (a == "--near-meet") {
-      const auto m = parse_near_meet_mode(next());
-      if (!m) {
-        std::fprintf(stderr, "--near-meet takes exact or paper\n");
-        return 2;
-      }
-      mode = *m;
-    } else {
-      std::fprintf(stderr, "unknown option %s\n", a.c_str());
-      return 2;
-    }
-  }
-  if (map_path.empty() || csv_path.empty()) {
-    std::fprintf(stderr,
-                 "usage: bigha-bi-compare --map FILE --csv OUT.csv [--resume] [--model M] [--count N] [--seed S]\n"
-                 "       [--near-meet exact|paper] [--max-expansions N] [--lcr ...] [--tolerance A,C,H[,S]]\n");
-    return 2;
-  }
-  if (!tolerance.empty() && (tolerance.size() < 3 || tolerance.size() > 4)) {
-    std::fprintf(stderr, "--tolerance takes ALONG_M,CROSS_M,HEADING_RAD[,SPEED_MPS]\n");
-    return 2;
-  }
+  if (replay) replay_first = true;
+  if (connect) replay_first = false;
   const std::string mode_name(to_string(mode));
   if (!summary_only) {
     const MapSnapshotPtr map = MapSnapshot::build(load_map(map_path, resolution), map_path);

@@ -25,6 +25,15 @@ double share_above_one(const std::vector<double>& v) {
   return v.empty() ? NAN : static_cast<double>(n) / v.size();
 }
 
+// A statistic for the table: "-" where there was nothing to measure (no finite value), not "nan".
+std::string shown(double x, int precision) {
+  if (std::isnan(x)) return "-";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", precision, x);
+  return buf;
+}
+std::string pct(const std::vector<double>& v, double q, int precision) { return shown(percentile(v, q), precision); }
+
 std::string num(double x) {
   if (std::isinf(x)) return "inf";
   std::ostringstream o;
@@ -152,27 +161,28 @@ void print_summary(const std::vector<CompareRow>& rows, const std::string& mode,
   for (const auto& r : runs) {
     int solved = 0;
     for (double x : exp_first[r]) solved += std::isfinite(x);
-    std::printf("%-18s %11.0f %11.0f %11.0f %11.0f %10.1f %10.1f %10.1f %10.1f %11.1f %4d/%d\n", r.c_str(),
-                percentile(exp_first[r], 0.5), percentile(exp_first[r], 0.9), percentile(exp_best[r], 0.5),
-                percentile(exp_best[r], 0.9), percentile(ms_first[r], 0.5), percentile(ms_first[r], 0.9),
-                percentile(ms_best[r], 0.5), percentile(ms_best[r], 0.9), percentile(wall[r], 0.5), solved, feasible);
+    std::printf("%-18s %11s %11s %11s %11s %10s %10s %10s %10s %11s %4d/%d\n", r.c_str(),
+                pct(exp_first[r], 0.5, 0).c_str(), pct(exp_first[r], 0.9, 0).c_str(), pct(exp_best[r], 0.5, 0).c_str(),
+                pct(exp_best[r], 0.9, 0).c_str(), pct(ms_first[r], 0.5, 1).c_str(), pct(ms_first[r], 0.9, 1).c_str(),
+                pct(ms_best[r], 0.5, 1).c_str(), pct(ms_best[r], 0.9, 1).c_str(), pct(wall[r], 0.5, 1).c_str(), solved,
+                feasible);
   }
-  std::printf("speedup vs forward (expansions):  first median %.2f (p(>1) %.2f), best median %.2f (p(>1) %.2f)\n",
-              percentile(s_first, 0.5), share_above_one(s_first), percentile(s_best, 0.5), share_above_one(s_best));
-  std::printf("speedup vs min(F,B) (expansions): first median %.2f (p(>1) %.2f), best median %.2f (p(>1) %.2f)\n",
-              percentile(s_first_min, 0.5), share_above_one(s_first_min), percentile(s_best_min, 0.5),
-              share_above_one(s_best_min));
-  std::printf("speedup vs forward (wall time to the first solution, lockstep): median %.2f\n", percentile(s_ms_first, 0.5));
-  std::printf("time to terminate, bi / forward: lockstep median %.2f max %.2f; threads median %.2f max %.2f\n",
-              percentile(term_lock, 0.5), percentile(term_lock, 1.0), percentile(term_threads, 0.5),
-              percentile(term_threads, 1.0));
-  std::printf("bi wall time lockstep / threads: median %.2f\n", percentile(threads_vs_lock, 0.5));
+  std::printf("speedup vs forward (expansions):  first median %s (p(>1) %s), best median %s (p(>1) %s)\n",
+              pct(s_first, 0.5, 2).c_str(), shown(share_above_one(s_first), 2).c_str(), pct(s_best, 0.5, 2).c_str(),
+              shown(share_above_one(s_best), 2).c_str());
+  std::printf("speedup vs min(F,B) (expansions): first median %s (p(>1) %s), best median %s (p(>1) %s)\n",
+              pct(s_first_min, 0.5, 2).c_str(), shown(share_above_one(s_first_min), 2).c_str(),
+              pct(s_best_min, 0.5, 2).c_str(), shown(share_above_one(s_best_min), 2).c_str());
+  std::printf("speedup vs forward (wall time to the first solution, lockstep): median %s\n", pct(s_ms_first, 0.5, 2).c_str());
+  std::printf("time to terminate, bi / forward: lockstep median %s max %s; threads median %s max %s\n",
+              pct(term_lock, 0.5, 2).c_str(), pct(term_lock, 1.0, 2).c_str(), pct(term_threads, 0.5, 2).c_str(),
+              pct(term_threads, 1.0, 2).c_str());
+  std::printf("bi wall time lockstep / threads: median %s\n", pct(threads_vs_lock, 0.5, 2).c_str());
   std::printf("paths passing the validator: %d of %d (%.1f%%), executable %d (%.1f%%); bi lockstep %d of %d\n", valid,
               paths, paths ? 100.0 * valid / paths : 0.0, executable, paths ? 100.0 * executable / paths : 0.0, bi_valid,
               bi_paths);
-  std::printf("joins per bi plan: attempts median %.0f p90 %.0f, successes median %.0f p90 %.0f\n",
-              percentile(attempts, 0.5), percentile(attempts, 0.9), percentile(successes, 0.5),
-              percentile(successes, 0.9));
+  std::printf("joins per bi plan: attempts median %s p90 %s, successes median %s p90 %s\n", pct(attempts, 0.5, 0).c_str(),
+              pct(attempts, 0.9, 0).c_str(), pct(successes, 0.5, 0).c_str(), pct(successes, 0.9, 0).c_str());
 }
 
 }  // namespace bigha::bench

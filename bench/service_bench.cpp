@@ -25,6 +25,7 @@
 #include <thread>
 #include <vector>
 
+#include "bigha/cli_support/app.hpp"
 #include "bigha/client/client.hpp"
 #include "bigha/core/map_generator.hpp"
 #include "bigha/core/planner.hpp"
@@ -202,18 +203,19 @@ int main(int argc, char** argv) {
   bool rss_only = false;
   std::string security_root;
   int requests_for_security = 200;
-  for (int i = 1; i < argc; ++i) {
-    const std::string flag = argv[i];
-    if (flag == "--rss-only") {
-      rss_only = true;
-      continue;
-    }
-    if (i + 1 >= argc) break;
-    if (flag == "--bighad") bighad = argv[++i];
-    else if (flag == "--requests") requests_for_rss = requests_for_security = std::stoi(argv[++i]);
-    else if (flag == "--domain-id") domain = std::stoi(argv[++i]);
-    else if (flag == "--security") security_root = std::filesystem::absolute(argv[++i]).string();
-  }
+  namespace cs = bigha::cli_support;
+  CLI::App app{"bigha_service_bench: latency, memory and secure-mode overhead of a real bighad", "bigha_service_bench"};
+  cs::add_version_flag(app);
+  app.footer("Exit status: 0 done, 1 a measurement failed (daemon, client or expectation), 2 usage.");
+  app.add_option("--bighad", bighad, "the daemon to measure")->capture_default_str();
+  CLI::Option* requests = app.add_option("--requests", requests_for_rss, "requests for the memory run (and the secure-mode run)")
+      ->check(cs::count("requests"))->capture_default_str();
+  app.add_option("--domain-id", domain, "DDS domain of the measured daemon")->check(cs::domain_id())->capture_default_str();
+  app.add_flag("--rss-only", rss_only, "only the memory run");
+  app.add_option("--security", security_root, "measure secure mode with the test PKI in this folder");
+  if (auto status = cs::parse(app, argc, argv)) return *status;
+  if (requests->count() > 0) requests_for_security = requests_for_rss;
+  if (!security_root.empty()) security_root = std::filesystem::absolute(security_root).string();
   const std::string config_path = "/tmp/bigha_service_bench.pbtxt";
   std::ofstream(config_path) << kBenchConfig;
   std::system("fastdds shm clean >/dev/null 2>&1");

@@ -91,15 +91,16 @@ CLI::Validator non_negative(const std::string& unit) {
       ">= 0 " + unit);
 }
 
-CLI::Validator count(const std::string& what) {
+CLI::Validator count(const std::string& what, uint64_t min) {
   return CLI::Validator(
-      [what](std::string& s) -> std::string {
+      [what, min](std::string& s) -> std::string {
         uint64_t v = 0;
         auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-        if (s.empty() || ec != std::errc() || p != s.data() + s.size()) return "'" + s + "' is not a whole number of " + what + " >= 0";
+        if (s.empty() || ec != std::errc() || p != s.data() + s.size() || v < min)
+          return "'" + s + "' is not a whole number of " + what + " >= " + std::to_string(min);
         return {};
       },
-      "integer >= 0");
+      "integer >= " + std::to_string(min));
 }
 
 CLI::Validator number_list(std::size_t min_values, std::size_t max_values, const std::string& format, bool non_negative) {
@@ -131,6 +132,19 @@ CLI::Validator one_of(const std::vector<std::string>& words) {
         return "'" + s + "' is not one of " + list;
       },
       list);
+}
+
+CLI::Validator list_of(const std::vector<std::string>& words) {
+  const CLI::Validator word = one_of(words);
+  return CLI::Validator(
+      [word](std::string& s) -> std::string {
+        for (std::string_view part : split_commas(s)) {
+          std::string w(part);
+          if (std::string why = word(w); !why.empty()) return why;
+        }
+        return {};
+      },
+      "LIST");
 }
 
 CLI::Validator domain_id() {

@@ -38,7 +38,7 @@ bigha_warnings(bighad)
 # The service benchmark (bench/service_bench.cpp): not a test; run it by hand.
 if(BIGHA_BUILD_BENCH)
   add_executable(bigha_service_bench ${PROJECT_SOURCE_DIR}/bench/service_bench.cpp)
-  target_link_libraries(bigha_service_bench PRIVATE bigha_client bigha_core)
+  target_link_libraries(bigha_service_bench PRIVATE bigha_client bigha_core bigha_cli_support)
   target_compile_definitions(bigha_service_bench PRIVATE BIGHA_BIGHAD_PATH="$<TARGET_FILE:bighad>")
   add_dependencies(bigha_service_bench bighad)
   bigha_warnings(bigha_service_bench)

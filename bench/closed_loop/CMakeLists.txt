@@ -7,7 +7,7 @@ bigha_warnings(bigha_closed_loop_sim)
 
 add_executable(bigha-closed-loop main.cpp)
 target_link_libraries(bigha-closed-loop PRIVATE bigha_closed_loop_sim bigha_client bigha_idl bigha_core
-                                                bigha_child_daemon bigha_bench_support Threads::Threads)
+                                                bigha_child_daemon bigha_bench_support bigha_cli_support Threads::Threads)
 target_compile_definitions(bigha-closed-loop PRIVATE BIGHA_BIGHAD_PATH="$<TARGET_FILE:bighad>"
                                                      BIGHA_DEFAULT_DATA_DIR="${BIGHA_DATA_DIR}"
                                                      BIGHA_MISSIONS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/missions")

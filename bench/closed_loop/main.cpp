@@ -10,12 +10,14 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "../experiments/machine_info.hpp"
 #include "../experiments/progress.hpp"
+#include "bigha/cli_support/app.hpp"
 #include "bigha/client/client.hpp"
 #include "bigha/core/map_io.hpp"
 #include "bigha/core/map_snapshot.hpp"
@@ -44,45 +46,14 @@ using Clock = std::chrono::steady_clock;
 constexpr int kExitOk = 0, kExitMissionFailed = 1, kExitUsage = 2, kExitDaemon = 3;
 const char* kMapCredit = "map: race-2, IGHAStar repository (BSD 3-Clause), from BeamNG terrain";
 
-const char* kUsage =
-    "usage: bigha-closed-loop [--missions N] [--missions-file FILE | --sample [--waypoints N] [--min-leg-m M]\n"
-    "                         [--max-leg-m M] [--seed N]]\n"
-    "                         [--budgets A,B,..] [--planners igha,bi]\n"
-    "                         [--window-m M] [--max-mission-s S] [--bridges interpolate|drivable] [--out DIR]\n"
-    "                         [--near-meet exact|paper] [--lcr X,Y,THETA,V] [--hysteresis N|inf]\n"
-    "                         [--domain-id N] [--daemon-running]\n"
-    "                         [--bighad PATH] [--data-dir DIR] [--map FILE] [--smoke] [--require-success] [--trace]\n"
+const char* kFooter =
     "Drives a simulated kinodynamic car on race-2 through waypoint missions, replanning through bighad\n"
-    "every 40 ms of simulated time (docs/CLOSED_LOOP.md).\n"
-    "  --missions N       missions per configuration (default 15; the first N of a missions file)\n"
-    "  --missions-file F  the missions to drive (default: the study's stored missions, missions/race-2_study.csv,\n"
-    "                     or race-2_smoke.csv with --smoke; x y theta v in REP 103)\n"
-    "  --sample           draw new missions instead (sample_missions), with:\n"
-    "  --waypoints N      waypoints per mission (default 3), legs --min-leg-m..--max-leg-m apart (15..40)\n"
-    "  --seed N           mission seed (default 1); every configuration drives the same missions\n"
-    "  --budgets LIST     expansions per plan, both directions together (default 5000,2500,1250)\n"
-    "  --planners LIST    igha (forward IGHA*) and/or bi (Bi-IGHA*) (default igha,bi)\n"
-    "  --window-m M       side of the robot-centred map window, metres (default 30)\n"
-    "  --max-mission-s S  simulated time limit of a mission (default 60)\n"
-    "  --near-meet MODE   how Bi-IGHA* joins its searches: exact (default: drivable connections) or paper\n"
-    "                     (the paper's straight bridges, driven as --bridges says)\n"
-    "  --lcr LIST         near-meet radius (m, m, rad, m/s; default the planner's 1,1,pi/2,2.5)\n"
-    "  --hysteresis N     IGHA*'s H for both planners (default inf)\n"
-    "  --bridges POLICY   what the car does with Bi-IGHA*'s bridges: interpolate (drive along their states,\n"
-    "                     default) or drivable (only bridges some control could cover: it takes the\n"
-    "                     cheapest solution with no undrivable bridge in its first tick; see vehicle.hpp)\n"
-    "  --out DIR          missions.jsonl, table.md and one PNG per configuration of mission 0\n"
-    "                     (default out/closed_loop)\n"
-    "  --domain-id N      DDS domain of the daemon (default 193)\n"
-    "  --daemon-running   use a bighad already running on that domain instead of starting one\n"
-    "  --bighad PATH      the daemon binary to start (default: the one built with this tool)\n"
-    "  --data-dir DIR     folder of the real maps (default: the build's BIGHA_DATA_DIR)\n"
-    "  --map FILE         the map (default DATA_DIR/maps/offroad/race-2.npy, with its _height.npy)\n"
-    "  --smoke            one short mission (2 waypoints 12..18 m apart), both planners at 5000, --require-success\n"
-    "  --require-success  exit 1 unless every mission succeeds\n"
-    "  --trace            also write OUT/trace_<config>_mission<k>.csv: one line per tick (vehicle, goal, plan)\n"
-    "Exit status: 0 done, 1 a mission failed under --require-success, 2 bad arguments or input, 3 daemon or DDS failure.\n";
-
+    "every 40 ms of simulated time (docs/CLOSED_LOOP.md). Missions: the study's stored missions\n"
+    "(missions/race-2_study.csv, or race-2_smoke.csv with --smoke; x y theta v in REP 103) unless\n"
+    "--missions-file or --sample. --bridges: what the car does with Bi-IGHA*'s paper-mode bridges:\n"
+    "interpolate (drive along their states) or drivable (only bridges some control could cover; vehicle.hpp).\n"
+    "--smoke: one short mission (2 waypoints 12..18 m apart), both planners at 5000, --require-success.\n"
+    "Exit status: 0 done, 1 a mission failed under --require-success, 2 bad arguments or input, 3 daemon or DDS failure.";
 struct Args {
   MissionSpec spec;
   SimOptions sim;
@@ -105,135 +76,72 @@ struct UsageError : std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
-std::vector<std::string> split(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream in(s);
-  for (std::string item; std::getline(in, item, ',');) out.push_back(item);
-  return out;
-}
-
-uint64_t parse_count(const std::string& flag, const std::string& text, uint64_t min) {
-  std::size_t used = 0;
-  unsigned long long v = 0;
-  try {
-    v = std::stoull(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != text.size() || text.empty() || text[0] == '-' || v < min) {
-    throw UsageError(flag + ": '" + text + "' is not an integer >= " + std::to_string(min));
-  }
-  return v;
-}
-
-double parse_positive(const std::string& flag, const std::string& text) {
-  std::size_t used = 0;
-  double v = 0;
-  try {
-    v = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != text.size() || !(v > 0) || !std::isfinite(v)) throw UsageError(flag + ": '" + text + "' is not a positive number");
-  return v;
-}
-
-Args parse_args(int argc, char** argv) {
-  Args a;
+// Parses the command line into `a`; returns the exit status when the program should not go on.
+std::optional<int> parse_args(int argc, char** argv, Args& a) {
+  namespace cs = bigha::cli_support;
   a.sim.tolerance = GoalTolerance{2.0, 2.0, kPi, 20.0};  // 2 m box, any heading, any speed of the model's range
   a.spec.tolerance = a.sim.tolerance;
   bool smoke = false;
-  std::string sampling_flag;  // the last flag that only sampling uses
-  for (int i = 1; i < argc; ++i) {
-    const std::string f = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) throw UsageError(f + " needs a value");
-      return argv[++i];
-    };
-    if (f == "--help" || f == "-h") {
-      std::printf("%s", kUsage);
-      std::exit(kExitOk);
-    } else if (f == "--missions") {
-      a.spec.missions = static_cast<int>(parse_count(f, value(), 1));
-      a.missions_given = true;
-    } else if (f == "--missions-file") {
-      a.missions_file = value();
-    } else if (f == "--sample") {
-      a.sample = true;
-    } else if (f == "--waypoints") {
-      sampling_flag = f;
-      a.spec.waypoints = static_cast<int>(parse_count(f, value(), 1));
-    } else if (f == "--min-leg-m") {
-      sampling_flag = f;
-      a.spec.min_leg_m = parse_positive(f, value());
-    } else if (f == "--max-leg-m") {
-      sampling_flag = f;
-      a.spec.max_leg_m = parse_positive(f, value());
-    } else if (f == "--seed") {
-      sampling_flag = f;
-      a.spec.seed = parse_count(f, value(), 0);
-    } else if (f == "--budgets") {
-      a.budgets.clear();
-      for (const auto& b : split(value())) a.budgets.push_back(parse_count(f, b, 1));
-      if (a.budgets.empty()) throw UsageError("--budgets needs at least one number");
-    } else if (f == "--planners") {
-      a.planners.clear();
-      for (const auto& p : split(value())) {
-        if (p == "igha" || p == "forward") a.planners.push_back(PlannerKind::kForward);
-        else if (p == "bi") a.planners.push_back(PlannerKind::kBidirectional);
-        else throw UsageError("--planners takes igha and/or bi, got '" + p + "'");
-      }
-      if (a.planners.empty()) throw UsageError("--planners needs at least one planner");
-    } else if (f == "--bridges") {
-      const std::string v = value();
-      if (v == "interpolate") a.sim.bridges = BridgePolicy::kInterpolate;
-      else if (v == "drivable") a.sim.bridges = BridgePolicy::kDrivable;
-      else throw UsageError("--bridges takes interpolate or drivable, got '" + v + "'");
-    } else if (f == "--near-meet") {
-      const std::string v = value();
-      const auto m = parse_near_meet_mode(v);
-      if (!m) throw UsageError("--near-meet takes exact or paper, got '" + v + "'");
-      a.sim.near_meet = *m;
-    } else if (f == "--lcr") {
-      a.sim.lcr.clear();
-      std::stringstream ss(value());
-      for (std::string item; std::getline(ss, item, ',');) a.sim.lcr.push_back(parse_positive("--lcr", item));
-      if (a.sim.lcr.size() != 4) throw UsageError("--lcr takes 4 radii: X_M,Y_M,THETA_RAD,V_MPS");
-    } else if (f == "--hysteresis") {
-      const std::string v = value();
-      a.sim.hysteresis = v == "inf" ? -1 : static_cast<int>(parse_count("--hysteresis", v, 0));
-    } else if (f == "--window-m") {
-      a.sim.window_m = parse_positive(f, value());
-    } else if (f == "--max-mission-s") {
-      a.sim.max_mission_s = parse_positive(f, value());
-    } else if (f == "--out") {
-      a.out_dir = value();
-    } else if (f == "--domain-id") {
-      try {
-        a.domain_id = wire::parse_domain_id(value());
-      } catch (const std::exception& e) {
-        throw UsageError(std::string("--domain-id: ") + e.what());
-      }
-    } else if (f == "--daemon-running") {
-      a.daemon_running = true;
-    } else if (f == "--bighad") {
-      a.bighad = value();
-    } else if (f == "--data-dir") {
-      a.data_dir = value();
-    } else if (f == "--map") {
-      a.map_path = value();
-    } else if (f == "--smoke") {
-      smoke = true;
-    } else if (f == "--require-success") {
-      a.require_success = true;
-    } else if (f == "--trace") {
-      a.trace = true;
-    } else {
-      throw UsageError("unknown argument '" + f + "'");
+  std::string budgets, planners, bridges, near_meet, lcr, hysteresis;
+  CLI::App app{"bigha-closed-loop: drives a simulated kinodynamic car through missions, replanning through bighad",
+               "bigha-closed-loop"};
+  cs::add_version_flag(app);
+  app.footer(kFooter);
+  CLI::Option* missions = app.add_option("--missions", a.spec.missions, "missions per configuration (the first N of a file)")
+                              ->check(cs::count("missions", 1))->capture_default_str();
+  CLI::Option* file = app.add_option("--missions-file", a.missions_file, "the missions to drive");
+  CLI::Option* sample = app.add_flag("--sample", a.sample, "draw new missions instead (sample_missions)")->excludes(file);
+  const auto sampling = [&](CLI::Option* o) { return o->needs(sample); };
+  sampling(app.add_option("--waypoints", a.spec.waypoints, "waypoints per mission")->check(cs::count("waypoints", 1))
+               ->capture_default_str());
+  sampling(app.add_option("--min-leg-m", a.spec.min_leg_m, "shortest leg, metres")->check(cs::positive("metres"))
+               ->capture_default_str());
+  sampling(app.add_option("--max-leg-m", a.spec.max_leg_m, "longest leg, metres")->check(cs::positive("metres"))
+               ->capture_default_str());
+  sampling(app.add_option("--seed", a.spec.seed, "mission seed; every configuration drives the same missions")
+               ->check(cs::count("(seed)"))->capture_default_str());
+  app.add_option("--budgets", budgets, "expansions per plan, both directions together (default 5000,2500,1250)")
+      ->check(cs::number_list(1, 64, "expansions per plan, comma-separated", true));
+  app.add_option("--planners", planners, "igha (forward IGHA*) and/or bi (Bi-IGHA*), comma-separated (default igha,bi)")
+      ->check(cs::list_of({"igha", "forward", "bi"}));
+  app.add_option("--window-m", a.sim.window_m, "side of the robot-centred map window, metres")
+      ->check(cs::positive("metres"))->capture_default_str();
+  app.add_option("--max-mission-s", a.sim.max_mission_s, "simulated time limit of a mission, seconds")
+      ->check(cs::positive("seconds"))->capture_default_str();
+  app.add_option("--near-meet", near_meet, "how Bi-IGHA* joins its searches (default exact)")->check(cs::one_of({"exact", "paper"}));
+  app.add_option("--lcr", lcr, "near-meet radius X_M,Y_M,THETA_RAD,V_MPS (default 1,1,pi/2,2.5)")
+      ->check(cs::number_list(4, 4, "X_M,Y_M,THETA_RAD,V_MPS", true));
+  app.add_option("--hysteresis", hysteresis, "IGHA*'s H for both planners, N or inf (default inf)")
+      ->check(cs::one_of({"inf"}) | cs::count("pops"));
+  app.add_option("--bridges", bridges, "interpolate (default) or drivable")->check(cs::one_of({"interpolate", "drivable"}));
+  app.add_option("--out", a.out_dir, "missions.jsonl, table.md and one PNG per configuration of mission 0")->capture_default_str();
+  app.add_option("--domain-id", a.domain_id, "DDS domain of the daemon")->check(cs::domain_id())->capture_default_str();
+  app.add_flag("--daemon-running", a.daemon_running, "use a bighad already running on that domain");
+  app.add_option("--bighad", a.bighad, "the daemon binary to start")->capture_default_str();
+  app.add_option("--data-dir", a.data_dir, "folder of the real maps")->capture_default_str();
+  app.add_option("--map", a.map_path, "the map (default DATA_DIR/maps/offroad/race-2.npy, with its _height.npy)");
+  app.add_flag("--smoke", smoke, "one short mission, both planners at 5000, --require-success");
+  app.add_flag("--require-success", a.require_success, "exit 1 unless every mission succeeds");
+  app.add_flag("--trace", a.trace, "also write OUT/trace_<config>_mission<k>.csv, one line per tick");
+  if (auto status = cs::parse(app, argc, argv)) return status;
+  a.missions_given = missions->count() > 0;
+  if (!budgets.empty()) {
+    a.budgets.clear();
+    for (double b : cs::numbers(budgets)) {
+      if (b < 1 || b != static_cast<double>(static_cast<uint64_t>(b))) throw UsageError("--budgets: whole numbers >= 1 of expansions");
+      a.budgets.push_back(static_cast<uint64_t>(b));
     }
   }
-  if (!sampling_flag.empty() && !a.sample) throw UsageError(sampling_flag + " draws missions: give --sample too");
-  if (a.sample && !a.missions_file.empty()) throw UsageError("--sample and --missions-file exclude each other");
+  if (!planners.empty()) {
+    a.planners.clear();
+    std::stringstream words(planners);
+    for (std::string p; std::getline(words, p, ',');) a.planners.push_back(p == "bi" ? PlannerKind::kBidirectional : PlannerKind::kForward);
+  }
+  if (bridges == "drivable") a.sim.bridges = BridgePolicy::kDrivable;
+  else if (bridges == "interpolate") a.sim.bridges = BridgePolicy::kInterpolate;
+  if (!near_meet.empty()) a.sim.near_meet = *parse_near_meet_mode(near_meet);
+  if (!lcr.empty()) a.sim.lcr = cs::numbers(lcr);
+  if (!hysteresis.empty()) a.sim.hysteresis = hysteresis == "inf" ? -1 : std::stoi(hysteresis);
   if (a.missions_file.empty()) {
     a.missions_file = std::string(BIGHA_MISSIONS_DIR) + (smoke ? "/race-2_smoke.csv" : "/race-2_study.csv");
   }
@@ -249,7 +157,7 @@ Args parse_args(int argc, char** argv) {
   if (a.spec.min_leg_m > a.spec.max_leg_m) throw UsageError("--min-leg-m must not exceed --max-leg-m");
   if (a.sim.window_m < 4 * a.sim.goal_margin_m) throw UsageError("--window-m must be at least 10 metres");
   if (a.map_path.empty()) a.map_path = a.data_dir + "/maps/offroad/race-2.npy";
-  return a;
+  return std::nullopt;
 }
 
 // Named after this process, so that requests reach this daemon and no other on the domain.
@@ -437,9 +345,11 @@ int run(const Args& a) {
 int main(int argc, char** argv) {
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
   try {
-    return run(parse_args(argc, argv));
+    Args args;
+    if (auto status = parse_args(argc, argv, args)) return *status;
+    return run(args);
   } catch (const UsageError& e) {
-    std::fprintf(stderr, "bigha-closed-loop: %s\n%s", e.what(), kUsage);
+    std::fprintf(stderr, "bigha-closed-loop: %s (see --help)\n", e.what());
     return kExitUsage;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bigha-closed-loop: %s\n", e.what());

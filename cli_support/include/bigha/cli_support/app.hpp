@@ -30,13 +30,15 @@ std::optional<int> parse(CLI::App& app, std::vector<std::string> words, int usag
 // Validators. `unit` is what the number is, plural: "seconds", "metres per cell".
 CLI::Validator positive(const std::string& unit);      // a finite number > 0
 CLI::Validator non_negative(const std::string& unit);  // a finite number >= 0
-CLI::Validator count(const std::string& what);         // an integer >= 0
+CLI::Validator count(const std::string& what, uint64_t min = 0);  // an integer >= min
 // A comma-separated list of `min_values`..`max_values` finite numbers, e.g. "x,y,theta" (`format`
 // names the fields and their units in the message); `non_negative` refuses values below 0.
 CLI::Validator number_list(std::size_t min_values, std::size_t max_values, const std::string& format,
                            bool non_negative = false);
 // One of the listed words, naming them all when the value is none of them.
 CLI::Validator one_of(const std::vector<std::string>& words);
+// A comma-separated list of at least one of the listed words.
+CLI::Validator list_of(const std::vector<std::string>& words);
 // A DDS domain id, 0..232.
 CLI::Validator domain_id();
 
