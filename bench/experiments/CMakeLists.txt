@@ -14,7 +14,8 @@ bigha_warnings(bigha_bench_support)
 add_executable(bigha-experiments
   main.cpp study_loader.cpp study_data.cpp results_file.cpp
   run_one.cpp run_command.cpp sample_command.cpp)
-target_link_libraries(bigha-experiments PRIVATE bigha_core bigha_experiments_proto bigha_bench_support Threads::Threads)
+target_link_libraries(bigha-experiments PRIVATE bigha_core bigha_experiments_proto bigha_bench_support bigha_cli_support
+                                                Threads::Threads)
 target_compile_definitions(bigha-experiments PRIVATE
   BIGHA_DEFAULT_DATA_DIR="${BIGHA_DATA_DIR}" BIGHA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 if(TARGET bigha_sst)

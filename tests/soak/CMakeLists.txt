@@ -2,7 +2,8 @@
 # (tests/soak/soak_main.cpp). CTest runs it for 30 s (label soak, DDS domain 190); hours by hand with
 # --duration. The ThreadSanitizer and ASan+UBSan runs are scripts/test.sh (stages 2 and 3).
 add_executable(bigha-soak soak_main.cpp)
-target_link_libraries(bigha-soak PRIVATE bigha_client bigha_idl bigha_core bigha_child_daemon Threads::Threads)
+target_link_libraries(bigha-soak PRIVATE bigha_client bigha_idl bigha_core bigha_child_daemon bigha_cli_support
+                                         Threads::Threads)
 target_compile_definitions(bigha-soak PRIVATE BIGHA_BIGHAD_PATH="$<TARGET_FILE:bighad>")
 add_dependencies(bigha-soak bighad)
 bigha_warnings(bigha-soak)

@@ -35,6 +35,7 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
+#include "bigha/cli_support/app.hpp"
 #include "bigha/client/client.hpp"
 #include "bigha/core/collision.hpp"
 #include "bigha/core/map_generator.hpp"
@@ -56,20 +57,13 @@ namespace dds = eprosima::fastdds::dds;
 using namespace bigha;
 using Clock = std::chrono::steady_clock;
 
-const char* kUsage =
-    "usage: bigha-soak [--duration S] [--clients N] [--bighad PATH] [--domain-id N] [--seed N]\n"
-    "                  [--warmup S] [--slots N] [--queue-bound N] [--max-rss-growth PCT] [--keep-log]\n"
-    "  --duration S     length of the load phase in seconds (default 30; hours by hand)\n"
-    "  --clients N      replanning clients, each at 10-25 Hz (default 8)\n"
-    "  --bighad PATH    the daemon binary (default: the one built with this soak; $BIGHA_SOAK_BIGHAD)\n"
-    "  --domain-id N    DDS domain (default $BIGHA_DOMAIN_ID, else 190)\n"
-    "  --warmup S       memory is compared from this time on (default: 1/3 of the duration, at most 120 s)\n"
-    "  --max-rss-growth PCT  allowed growth of the daemon's RSS after warm-up (default 5; sanitizer builds\n"
-    "                   grow by design: ASan's quarantine, TSan's shadow)\n"
+const char* kFooter =
     "Prints the figures and a last line\n"
     "  soak: requests=N terminal=N lost=0 duplicated=0 late_solutions=0 crashes=0 rss_growth_pct=X "
     "p99_first_solution_ms=Y\n"
-    "and exits non-zero if any check fails.\n";
+    "Exit status: 0 every check passed, 1 a check failed, 2 usage.";
+const char* kZeroLine =
+    "soak: requests=0 terminal=0 lost=0 duplicated=0 late_solutions=0 crashes=0 rss_growth_pct=0 p99_first_solution_ms=0\n";
 
 struct Options {
   double duration_s = 30;
@@ -907,48 +901,36 @@ int main(int argc, char** argv) {
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
   Options o;
   if (const char* env = std::getenv("BIGHA_SOAK_BIGHAD"); env != nullptr && *env != '\0') o.bighad = env;
+  namespace cs = bigha::cli_support;
+  CLI::App app{"bigha-soak: one bighad under replanning clients, map updates, cancels and invalid requests", "bigha-soak"};
+  cs::add_version_flag(app);
+  app.footer(kFooter);
+  app.add_option("--duration", o.duration_s, "length of the load phase, seconds (hours by hand)")
+      ->check(cs::positive("seconds"))->capture_default_str();
+  app.add_option("--clients", o.clients, "replanning clients, each at 10-25 Hz")->check(cs::count("clients", 1))
+      ->capture_default_str();
+  app.add_option("--bighad", o.bighad, "the daemon binary (default: the one built with this soak; $BIGHA_SOAK_BIGHAD)");
+  app.add_option("--domain-id", o.domain_id, "DDS domain (default $BIGHA_DOMAIN_ID, else 190)")->check(cs::domain_id());
+  app.add_option("--seed", o.seed, "seed of the clients' problems")->check(cs::count("(seed)"))->capture_default_str();
+  app.add_option("--warmup", o.warmup_s, "memory is compared from this time on, seconds (default: 1/3 of the duration, at most 120)")
+      ->check(cs::non_negative("seconds"));
+  app.add_option("--slots", o.slots, "the daemon's planning slots")->check(cs::count("slots", 1))->capture_default_str();
+  app.add_option("--queue-bound", o.queue_bound, "the daemon's queue bound")->check(cs::count("requests"))->capture_default_str();
+  app.add_option("--max-rss-growth", o.max_rss_growth_pct,
+                 "allowed growth of the daemon's RSS after warm-up, percent (sanitizer builds grow by design)")
+      ->check(cs::non_negative("percent"))->capture_default_str();
+  app.add_flag("--keep-log", o.keep_log, "keep the daemon's log even when every check passes");
+  if (auto status = cs::parse(app, argc, argv, 2, [](const std::string& m) {
+        std::fprintf(stderr, "bigha-soak: %s\n", m.c_str());
+        std::printf("%s", kZeroLine);
+      })) {
+    return *status;
+  }
   try {
-    for (int i = 1; i < argc; ++i) {
-      const std::string a = argv[i];
-      auto value = [&]() -> std::string {
-        if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
-        return argv[++i];
-      };
-      if (a == "--help" || a == "-h") {
-        std::printf("%s", kUsage);
-        return 0;
-      } else if (a == "--duration") {
-        o.duration_s = std::stod(value());
-      } else if (a == "--clients") {
-        o.clients = std::stoi(value());
-      } else if (a == "--bighad") {
-        o.bighad = value();
-      } else if (a == "--domain-id") {
-        o.domain_id = bigha::wire::parse_domain_id(value());
-      } else if (a == "--seed") {
-        o.seed = std::stoull(value());
-      } else if (a == "--warmup") {
-        o.warmup_s = std::stod(value());
-      } else if (a == "--slots") {
-        o.slots = std::stoi(value());
-      } else if (a == "--queue-bound") {
-        o.queue_bound = std::stoi(value());
-      } else if (a == "--max-rss-growth") {
-        o.max_rss_growth_pct = std::stod(value());
-      } else if (a == "--keep-log") {
-        o.keep_log = true;
-      } else {
-        throw std::invalid_argument("unknown argument '" + a + "'");
-      }
-    }
-    if (o.duration_s <= 0 || o.clients <= 0 || o.slots <= 0 || o.queue_bound < 0) {
-      throw std::invalid_argument("--duration, --clients and --slots must be positive");
-    }
     return run(o);
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "bigha-soak: %s\n%s", e.what(), kUsage);
-    std::printf("soak: requests=0 terminal=0 lost=0 duplicated=0 late_solutions=0 crashes=0 rss_growth_pct=0 "
-                "p99_first_solution_ms=0\n");
+    std::fprintf(stderr, "bigha-soak: %s\n", e.what());
+    std::printf("%s", kZeroLine);
     return 2;
   }
 }
