@@ -9,6 +9,7 @@ target_link_libraries(bigha_experiments_proto PUBLIC protobuf::libprotobuf)
 
 # JSON lines, progress / durations and the machine's description; also used by bench/closed_loop.
 add_library(bigha_bench_support STATIC json_line.cpp machine_info.cpp progress.cpp problem_file.cpp)
+target_link_libraries(bigha_bench_support PUBLIC nlohmann_json::nlohmann_json)
 bigha_warnings(bigha_bench_support)
 
 add_executable(bigha-experiments

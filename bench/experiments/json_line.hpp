@@ -1,40 +1,35 @@
 #pragma once
-// The small JSON subset the results file needs: building one object per line, and reading a line
-// back (a strict validator that also returns the top-level scalar fields, for resume and checks).
+// One JSON object per line for the results file and the closed-loop reports (nlohmann-json): building
+// an object in insertion order, and reading a line back (the top-level scalar fields, for resume and
+// checks).
 #include <cstdint>
 #include <map>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 namespace bigha::experiments {
 
 class JsonObject {
  public:
-  JsonObject& add(const std::string& key, const std::string& value);
-  JsonObject& add(const std::string& key, const char* value) { return add(key, std::string(value)); }
-  JsonObject& add(const std::string& key, double value);
-  JsonObject& add(const std::string& key, int64_t value);
-  JsonObject& add(const std::string& key, uint64_t value) { return add(key, static_cast<int64_t>(value)); }
-  JsonObject& add(const std::string& key, int value) { return add(key, static_cast<int64_t>(value)); }
-  JsonObject& add(const std::string& key, bool value);
-  JsonObject& add(const std::string& key, const std::vector<double>& values);
-  JsonObject& add(const std::string& key, const std::vector<uint64_t>& values);
-  JsonObject& add(const std::string& key, const std::vector<std::vector<double>>& rows);
-  JsonObject& add_raw(const std::string& key, const std::string& json);
-  std::string str() const { return body_ + "}"; }
+  // Non-finite numbers become null (JSON has no infinity).
+  template <typename T>
+  JsonObject& add(const std::string& key, const T& value) {
+    body_[key] = value;
+    return *this;
+  }
+  JsonObject& add(const std::string& key, uint64_t value) { return add<int64_t>(key, static_cast<int64_t>(value)); }
+  // One line, without a newline; bytes that are not UTF-8 become U+FFFD.
+  std::string str() const { return body_.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace); }
 
  private:
-  void key(const std::string& k);
-  std::string body_ = "{";
+  nlohmann::ordered_json body_ = nlohmann::ordered_json::object();
 };
 
-std::string json_quote(const std::string& s);
-// A number as JSON: non-finite values become null (JSON has no infinity).
-std::string json_number(double v);
-
 // Parses one line holding one JSON object. On success returns its top-level fields whose values are
-// strings (unquoted), numbers, booleans or null (as written); nested values are validated but not
+// strings (unquoted), numbers, booleans or null (as JSON text); nested values are parsed but not
 // returned. On failure returns nullopt and sets *error.
 std::optional<std::map<std::string, std::string>> parse_json_line(const std::string& line, std::string* error);
 
