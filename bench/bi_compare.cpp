@@ -89,7 +89,7 @@ int main(int argc, char** argv) {
   double resolution = 0.1, min_distance = 20.0;
   bool resume = false, summary_only = false, replay = false, connect = false;
   CLI::App app{"bigha-bi-compare: forward, backward and Bi-IGHA* on the same seeded random problems", "bigha-bi-compare"};
-  cs::add_version_flag(app);
+  cs::set_common_options(app);
   app.footer("One CSV row per problem and run is appended as it ends; the summary is computed from the file.\n"
              "Exit status: 0 done, 1 a map or CSV file could not be read or written, 2 usage.");
   app.add_option("--map", map_path, "map file")->required();

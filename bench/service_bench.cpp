@@ -205,7 +205,7 @@ int main(int argc, char** argv) {
   int requests_for_security = 200;
   namespace cs = bigha::cli_support;
   CLI::App app{"bigha_service_bench: latency, memory and secure-mode overhead of a real bighad", "bigha_service_bench"};
-  cs::add_version_flag(app);
+  cs::set_common_options(app);
   app.footer("Exit status: 0 done, 1 a measurement failed (daemon, client or expectation), 2 usage.");
   app.add_option("--bighad", bighad, "the daemon to measure")->capture_default_str();
   CLI::Option* requests = app.add_option("--requests", requests_for_rss, "requests for the memory run (and the secure-mode run)")

@@ -42,7 +42,8 @@ std::string number_problem(std::string_view text) {
 
 std::string version_text() { return std::string(BIGHA_VERSION) + " (git " + git_commit() + ")"; }
 
-void add_version_flag(CLI::App& app) {
+void set_common_options(CLI::App& app) {
+  app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
   app.set_version_flag("--version", app.get_name() + " " + version_text(), "print the version and git commit, then exit");
 }
 

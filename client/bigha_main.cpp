@@ -16,7 +16,7 @@
 int main(int argc, char** argv) {
   using namespace bigha::cli;
   CLI::App app{"bigha: plans kinodynamic paths with Bi-IGHA*, in-process or through a running bighad", "bigha"};
-  bigha::cli_support::add_version_flag(app);
+  bigha::cli_support::set_common_options(app);
   app.require_subcommand(1);
   app.footer(kExitStatusHelp);
   PlanArgs plan_args;

@@ -45,7 +45,7 @@ struct Args {
 
 void add_options(CLI::App& app, Args& a) {
   namespace cs = bigha::cli_support;
-  bigha::cli_support::add_version_flag(app);
+  bigha::cli_support::set_common_options(app);
   app.footer(kFooter);
   app.add_option("--config", a.config_path, "daemon configuration (protobuf text, docs/CONFIG.md)");
   app.add_option("--domain-id", a.domain_id, "DDS domain (default $BIGHA_DOMAIN_ID, else 0)")->check(cs::domain_id());

@@ -85,7 +85,7 @@ std::optional<int> parse_args(int argc, char** argv, Args& a) {
   std::string budgets, planners, bridges, near_meet, lcr, hysteresis;
   CLI::App app{"bigha-closed-loop: drives a simulated kinodynamic car through missions, replanning through bighad",
                "bigha-closed-loop"};
-  cs::add_version_flag(app);
+  cs::set_common_options(app);
   app.footer(kFooter);
   CLI::Option* missions = app.add_option("--missions", a.spec.missions, "missions per configuration (the first N of a file)")
                               ->check(cs::count("missions", 1))->capture_default_str();

@@ -25,7 +25,7 @@ int main(int argc, char** argv) {
   int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   bool fresh = false;
   CLI::App app{"bigha-experiments: reproduces the Bi-IGHA* paper's experiments (docs/RESULTS.md)", "bigha-experiments"};
-  cs::add_version_flag(app);
+  cs::set_common_options(app);
   app.require_subcommand(1);
   const std::string footer = std::string("The data folder defaults to ") + BIGHA_DEFAULT_DATA_DIR +
                              " (CMake cache variable BIGHA_DATA_DIR).\nExit status: 0 done, 1 a run or check failed, 2 usage.";

@@ -31,6 +31,8 @@ run 0 "configuration OK; 2 built-in map\(s\) built: city \(600 x 600 cells\) ter
 run 2 EMPTY "--log-level: 'loud' is not one of" -- "$BIGHAD" --log-level loud
 run 2 EMPTY "--domain-id: '300' is not a DDS domain id" -- "$BIGHAD" --domain-id 300
 run 2 EMPTY "not expected: --frobnicate" -- "$BIGHAD" --frobnicate
+# An option given twice takes its last value, as tests and scripts that append overrides expect.
+run 0 "configuration OK" "" -- "$BIGHAD" --domain-id 3 --domain-id 5 --check-config
 
 # A configuration whose built-in map file is missing: validate_config alone accepts it, the maps do not.
 "$BIGHAD" --print-default-config | grep -v '^builtin_maps' >"$TMP/base.pbtxt"

@@ -903,7 +903,7 @@ int main(int argc, char** argv) {
   if (const char* env = std::getenv("BIGHA_SOAK_BIGHAD"); env != nullptr && *env != '\0') o.bighad = env;
   namespace cs = bigha::cli_support;
   CLI::App app{"bigha-soak: one bighad under replanning clients, map updates, cancels and invalid requests", "bigha-soak"};
-  cs::add_version_flag(app);
+  cs::set_common_options(app);
   app.footer(kFooter);
   app.add_option("--duration", o.duration_s, "length of the load phase, seconds (hours by hand)")
       ->check(cs::positive("seconds"))->capture_default_str();

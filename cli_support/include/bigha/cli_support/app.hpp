@@ -15,8 +15,10 @@ namespace bigha::cli_support {
 // "0.1.0 (git 7e8e478abcd1)": the project version and the commit the binary was built from.
 std::string version_text();
 
-// Adds --version (printing `<name> <version_text()>`) to app.
-void add_version_flag(CLI::App& app);
+// What every program has: --version (printing `<name> <version_text()>`), and an option given twice
+// takes its last value (scripts and tests append overrides: `--domain-id 0 ... --domain-id 7`). Call it
+// before adding options and subcommands, which inherit it.
+void set_common_options(CLI::App& app);
 
 // Parses argv. Returns std::nullopt when the program should go on; otherwise the status to exit with:
 // 0 after --help or --version (printed on stdout), `usage_status` after a mistake, which is handed to
