@@ -36,7 +36,7 @@ target_link_libraries(bighad PRIVATE bigha_service bigha_cli_support)
 bigha_warnings(bighad)
 
 # The service benchmark (bench/service_bench.cpp): not a test; run it by hand.
-if(BIGHA_BUILD_BENCH)
+if(BIGHA_BUILD_BENCH AND BUILD_TESTING)
   add_executable(bigha_service_bench ${PROJECT_SOURCE_DIR}/bench/service_bench.cpp)
   target_link_libraries(bigha_service_bench PRIVATE bigha_client bigha_core bigha_cli_support)
   target_compile_definitions(bigha_service_bench PRIVATE BIGHA_BIGHAD_PATH="$<TARGET_FILE:bighad>")

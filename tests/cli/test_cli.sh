@@ -156,6 +156,11 @@ nopath = [json.loads(l) for l in open(sys.argv[2])]
 assert nopath[-1]["status"] == "no_path_in_budget" and nopath[-1]["best_cost"] is None, nopath[-1]
 PY
 then pass=$((pass + 1)); else echo "FAIL: event schema (offline) rc $usage_rc $input_rc $nopath_rc"; cat "$TMP/err"; failures=$((failures + 1)); fi
+# Strings are escaped: a file name that is not UTF-8 comes back as valid JSON with U+FFFD for the bad byte.
+"$BIGHA" plan --map "$TMP/$(printf 'bad\377name').map" --start 1,1,0 --goal 2,2,0 --json >"$TMP/ev_bytes" 2>"$TMP/err"
+if [ $? -eq 1 ] && [ ! -s "$TMP/err" ] && $VALIDATE "$TMP/ev_bytes:error" \
+   && /usr/bin/python3 -c 'import json,sys; e=json.loads(open(sys.argv[1], encoding="utf-8").read()); assert "bad\ufffdname" in e["message"], e' "$TMP/ev_bytes"
+then pass=$((pass + 1)); else echo "FAIL: non-UTF-8 text in an error event"; cat "$TMP/ev_bytes" "$TMP/err"; failures=$((failures + 1)); fi
 # Secure mode with an incomplete folder fails before joining any DDS domain (builds with the client).
 if ! "$BIGHA" status --help 2>&1 | grep -q "no DDS client"; then
   expect 4 "identity_ca.pem is missing" -- "$BIGHA" status --security "$TMP" --domain-id 232 --timeout 1
