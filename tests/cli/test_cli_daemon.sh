@@ -24,6 +24,14 @@ check "plan --daemon --json --json-path" 0 $?
 check "plan --daemon outside the map" 1 $?
 "$BIGHA" plan --daemon --map-id city --json --timeout 1 --domain-id 0 --security "$TMP" >"$TMP/ev_error"
 check "plan --daemon with a bad security folder" 4 $?
+# Options the wire request does not carry are refused before anything is sent, never dropped.
+for words in "--planner backward" "--variant hastar" "--levels 3" "--seed 5" "--schedule lockstep" "--max-expansions 0"; do
+  # shellcheck disable=SC2086
+  "$BIGHA" plan --daemon --map-id city $words --timeout 1 >"$TMP/out" 2>"$TMP/err"
+  rc=$?
+  if [ $rc -eq 2 ] && grep -q "^bigha: ${words%% *}" "$TMP/err"; then pass=$((pass + 1)); else
+    echo "FAIL: plan --daemon $words -> status $rc"; cat "$TMP/err"; failures=$((failures + 1)); fi
+done
 if $VALIDATE "$TMP/ev_status:daemon" "$TMP/ev_plan:status,solution,done" "$TMP/ev_rejected:done" "$TMP/ev_error:error" \
    && /usr/bin/python3 - "$TMP/ev_plan" "$TMP/ev_rejected" <<'PY'
 import json, sys
