@@ -94,6 +94,11 @@ void print_daemon_solution(const Solution& s, const std::string& model, bool jso
     return;
   }
   Json j = solution_event(as_plan_event(s), model, with_path);
+  // The wire's solution does not carry these (yet): leave them out rather than print zeros.
+  for (const char* key : {"depth", "depth_forward", "depth_backward", "depth_connection", "vertices_forward",
+                          "vertices_backward", "join_attempts", "join_successes"}) {
+    j.erase(key);
+  }
   j["path_states_planned"] = s.path_states_planned;
   j["request_id"] = s.request_id;
   j["daemon"] = s.daemon;

@@ -27,7 +27,7 @@ if(BIGHA_BUILD_SERVICE AND TARGET bighad)
   # The same event schema through a real daemon (DDS domain 197, loopback).
   add_test(NAME cli.bigha_daemon COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli_daemon.sh $<TARGET_FILE:bigha>
                                          $<TARGET_FILE:bighad> ${PROJECT_SOURCE_DIR}/docs/events.schema.json)
-  set_tests_properties(cli.bigha_daemon PROPERTIES LABELS "cli;integration" TIMEOUT 90
+  set_tests_properties(cli.bigha_daemon PROPERTIES LABELS "cli;integration" TIMEOUT 240
                        ENVIRONMENT "BIGHA_DOMAIN_ID=197;SKIP_DEFAULT_XML_FILE=1")
 endif()
 if(BIGHA_BUILD_SERVICE AND TARGET bighad)

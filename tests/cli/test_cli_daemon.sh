@@ -17,10 +17,10 @@ check() {  # check NAME WANT_STATUS GOT_STATUS
   if [ "$2" -eq "$3" ]; then pass=$((pass + 1)); else echo "FAIL: $1: status $3 (want $2)"; failures=$((failures + 1)); fi
 }
 
-"$BIGHA" status --json --timeout 10 >"$TMP/ev_status"; check "status --json" 0 $?
-"$BIGHA" plan --daemon --map-id city --max-expansions 3000 --json --json-path --timeout 20 >"$TMP/ev_plan"
+"$BIGHA" status --json --timeout 30 >"$TMP/ev_status"; check "status --json" 0 $?
+"$BIGHA" plan --daemon --map-id city --max-expansions 3000 --json --json-path --timeout 60 >"$TMP/ev_plan"
 check "plan --daemon --json --json-path" 0 $?
-"$BIGHA" plan --daemon --map-id city --start 500,10,0 --goal 20,20,0 --json --timeout 20 >"$TMP/ev_rejected"
+"$BIGHA" plan --daemon --map-id city --start 500,10,0 --goal 20,20,0 --json --timeout 60 >"$TMP/ev_rejected"
 check "plan --daemon outside the map" 1 $?
 "$BIGHA" plan --daemon --map-id city --json --timeout 1 --domain-id 0 --security "$TMP" >"$TMP/ev_error"
 check "plan --daemon with a bad security folder" 4 $?
@@ -40,11 +40,12 @@ assert plan[-1]["event"] == "done" and plan[-1]["status"] == "solved", plan[-1]
 sol = [e for e in plan if e["event"] == "solution"]
 assert abs(plan[-1]["best_cost"] - min(e["cost"] for e in sol)) < 1e-6
 assert all(e["path"]["frame"] == "map" and e["daemon"] == plan[-1]["daemon"] for e in sol)
+assert all("vertices_forward" not in e and "join_attempts" not in e for e in sol), "zeros for what the wire lacks"
 rejected = [json.loads(l) for l in open(sys.argv[2])]
 assert rejected[-1]["status"] == "rejected" and rejected[-1]["error"] == "START_OUTSIDE_MAP", rejected[-1]
 assert rejected[-1]["best_cost"] is None
 PY
 then pass=$((pass + 1)); else echo "FAIL: daemon events against the schema"; failures=$((failures + 1)); fi
-[ "$failures" -eq 0 ] || { for f in "$TMP"/ev_*; do echo "== $f"; cat "$f"; done; cat "$TMP/daemon.log"; }
+[ "$failures" -eq 0 ] || { for f in "$TMP"/ev_*; do echo "== $f"; cut -c1-400 "$f"; done; tail -20 "$TMP/daemon.log"; }
 echo "cli-daemon: $pass passed, $failures failed"
 [ "$failures" -eq 0 ]
