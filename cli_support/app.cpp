@@ -148,6 +148,11 @@ CLI::Validator list_of(const std::vector<std::string>& words) {
       "LIST");
 }
 
+CLI::Validator non_empty(const std::string& what) {
+  return CLI::Validator([what](std::string& s) -> std::string { return s.empty() ? "needs " + what : std::string(); },
+                        "not empty");
+}
+
 CLI::Validator domain_id() {
   return CLI::Validator(
       [](std::string& s) -> std::string {

@@ -195,6 +195,7 @@ int run_status(const StatusArgs& args) {
     return fail(json, kExitNoDaemon, "no bighad answered on DDS domain " + std::to_string(client.domain_id()) + ", pool '" +
                                          options.pool + "' within " + std::to_string(timeout_s) + " s");
   }
+  auto mb = [](uint64_t bytes) { return static_cast<double>(bytes) / (1024.0 * 1024.0); };
   for (const auto& d : daemons) {
     if (json) {
       Json j;
@@ -207,16 +208,26 @@ int run_status(const StatusArgs& args) {
       j["queued"] = d.queued_requests;
       j["requests_total"] = d.requests_total;
       j["expansions_per_s"] = d.expansions_per_s;
+      j["memory_budget_mb"] = mb(d.memory_budget_bytes);
+      j["memory_charged_mb"] = mb(d.memory_charged_bytes);
+      j["maps_charged_mb"] = mb(d.maps_charged_bytes);
+      j["samples_refused"] = d.samples_refused;
       j["maps"] = Json::array();
-      for (const auto& m : d.maps) j["maps"].push_back({{"id", m.id}, {"version", m.version}, {"width", m.width}, {"height", m.height}});
+      for (const auto& m : d.maps) {
+        j["maps"].push_back({{"id", m.id}, {"epoch", m.epoch}, {"version", m.version}, {"width", m.width},
+                             {"height", m.height}, {"owner", m.owner}});
+      }
       emit(j);
     } else {
       std::printf("%s (pool %s): up %.0f s, %u/%u slots busy, %u queued, %llu requests, %.0f expansions/s\n",
                   d.name.c_str(), d.pool.c_str(), d.uptime_s, d.active_requests, d.slots, d.queued_requests,
                   static_cast<unsigned long long>(d.requests_total), d.expansions_per_s);
+      std::printf("  memory %.0f of %.0f MB charged (maps %.0f MB); %llu samples refused, %llu solutions dropped\n",
+                  mb(d.memory_charged_bytes), mb(d.memory_budget_bytes), mb(d.maps_charged_bytes),
+                  static_cast<unsigned long long>(d.samples_refused), static_cast<unsigned long long>(d.solutions_dropped));
       for (const auto& m : d.maps) {
-        std::printf("  map %-16s version %-6llu %u x %u cells\n", m.id.c_str(), static_cast<unsigned long long>(m.version),
-                    m.width, m.height);
+        std::printf("  map %-16s epoch %u version %-6llu %u x %u cells, owner %s\n", m.id.c_str(), m.epoch,
+                    static_cast<unsigned long long>(m.version), m.width, m.height, m.owner.c_str());
       }
     }
   }
@@ -326,7 +337,8 @@ void add_daemon_commands(CLI::App& app, DaemonCommands& c) {
   pub->add_option("--pool", c.publish.pool, "daemon pool (default $BIGHA_POOL, else default)");
   pub->add_option("--timeout", c.publish.timeout_s, "seconds to wait for the daemons")->check(cs::positive("seconds"))
       ->capture_default_str();
-  pub->add_option("--security", c.publish.security_dir, "secure mode (DDS Security) with a map publisher's files");
+  pub->add_option("--security", c.publish.security_dir, "secure mode (DDS Security) with a map publisher's files")
+      ->check(cs::non_empty("a folder (the one with cert.pem, key.pem and the CAs)"));
   pub->add_flag("--json", c.publish.json, "errors as JSON events on stdout");
 
   CLI::App* st = c.status = app.add_subcommand("status", "show every live daemon of the pool: uptime, requests, maps");
@@ -336,7 +348,8 @@ void add_daemon_commands(CLI::App& app, DaemonCommands& c) {
   st->add_option("--timeout", c.status_args.timeout_s, "seconds to wait for answers")->check(cs::positive("seconds"))
       ->capture_default_str();
   st->add_flag("--json", c.status_args.json, "one JSON event per daemon (docs/EVENTS.md)");
-  st->add_option("--security", c.status_args.security_dir, "secure mode (DDS Security) with this participant's files");
+  st->add_option("--security", c.status_args.security_dir, "secure mode (DDS Security) with this participant's files")
+      ->check(cs::non_empty("a folder (the one with cert.pem, key.pem and the CAs)"));
 }
 
 bool daemon_command_json(const DaemonCommands& c) {

@@ -99,7 +99,8 @@ void add_plan_options(CLI::App& cmd, PlanArgs& a) {
       ->envname("BIGHA_DOMAIN_ID")->check(cs::domain_id());
   cmd.add_option("--timeout", a.timeout_s, "seconds to wait for the daemon")->check(cs::positive("seconds"))
       ->capture_default_str();
-  cmd.add_option("--security", a.security_dir, "secure mode (DDS Security) with this participant's files");
+  cmd.add_option("--security", a.security_dir, "secure mode (DDS Security) with this participant's files")
+      ->check(cs::non_empty("a folder (the one with cert.pem, key.pem and the CAs)"));
 }
 
 void finish_plan_args(PlanArgs& a) {

@@ -37,7 +37,7 @@ JsonObject header(const LoadedStudy& study, const SystemData& system, const Prob
       .add("lcr_scale", planner.lcr_volume_scale() > 0 ? planner.lcr_volume_scale() : 1.0)
       .add("lcr", scaled_lcr(*system.spec, planner))
       .add("fixed_level", planner.fixed_level())
-      .add("near_meet", planner.near_meet().empty() ? "exact" : planner.near_meet())
+      .add("near_meet", near_meet_label(planner))
       .add("budget_per_direction", study.study.max_expansions_per_direction())
       .add("edge_cost", system.spec->edge_cost());
   return j;
@@ -81,7 +81,12 @@ std::string igha(const LoadedStudy& study, const SystemData& system, const Probl
                          static_cast<double>(e.vertices_backward)});
   });
   int64_t valid = 0;
-  for (const auto& v : r.validations) valid += v.ok;
+  std::string first_invalid;  // which emitted path failed first, and why, to diagnose it from the line
+  for (std::size_t k = 0; k < r.validations.size(); ++k) {
+    const auto& v = r.validations[k];
+    valid += v.ok;
+    if (!v.ok && first_invalid.empty()) first_invalid = "solution " + std::to_string(k) + ": " + v.message;
+  }
   const double inf = std::numeric_limits<double>::infinity();
   JsonObject j = header(study, system, row, planner);
   j.add("status", std::string(to_string(r.status)))
@@ -97,6 +102,7 @@ std::string igha(const LoadedStudy& study, const SystemData& system, const Probl
       .add("levels_b", r.expansions_per_level_backward)
       .add("valid_solutions", valid)
       .add("invalid_solutions", static_cast<int64_t>(r.validations.size()) - valid)
+      .add("first_invalid", first_invalid)
       .add("join_attempts", r.joins.attempts)
       .add("join_successes", r.joins.successes)
       .add("solutions", solutions)

@@ -10,6 +10,8 @@ namespace {
 
 using namespace bigha;
 
+service::ReplyRoute route() { return {"request-7", "subject:CN=planner", "guid:0102030405060708090a0b0c", {}}; }
+
 PlanSolutionEvent path_of(std::size_t n) {
   PlanSolutionEvent e;
   e.cost = 12.5;
@@ -21,14 +23,14 @@ PlanSolutionEvent path_of(std::size_t n) {
 }
 
 TEST(WireConvert, LongPathsAreThinnedAndSaySo) {
-  const wire::PlanSolution s = service::to_wire_solution("d", "r", "c", 0, 3, path_of(101), 11);
+  const wire::PlanSolution s = service::to_wire_solution("d", route(), 0, 3, path_of(101), 11);
   ASSERT_EQ(s.path().size(), 11u);
   EXPECT_EQ(s.path_states_planned(), 101u);
   EXPECT_EQ(s.path().front().state()[0], 0.0);
   EXPECT_EQ(s.path().back().state()[0], 100.0);
   EXPECT_EQ(s.path()[5].state()[0], 50.0) << "evenly thinned";
   EXPECT_DOUBLE_EQ(s.path()[5].time_s(), 2.5);
-  EXPECT_EQ(s.client_id(), "c");
+  EXPECT_EQ(s.requester(), "guid:0102030405060708090a0b0c") << "answers name the requesting participant";
   EXPECT_EQ(s.map_version(), 3u);
 }
 
@@ -36,7 +38,7 @@ TEST(WireConvert, ShortPathsAreSentWhole) {
   PlanSolutionEvent e = path_of(7);
   e.executable = false;
   e.pieces = {{PieceKind::kEdge, 3, 0, 2, 5.0}, {PieceKind::kBridge, -1, 2, 4, 1.5}, {PieceKind::kConnection, -1, 4, 6, 6.0}};
-  const wire::PlanSolution s = service::to_wire_solution("d", "r", "c", 0, 3, e, 11);
+  const wire::PlanSolution s = service::to_wire_solution("d", route(), 0, 3, e, 11);
   ASSERT_EQ(s.path().size(), 7u);
   EXPECT_EQ(s.path_states_planned(), 7u);
   for (std::size_t i = 0; i < 7; ++i) EXPECT_EQ(s.path()[i].state()[0], static_cast<double>(i));
@@ -54,7 +56,7 @@ TEST(WireConvert, ShortPathsAreSentWhole) {
 TEST(WireConvert, ThinnedPathsCarryNoPieces) {
   PlanSolutionEvent e = path_of(101);
   e.pieces = {{PieceKind::kEdge, 0, 0, 100, 1.0}};
-  EXPECT_TRUE(service::to_wire_solution("d", "r", "c", 0, 3, e, 11).pieces().empty());
+  EXPECT_TRUE(service::to_wire_solution("d", route(), 0, 3, e, 11).pieces().empty());
 }
 
 TEST(WireConvert, MapUpdatesKeepOriginCellOrderAndUnknownCells) {
@@ -70,7 +72,7 @@ TEST(WireConvert, MapUpdatesKeepOriginCellOrderAndUnknownCells) {
   m.traversability({255, 0, 255, 255, 255, 0});  // row 0 (south) first
   m.unknown({0, 0, 0, 1, 0, 0});
   m.allow_unknown(true);
-  const service::MapUpdateData u = service::to_map_update(std::move(m));
+  const service::MapUpdateData u = service::to_map_update(std::move(m), "guid:mapper");
   EXPECT_DOUBLE_EQ(u.grid.origin_x_m, -2.0);
   EXPECT_DOUBLE_EQ(u.grid.origin_y_m, -1.0);
   EXPECT_FALSE(u.grid.is_free_point(-2.0 + 0.06, -1.0 + 0.01));  // southern row, column 1
@@ -78,6 +80,18 @@ TEST(WireConvert, MapUpdatesKeepOriginCellOrderAndUnknownCells) {
   EXPECT_TRUE(u.grid.allow_unknown);
   const MapSnapshotPtr snapshot = MapSnapshot::build(u.grid);
   EXPECT_TRUE(snapshot->grid.is_free_cell(0, 1)) << "allowed unknown cells are drivable";
+}
+
+TEST(WireConvert, MessagesAreCutToTheWireBoundAtACharacter) {
+  service::StatusEvent e;
+  e.route = route();
+  e.message.assign(BIGHA_MAX_MESSAGE_LENGTH - 2, 'x');
+  e.message += "\u00e9\u00e9";  // 4 bytes of UTF-8 past the bound
+  const wire::PlanStatus s = service::to_wire_status("d", e);
+  const std::string m = s.message().to_string();
+  EXPECT_LE(m.size(), BIGHA_MAX_MESSAGE_LENGTH);
+  EXPECT_TRUE(m.ends_with("...")) << m;
+  EXPECT_NE(static_cast<unsigned char>(m[m.size() - 4]), 0xC3) << "not cut inside a two-byte character";
 }
 
 }  // namespace

@@ -233,7 +233,7 @@ class Tracker {
   }
   void on_status(const wire::PlanStatus& s, Clock::time_point now) {
     std::lock_guard lock(mutex_);
-    auto it = tracks_.find(s.request_id());
+    auto it = tracks_.find(s.request_id().to_string());
     if (it == tracks_.end()) {
       ++unknown_;
       return;
@@ -255,7 +255,7 @@ class Tracker {
   }
   void on_solution(const wire::PlanSolution& s, Clock::time_point now) {
     std::lock_guard lock(mutex_);
-    auto it = tracks_.find(s.request_id());
+    auto it = tracks_.find(s.request_id().to_string());
     if (it == tracks_.end()) {
       ++unknown_;
       return;
@@ -417,8 +417,9 @@ class Monitor {
         [this](const wire::PlanStatus& s) { tracker_.on_status(s, Clock::now()); });
     solution_listener_ = std::make_unique<TakeAll<wire::PlanSolution>>([this](const wire::PlanSolution& s) {
       tracker_.on_solution(s, Clock::now());
-      if (auto problem = tracker_.problem_of(s.request_id())) {
-        checker_.submit(s.map_version(), as_plan_event(client_detail::from_wire(s)), std::move(*problem), s.request_id());
+      if (auto problem = tracker_.problem_of(s.request_id().to_string())) {
+        checker_.submit(s.map_version(), as_plan_event(client_detail::from_wire(s)), std::move(*problem),
+                        s.request_id().to_string());
       }
     });
     daemon_listener_ = std::make_unique<TakeAll<wire::DaemonStatus>>([this](const wire::DaemonStatus& s) {

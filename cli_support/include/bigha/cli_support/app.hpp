@@ -41,6 +41,8 @@ CLI::Validator number_list(std::size_t min_values, std::size_t max_values, const
 CLI::Validator one_of(const std::vector<std::string>& words);
 // A comma-separated list of at least one of the listed words.
 CLI::Validator list_of(const std::vector<std::string>& words);
+// Any text but the empty one (an empty --security would silently mean plain mode); `what` says what is needed.
+CLI::Validator non_empty(const std::string& what);
 // A DDS domain id, 0..232.
 CLI::Validator domain_id();
 
