@@ -36,13 +36,13 @@ target_link_libraries(bigha_service PUBLIC bigha_core bigha_idl bigha_config_pro
 bigha_warnings(bigha_service)
 
 add_executable(bighad bighad_main.cpp)
-target_link_libraries(bighad PRIVATE bigha_service)
+target_link_libraries(bighad PRIVATE bigha_service bigha_cli_support)
 bigha_warnings(bighad)
 
 # The service benchmark (bench/service_bench.cpp): not a test; run it by hand.
-if(BIGHA_BUILD_BENCH)
+if(BIGHA_BUILD_BENCH AND BUILD_TESTING)
   add_executable(bigha_service_bench ${PROJECT_SOURCE_DIR}/bench/service_bench.cpp)
-  target_link_libraries(bigha_service_bench PRIVATE bigha_client bigha_core)
+  target_link_libraries(bigha_service_bench PRIVATE bigha_client bigha_core bigha_cli_support)
   target_compile_definitions(bigha_service_bench PRIVATE BIGHA_BIGHAD_PATH="$<TARGET_FILE:bighad>")
   add_dependencies(bigha_service_bench bighad)
   bigha_warnings(bigha_service_bench)

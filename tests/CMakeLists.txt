@@ -22,5 +22,28 @@ if(BIGHA_BUILD_SERVICE)
 endif()
 
 # The command line, end to end (real maps, embedded default, bad input).
-add_test(NAME cli.bigha COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.sh $<TARGET_FILE:bigha> ${BIGHA_DATA_DIR})
+add_test(NAME cli.bigha COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.sh $<TARGET_FILE:bigha> ${BIGHA_DATA_DIR}
+                                 ${PROJECT_SOURCE_DIR}/docs/events.schema.json)
 set_tests_properties(cli.bigha PROPERTIES LABELS "core;cli" TIMEOUT 120)
+if(BIGHA_BUILD_SERVICE AND TARGET bighad)
+  # The same event schema through a real daemon (DDS domain 197, loopback).
+  add_test(NAME cli.bigha_daemon COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli_daemon.sh $<TARGET_FILE:bigha>
+                                         $<TARGET_FILE:bighad> ${PROJECT_SOURCE_DIR}/docs/events.schema.json)
+  set_tests_properties(cli.bigha_daemon PROPERTIES LABELS "cli;integration" TIMEOUT 240
+                       ENVIRONMENT "BIGHA_DOMAIN_ID=197;SKIP_DEFAULT_XML_FILE=1")
+endif()
+if(BIGHA_BUILD_SERVICE AND TARGET bighad)
+  # bighad's command line and --check-config (no DDS: nothing joins a domain).
+  add_test(NAME cli.bighad COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_bighad.sh $<TARGET_FILE:bighad>)
+  set_tests_properties(cli.bighad PROPERTIES LABELS "cli" TIMEOUT 60)
+endif()
+
+# The installed package and examples/ built against it from a separate CMake project (DDS domain 198).
+add_test(NAME install.examples COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/test_install_examples.sh ${CMAKE_COMMAND}
+                                       ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(install.examples PROPERTIES LABELS "install" TIMEOUT 300
+                     ENVIRONMENT "BIGHA_DOMAIN_ID=198;SKIP_DEFAULT_XML_FILE=1")
+
+# The generated reference pages (docs/CLIENT_API.md, docs/CONFIG.md) match their sources.
+add_test(NAME docs.current COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/gen_docs.py --check)
+set_tests_properties(docs.current PROPERTIES LABELS "docs" TIMEOUT 30)

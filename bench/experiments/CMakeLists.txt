@@ -9,12 +9,14 @@ target_link_libraries(bigha_experiments_proto PUBLIC protobuf::libprotobuf)
 
 # JSON lines, progress / durations and the machine's description; also used by bench/closed_loop.
 add_library(bigha_bench_support STATIC json_line.cpp machine_info.cpp progress.cpp problem_file.cpp)
+target_link_libraries(bigha_bench_support PUBLIC nlohmann_json::nlohmann_json)
 bigha_warnings(bigha_bench_support)
 
 add_executable(bigha-experiments
   main.cpp study_loader.cpp study_data.cpp results_file.cpp
   run_one.cpp run_command.cpp sample_command.cpp)
-target_link_libraries(bigha-experiments PRIVATE bigha_core bigha_experiments_proto bigha_bench_support Threads::Threads)
+target_link_libraries(bigha-experiments PRIVATE bigha_core bigha_experiments_proto bigha_bench_support bigha_cli_support
+                                                Threads::Threads)
 target_compile_definitions(bigha-experiments PRIVATE
   BIGHA_DEFAULT_DATA_DIR="${BIGHA_DATA_DIR}" BIGHA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 if(TARGET bigha_sst)
