@@ -227,7 +227,8 @@ int run_status(const StatusArgs& args) {
                   static_cast<unsigned long long>(d.samples_refused), static_cast<unsigned long long>(d.solutions_dropped));
       for (const auto& m : d.maps) {
         std::printf("  map %-16s epoch %u version %-6llu %u x %u cells, owner %s\n", m.id.c_str(), m.epoch,
-                    static_cast<unsigned long long>(m.version), m.width, m.height, m.owner.c_str());
+                    static_cast<unsigned long long>(m.version), m.width, m.height,
+                    m.owner.empty() ? "none (its publisher left; the next publisher may claim it)" : m.owner.c_str());
       }
     }
   }
