@@ -3,6 +3,7 @@
 // "not newer") while wait_for_map_version still returned true. Now a map id belongs to its first
 // publisher, built-in maps are read-only, versions only advance within an epoch (patches one by
 // one), and a publisher waits for its own version.
+#include <functional>
 #include <gtest/gtest.h>
 
 #include <thread>
@@ -44,18 +45,41 @@ TEST(HostileMaps, MapsCannotBeTakenOverOrFrozen) {
   freeze.version = UINT64_MAX;
   freeze.epoch = 9;
   attacker.send(wire::kMapUpdateTopic, freeze.encode());
-  // Edge values on a map of its own: version 0, then a start, then a jump and an older epoch.
+  // Edge values on a map of its own: version 0, then a start, then a jump and an older epoch. The map
+  // update topic keeps the last sample per map id (a state topic), so samples written back to back to
+  // one id may replace each other before the daemon takes them (seen: only the last of the four
+  // arrived): each one waits for its outcome before the next is sent.
+  const std::string a = attacker.identity();
+  auto seen_within_10s = [&](const std::function<bool(const DaemonInfo&)>& outcome) {
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+    while (std::chrono::steady_clock::now() < until) {
+      if (outcome(fresh_status(mapper, "maps"))) return true;
+    }
+    return false;
+  };
+  auto rejected = [&](const std::string& why) {
+    return seen_within_10s([&](const DaemonInfo& d) { return lists_map_rejection(d, "own", why, a); });
+  };
   RawMap own = take;
   own.map_id = "own";
   own.version = 0;
   attacker.send(wire::kMapUpdateTopic, own.encode());
+  EXPECT_TRUE(rejected("versions start at 1"));
   own.version = UINT64_MAX - 1;
   attacker.send(wire::kMapUpdateTopic, own.encode());
+  EXPECT_TRUE(seen_within_10s([](const DaemonInfo& d) {
+    for (const auto& m : d.maps) {
+      if (m.id == "own") return m.version == UINT64_MAX - 1;
+    }
+    return false;
+  }));
   own.version = 5;
   attacker.send(wire::kMapUpdateTopic, own.encode());
+  EXPECT_TRUE(rejected("is older than the version"));
   own.epoch = 0;
   own.version = UINT64_MAX;
   attacker.send(wire::kMapUpdateTopic, own.encode());
+  EXPECT_TRUE(rejected("epoch 0 is older than the epoch 1"));
 
   // The owner goes on, one version at a time, and waits for exactly its version.
   const uint64_t v2 = mapper.publish_map("yard", open_map(40));
@@ -67,7 +91,6 @@ TEST(HostileMaps, MapsCannotBeTakenOverOrFrozen) {
   EXPECT_FALSE(mapper.wait_for_map_version("yard", 4, 1.5, &why)) << "version 4 was never sent";
 
   const DaemonInfo seen = fresh_status(mapper, "maps");
-  const std::string a = attacker.identity();
   EXPECT_TRUE(lists_map_rejection(seen, "yard", "belongs to " + mapper.identity(), a));
   EXPECT_TRUE(lists_map_rejection(seen, "city", "read-only", a));
   EXPECT_TRUE(lists_map_rejection(seen, "own", "versions start at 1", a));
