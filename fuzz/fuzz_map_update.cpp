@@ -80,7 +80,9 @@ wire::MapUpdate fuzzed_update(FuzzedDataProvider& in) {
   wire::MapUpdate m;
   const std::string ids[] = {"a", "b", "c", "d", ""};
   std::string id = in.ConsumeBool() ? ids[in.ConsumeIntegralInRange<std::size_t>(0, std::size(ids) - 1)] : in.ConsumeRandomLengthString(40);
-  if (id == kSentinel) id += "x";  // the sentinel's id stays the harness's own
+  // The sentinel's id stays the harness's own, also where a NUL ends the fuzzed id early (the wire's
+  // strings stop at the first NUL: "fuzz-sentinel\0..." was installed as the sentinel's id).
+  if (std::string(id.c_str()) == kSentinel) id = "x" + id;
   m.map_id(id);
   m.epoch(in.ConsumeIntegralInRange<uint32_t>(0, 3));
   m.version(pick_u64(in));
