@@ -17,6 +17,9 @@
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/dds/log/Log.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/publisher/qos/PublisherQos.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 
@@ -93,10 +96,52 @@ void add_security_properties(dds::DomainParticipantQos& qos, const fs::path& dir
 
 }  // namespace
 
+namespace {
+void empty_and_delete(dds::DomainParticipant* participant, dds::Publisher* publisher) {
+  std::vector<dds::DataWriter*> writers;
+  publisher->get_datawriters(writers);
+  for (dds::DataWriter* w : writers) {
+    size_t removed = 0;
+    w->clear_history(&removed);
+    publisher->delete_datawriter(w);
+  }
+  participant->delete_publisher(publisher);
+}
+}  // namespace
+
+void ParticipantDeleter::track(dds::Publisher* publisher) const {
+  std::lock_guard lock(publishers_->mutex);
+  publishers_->list.push_back(publisher);
+}
+
+void ParticipantDeleter::untrack(dds::Publisher* publisher) const {
+  std::lock_guard lock(publishers_->mutex);
+  auto& l = publishers_->list;
+  l.erase(std::remove(l.begin(), l.end(), publisher), l.end());
+}
+
 void ParticipantDeleter::operator()(dds::DomainParticipant* participant) const {
   if (participant == nullptr) return;
+  std::vector<dds::Publisher*> publishers;
+  {
+    std::lock_guard lock(publishers_->mutex);
+    publishers.swap(publishers_->list);
+  }
+  for (dds::Publisher* p : publishers) empty_and_delete(participant, p);
   participant->delete_contained_entities();
   dds::DomainParticipantFactory::get_instance()->delete_participant(participant);
+}
+
+dds::Publisher* create_publisher(const ParticipantPtr& participant, const dds::PublisherQos& qos) {
+  dds::Publisher* publisher = participant->create_publisher(qos);
+  if (publisher != nullptr) participant.get_deleter().track(publisher);
+  return publisher;
+}
+
+void delete_publisher(const ParticipantPtr& participant, dds::Publisher* publisher) {
+  if (!participant || publisher == nullptr) return;
+  participant.get_deleter().untrack(publisher);
+  empty_and_delete(participant.get(), publisher);
 }
 
 ParticipantPtr create_participant(const ParticipantConfig& config) {

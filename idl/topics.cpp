@@ -45,7 +45,8 @@ namespace {
 // blocked 100 ms each and the other readers got 257 of 2000 samples; KEEP_LAST: no block, all 2000).
 // The depth bounds the writer's memory with such a reader and must cover everything written to the
 // healthy readers within one acknowledgement round trip (heartbeats every 100 ms).
-// The clients' requests, cancels and maps are KEEP_ALL (bounded): a daemon takes its samples at once.
+// The clients' request and cancel writers are KEEP_ALL (bounded): a daemon takes its samples at once;
+// the daemon's readers of them are KEEP_LAST (reader_side says why).
 struct TopicQos {
   bool transient_local = false;
   bool keep_all = false;
@@ -77,8 +78,16 @@ TopicQos writer_side(TopicKind kind, bool per_identity) {
 
 TopicQos reader_side(TopicKind kind) {
   switch (kind) {
-    case TopicKind::kPlanRequest: return {false, true, 0, 4096};
-    case TopicKind::kPlanCancel: return {false, true, 0, 1024};
+    // The daemon's intake is KEEP_LAST, not KEEP_ALL: a reliable reader holds the samples that
+    // arrive after a missing one (lost on a full shared-memory port) until the writer repairs the
+    // gap, and a KEEP_ALL history that those samples fill refuses the repair itself, for ever. Three
+    // flooding peers (tests/security/test_id_flood.cpp) wedged the daemon's request and cancel
+    // readers that way: no request of anyone was taken again, the victim's timed out, the daemon's
+    // transport threads spun on the refused resends. A keep-last history makes room by dropping its
+    // oldest sample, so a flood can cost its own samples, never the intake; the depth still takes a
+    // burst of 1,000 requests that the daemon then refuses or serves.
+    case TopicKind::kPlanRequest: return {false, false, 4096, 0};
+    case TopicKind::kPlanCancel: return {false, false, 1024, 0};
     case TopicKind::kMapUpdate: return {true, false, 1, 0};
     case TopicKind::kPlanSolution: return {false, true, 0, 256};
     case TopicKind::kPlanStatus: return {false, true, 0, 4096};

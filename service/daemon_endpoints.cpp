@@ -164,7 +164,7 @@ DaemonEndpoints::DaemonEndpoints(EndpointsConfig config, EndpointsCallbacks call
     return qos;
   };
   const std::string pool = wire::pool_partition(config_.pool);
-  impl_->pool_publisher = p->create_publisher(partitioned(dds::PUBLISHER_QOS_DEFAULT, pool));
+  impl_->pool_publisher = wire::create_publisher(impl_->participant, partitioned(dds::PUBLISHER_QOS_DEFAULT, pool));
   impl_->pool_subscriber = p->create_subscriber(partitioned(dds::SUBSCRIBER_QOS_DEFAULT, pool));
   impl_->identity_subscriber =
       secure() ? p->create_subscriber(partitioned(dds::SUBSCRIBER_QOS_DEFAULT, wire::identity_partitions_pattern(config_.pool)))
@@ -232,7 +232,7 @@ DaemonEndpoints::ReplyPair* DaemonEndpoints::pair_for(const ReplyRoute& route) {
   auto pair = std::make_unique<ReplyPair>();
   dds::PublisherQos qos = dds::PUBLISHER_QOS_DEFAULT;
   qos.partition().push_back(wire::identity_partition(config_.pool, subject).c_str());
-  pair->publisher = impl_->participant->create_publisher(qos);
+  pair->publisher = wire::create_publisher(impl_->participant, qos);
   if (pair->publisher == nullptr) return nullptr;
   pair->status_listener = std::make_unique<wire::MatchingWriterListener>(impl_->callbacks.on_match_change);
   pair->solution_listener = std::make_unique<wire::MatchingWriterListener>(impl_->callbacks.on_match_change);
@@ -242,8 +242,7 @@ DaemonEndpoints::ReplyPair* DaemonEndpoints::pair_for(const ReplyRoute& route) {
                                                       wire::writer_qos(wire::TopicKind::kPlanSolution, true),
                                                       pair->solution_listener.get(), dds::StatusMask::publication_matched());
   if (!pair->status || !pair->solution) {
-    pair->publisher->delete_contained_entities();
-    impl_->participant->delete_publisher(pair->publisher);
+    wire::delete_publisher(impl_->participant, pair->publisher);
     return nullptr;
   }
   spdlog::info("answer writers for {} made ({} identities)", route.identity, impl_->pairs.size() + 1);
@@ -265,8 +264,7 @@ void DaemonEndpoints::release_identity(const std::string& identity) {
     pair = std::move(it->second);
     impl_->pairs.erase(it);
   }
-  pair->publisher->delete_contained_entities();
-  if (impl_->participant) impl_->participant->delete_publisher(pair->publisher);
+  wire::delete_publisher(impl_->participant, pair->publisher);
   spdlog::info("answer writers for {} deleted: no participant of it is left", identity);
 }
 

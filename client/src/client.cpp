@@ -235,7 +235,7 @@ struct Client::Impl {
                                                      : wire::identity_partition(options.pool, security_subject);
     dds::PublisherQos pub_qos = dds::PUBLISHER_QOS_DEFAULT;
     pub_qos.partition().push_back(own.c_str());
-    publisher = participant->create_publisher(pub_qos);
+    publisher = wire::create_publisher(participant, pub_qos);
     dds::SubscriberQos sub_qos = dds::SUBSCRIBER_QOS_DEFAULT;
     sub_qos.partition().push_back(own.c_str());
     subscriber = participant->create_subscriber(sub_qos);

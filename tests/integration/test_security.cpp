@@ -115,7 +115,7 @@ class RequestInjector {
     // Secure mode: the partition of its certificate's subject, as a client's (topics.hpp).
     pub_qos.partition().push_back(security_dir.empty() ? wire::pool_partition(wire::kDefaultPool).c_str()
                                                        : wire::identity_partition(wire::kDefaultPool, wire::security_subject(security_dir)).c_str());
-    dds::Publisher* publisher = participant_->create_publisher(pub_qos);
+    dds::Publisher* publisher = wire::create_publisher(participant_, pub_qos);
     writer_ = publisher->create_datawriter(topic, wire::writer_qos(wire::TopicKind::kPlanRequest));
     if (writer_ == nullptr) throw std::runtime_error("the injector cannot write plan requests");
   }

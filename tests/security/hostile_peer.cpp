@@ -242,7 +242,7 @@ HostilePeer::HostilePeer(int domain, const std::string& name, const std::string&
   const std::string p = partition.empty() ? wire::pool_partition(wire::kDefaultPool) : partition;
   dds::PublisherQos pq = dds::PUBLISHER_QOS_DEFAULT;
   pq.partition().push_back(p.c_str());
-  impl_->publisher = impl_->participant->create_publisher(pq);
+  impl_->publisher = wire::create_publisher(impl_->participant, pq);
   dds::SubscriberQos sq = dds::SUBSCRIBER_QOS_DEFAULT;
   sq.partition().push_back(p.c_str());
   impl_->subscriber = impl_->participant->create_subscriber(sq);

@@ -75,12 +75,15 @@ TEST(HostileFlood, DistinctIdsKeepTheDaemonWithinItsBudget) {
   EXPECT_EQ(daemon.terminate(), 0);
 }
 
-// KNOWN DEFECT (open, issue 12's note): right after the flood, the victim's next request is sometimes
-// never answered: in 1 of 4 runs alone (the flood test failed in 3 of 4 full-suite runs on 2026-12-18,
-// once by a 90 s time-out) the daemon logged nothing of it for
-// 28 s after its last flood answer, then stopped normally on SIGTERM. Disabled so that CI does not
-// flake; run it with --gtest_also_run_disabled_tests --gtest_repeat=4 to reproduce.
-TEST(HostileFlood, DISABLED_TheVictimIsServedRightAfterTheFlood) {
+// Right after the flood the victim is served at once. This test found two hangs (2 runs in 18 on a
+// loaded host; 3 in 4 in full-suite runs on 2026-12-18):
+// - a flood peer leaving with unacknowledged samples hung in Fast DDS 2.9.1's writer destructor (the
+//   periodic heartbeat looping over released samples), so the victim's next request was never sent;
+//   wire::delete_publisher() (participant.hpp) empties each writer's history before deleting it;
+// - the daemon's KEEP_ALL request and cancel readers filled with samples waiting behind a lost one
+//   and then refused its repair for ever: nobody's request was taken again; they are KEEP_LAST now
+//   (idl/topics.cpp, reader_side).
+TEST(HostileFlood, TheVictimIsServedRightAfterTheFlood) {
   itest::DaemonProcess daemon(daemon_config("flood", 2, 8, "max_memory_mb: " + std::to_string(kBudgetMb)));
   Client victim(itest::test_client_options());
   ASSERT_TRUE(itest::wait_for_daemon(victim, "flood", 30));

@@ -5,11 +5,15 @@
 // directory it is a DDS Security participant (secure mode): authenticated, access-controlled, encrypted.
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <string>
+#include <vector>
 
 namespace eprosima::fastdds::dds {
 class DomainParticipant;
 class DomainParticipantListener;
+class Publisher;
+class PublisherQos;
 }
 
 namespace bigha::wire {
@@ -44,11 +48,34 @@ void check_lease_s(double lease_s, const std::string& what);
 inline constexpr const char* kSecurityFiles[] = {"identity_ca.pem", "permissions_ca.pem", "governance.p7s",
                                                  "permissions.p7s", "cert.pem", "key.pem"};
 
-// Deletes the participant and everything it created.
-struct ParticipantDeleter {
+// Deletes the participant and everything it created; the publishers made with create_publisher()
+// first, through delete_publisher().
+class ParticipantDeleter {
+ public:
   void operator()(eprosima::fastdds::dds::DomainParticipant* participant) const;
+  // The publishers create_publisher() made and delete_publisher() has not deleted yet.
+  void track(eprosima::fastdds::dds::Publisher* publisher) const;
+  void untrack(eprosima::fastdds::dds::Publisher* publisher) const;
+
+ private:
+  struct Publishers {
+    std::mutex mutex;
+    std::vector<eprosima::fastdds::dds::Publisher*> list;
+  };
+  std::shared_ptr<Publishers> publishers_ = std::make_shared<Publishers>();
 };
 using ParticipantPtr = std::unique_ptr<eprosima::fastdds::dds::DomainParticipant, ParticipantDeleter>;
+
+// Every publisher of bigha is made and deleted through these two. delete_publisher() empties each
+// writer's history (DataWriter::clear_history) before deleting the writer: Fast DDS 2.9.1's
+// ~StatefulWriter releases the samples still in the history one by one while the writer's periodic
+// heartbeat can still fire, and a heartbeat that meets a released sample (its sequence number reset)
+// loops forever in StatefulWriter::add_gaps_for_holes_in_history_ holding the writer's lock, so the
+// deleting thread, and the process, hang (seen in the id-flood test: a hostile peer leaving with
+// unacknowledged samples). With an empty history the heartbeat has no sample to meet.
+eprosima::fastdds::dds::Publisher* create_publisher(const ParticipantPtr& participant,
+                                                   const eprosima::fastdds::dds::PublisherQos& qos);
+void delete_publisher(const ParticipantPtr& participant, eprosima::fastdds::dds::Publisher* publisher);
 
 // Throws std::runtime_error with a message naming the domain id when Fast DDS refuses. In secure mode
 // it first checks that the six files are readable (the message names the first that is not), and when
