@@ -16,3 +16,5 @@ foreach(src ${BIGHA_SERVICE_UNIT_TESTS})
   string(REPLACE "test_" "" short ${name})
   add_dependencies(bigha_service_tests bigha_service_test_${short})
 endforeach()
+# The fuzz seed corpus it checks lives in the source tree.
+target_compile_definitions(bigha_service_test_fuzz_seeds PRIVATE BIGHA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
