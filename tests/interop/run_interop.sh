@@ -17,19 +17,8 @@ BIGHAD=$1 CLIENT=$2 LONG_KEY=$3 PROBLEM=$4 DOMAIN=$5 PLANS=${6:-20}
 ip link set lo up
 WORK=$(mktemp -d /tmp/bigha_interop_XXXXXX)
 trap 'kill "$DAEMON" 2>/dev/null || true; rm -rf "$WORK"' EXIT
-# Cyclone on loopback only, finding the Fast DDS participants by unicast (loopback has no multicast).
-export CYCLONEDDS_URI='<CycloneDDS><Domain Id="any"><General><Interfaces><NetworkInterface name="lo"/></Interfaces><AllowMulticast>false</AllowMulticast></General><Discovery><ParticipantIndex>auto</ParticipantIndex><Peers><Peer Address="127.0.0.1"/></Peers></Discovery></Domain></CycloneDDS>'
-export SKIP_DEFAULT_XML_FILE=1
-cat >"$WORK/bighad.pbtxt" <<CONFIG
-name: "interop" pool: "default" slots: 2 queue_bound: 128
-limits { max_map_cells: 4194304 max_maps: 8 max_path_states: 20000 max_expansions: 1000000 max_deadline_ms: 30000
-         max_id_length: 64 max_requests_per_s_per_client: 200 max_request_burst_per_client: 200 max_queued_per_client: 200 }
-defaults { max_expansions_per_direction: 20000 deadline_ms: 10000 }
-builtin_maps { id: "city" generated: "city" resolution_m: 0.1 seed: 7 }
-status_period_s: 0.5 log_level: "info"
-CONFIG
-"$BIGHAD" --config "$WORK/bighad.pbtxt" --domain-id "$DOMAIN" >"$WORK/bighad.log" 2>&1 &
-DAEMON=$!
+. "$(dirname "$0")/interop_env.sh"
+start_interop_daemon "$BIGHAD" "$WORK" "$DOMAIN" 1000000 30000
 read -r SX SY ST GX GY GT < <("$PROBLEM")
 fail() { echo "FAIL: $*"; echo "---- bighad log ----"; tail -40 "$WORK/bighad.log"; exit 1; }
 
