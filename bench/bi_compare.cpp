@@ -134,7 +134,7 @@ int main(int argc, char** argv) {
     const auto accepted = [&](const std::vector<double>& s) {
       PlanProblem p = proto;
       p.start = p.goal = s;
-      return validate_problem(*map, p, PlanOptions{}).empty();
+      return validate_problem(*map, p, PlanOptions{}).ok();
     };
     const auto problems = bench::sample_problems(map, model, count, seed, min_distance, Footprint{}, accepted);
     for (const auto& sp : problems) {

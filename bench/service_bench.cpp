@@ -91,6 +91,7 @@ void stop_daemon(pid_t pid) {
 PlanRequest demo_request(uint64_t expansions) {
   const DemoProblem demo = city_demo_problem(7);
   PlanRequest r;
+  r.daemon_schedule = true;  // the daemon's choice (threads), as the figures were measured
   r.map_id = "city";
   r.problem.model = "kinematic_car";
   r.problem.start = demo.start;

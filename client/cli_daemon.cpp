@@ -106,24 +106,6 @@ void print_daemon_solution(const Solution& s, const std::string& model, bool jso
   emit(j);
 }
 
-// The options the wire request does not carry yet: refused here, so that none is silently dropped
-// (the daemon would plan Bi-IGHA* with its own defaults instead). Empty when every option given can be honoured.
-std::string option_the_daemon_cannot_honour(const PlanArgs& a) {
-  const PlanOptions defaults;
-  const PlanOptions& o = a.options;
-  const std::string offline = "; plan without --daemon for it";
-  if (o.planner == PlannerKind::kBackward) return "--planner backward: the daemon plans forward or bi only" + offline;
-  if (!a.text.schedule.empty()) return "--schedule: the daemon picks the schedule (threads)" + offline;
-  if (o.variant != SearchVariant::kIgha) return "--variant " + a.text.variant + ": the daemon runs IGHA* only" + offline;
-  if (o.fixed_level != defaults.fixed_level) return "--fixed-level: the daemon does not take it" + offline;
-  if (o.num_levels != defaults.num_levels) return "--levels: the daemon plans with " + std::to_string(defaults.num_levels) + " levels" + offline;
-  if (o.goal_samples != defaults.goal_samples) return "--goal-samples: the daemon does not take it" + offline;
-  if (o.seed != defaults.seed) return "--seed: the daemon does not take it" + offline;
-  if (o.max_expansions_per_direction == 0)
-    return "--max-expansions 0: through the daemon 0 means its default budget, not unlimited; give the expansions per direction";
-  return {};
-}
-
 // The map the daemon plans on, when this machine can have it too (for the demo defaults and --png).
 MapSnapshotPtr local_copy_of_map(const PlanArgs& a) {
   if (!a.map_path.empty()) {
@@ -240,7 +222,6 @@ int run_status(const StatusArgs& args) {
 int run_daemon_plan(PlanArgs a) {
   const bool json = a.json;
   if (a.map_id.empty()) throw UsageError("--map-id: plan --daemon needs --map-id ID (a map the daemon holds, e.g. city)");
-  if (const std::string refused = option_the_daemon_cannot_honour(a); !refused.empty()) throw UsageError(refused);
   // Checked before planning, not after: the picture needs a local copy of the map.
   if (!a.png_path.empty() && a.map_path.empty() && a.map_id != "city" && a.map_id != "terrain") {
     throw UsageError("--png: needs the map on this machine: add --map FILE (the file the daemon holds as '" + a.map_id + "')");

@@ -81,11 +81,11 @@ void add_plan_options(CLI::App& cmd, PlanArgs& a) {
       ->check(cs::count("samples"));
   cmd.add_option("--seed", a.options.seed, "random seed (goal samples)")->check(cs::count("(seed)"))->capture_default_str();
   // Budgets.
-  cmd.add_option("--max-expansions", a.options.max_expansions_per_direction, "expansions per direction; 0 = unlimited")
+  cmd.add_option("--max-expansions", a.options.max_expansions_per_direction, "expansions per direction; 0 = unlimited (--daemon: its limit)")
       ->check(cs::count("expansions"))->capture_default_str();
-  cmd.add_option("--max-total-expansions", a.options.max_expansions_total, "expansions of both directions; 0 = unlimited")
+  cmd.add_option("--max-total-expansions", a.options.max_expansions_total, "expansions of both directions; 0 = unlimited (--daemon: its limit)")
       ->check(cs::count("expansions"));
-  cmd.add_option("--deadline-ms", a.options.deadline_ms, "wall-clock budget in milliseconds; 0 = none")
+  cmd.add_option("--deadline-ms", a.options.deadline_ms, "wall-clock budget in milliseconds; 0 = none (--daemon: its limit)")
       ->check(cs::non_negative("milliseconds"));
   // Output.
   cmd.add_option("--png", a.png_path, "draw the map, both search trees and the best path");

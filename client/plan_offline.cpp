@@ -76,8 +76,8 @@ int run_offline_plan(PlanArgs a) {
   } catch (const std::exception& e) {
     return fail(a.json, kExitInput, map_name + ": " + e.what());
   }
-  if (std::string err = validate_problem(*map, a.problem, a.options); !err.empty()) {
-    return fail(a.json, kExitInput, err);
+  if (PlanError err = validate_problem(*map, a.problem, a.options); !err.ok()) {
+    return fail(a.json, kExitInput, err.message);
   }
   if (!a.json) {
     std::printf("planning %s on %s (%dx%d cells, %.3f m/cell), planner %s, schedule %s, near-meet %s\n",

@@ -15,8 +15,8 @@ int main() {
   problem.goal = demo.goal;
   bigha::PlanOptions options;  // Bi-IGHA*, exact near-meet connections: every path is drivable
   options.max_expansions_per_direction = 20000;
-  if (const std::string error = bigha::validate_problem(*map, problem, options); !error.empty()) {
-    std::fprintf(stderr, "plan_in_process: %s\n", error.c_str());
+  if (const bigha::PlanError error = bigha::validate_problem(*map, problem, options); !error.ok()) {
+    std::fprintf(stderr, "plan_in_process: %s (%s)\n", error.message.c_str(), std::string(bigha::to_string(error.code)).c_str());
     return 1;
   }
   const bigha::PlanResult result = bigha::plan(map, problem, options, [](const bigha::PlanSolutionEvent& e) {

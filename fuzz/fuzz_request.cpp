@@ -196,7 +196,14 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, std::size_t size) {
   budget.deadline_ms(pick_double(in, 0, limits.max_deadline_ms()));
   r.budget(budget);
   wire::PlanRequestOptions options;
-  options.bidirectional(in.ConsumeBool());
+  // 3 is one past each enum: the daemon must refuse it by name.
+  options.planner(static_cast<wire::PlannerKind>(in.ConsumeIntegralInRange<int32_t>(0, 3)));
+  options.schedule(static_cast<wire::ScheduleKind>(in.ConsumeIntegralInRange<int32_t>(0, 3)));
+  options.variant(static_cast<wire::VariantKind>(in.ConsumeIntegralInRange<int32_t>(0, 3)));
+  options.levels(in.ConsumeBool() ? in.ConsumeIntegralInRange<int32_t>(-1, 18) : in.ConsumeIntegral<int32_t>());
+  options.fixed_level(in.ConsumeIntegralInRange<int32_t>(-1, 18));
+  options.goal_samples(in.ConsumeBool() ? in.ConsumeIntegralInRange<int32_t>(-1, 8) : in.ConsumeIntegral<int32_t>());
+  options.seed(in.ConsumeIntegral<uint64_t>());
   options.hysteresis(in.ConsumeBool() ? in.ConsumeIntegralInRange<int32_t>(-2, 3) : in.ConsumeIntegral<int32_t>());
   if (in.ConsumeBool()) options.lcr(pick_state(in, dim, 0, 2));
   r.options(options);

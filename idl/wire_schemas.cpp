@@ -29,7 +29,9 @@ const WireSchema& plan_budget() {
 }
 const WireSchema& plan_request_options() {
   static const WireSchema s{"PlanRequestOptions",
-                            {{"bidirectional", K::kBool}, u32("hysteresis"), doubles("lcr", BIGHA_MAX_STATE_DIM), u32("near_meet")}};
+                            {u32("planner"), u32("schedule"), u32("variant"), u32("fixed_level"), u32("levels"),
+                             u32("hysteresis"), doubles("lcr", BIGHA_MAX_STATE_DIM), u32("near_meet"), u32("goal_samples"),
+                             u64("seed")}};
   return s;
 }
 const WireSchema& path_piece() {

@@ -21,6 +21,7 @@ add_library(bigha_service STATIC
   config_loader.cpp
   daemon.cpp
   daemon_endpoints.cpp
+  error_codes.cpp
   map_store.cpp
   memory_budget.cpp
   peer_registry.cpp

@@ -91,6 +91,10 @@ void validate_config(const DaemonConfig& c, const std::string& source) {
     }
   }
   const Defaults& d = c.defaults();
+  if (c.has_defaults()) {
+    spdlog::warn("{}: defaults is obsolete and ignored: a request's budget of 0 means up to limits.max_expansions "
+                 "and limits.max_deadline_ms (remove it)", source);
+  }
   if (d.max_expansions_per_direction() > l.max_expansions()) {
     fail(source, "defaults.max_expansions_per_direction", "must not exceed limits.max_expansions (" +
          std::to_string(l.max_expansions()) + "), got " + std::to_string(d.max_expansions_per_direction()));

@@ -23,9 +23,10 @@ struct Rejection {
   std::string message;
 };
 
-// Checks, in order: ids, model, state sizes and finite numbers, budgets and limits, the map (known,
-// recent enough), start and goal inside the map and collision free, then the core's own
-// validate_problem. Never plans.
+// Checks, in order: ids, the options' enum values, budgets against this daemon's limits (0 = up to
+// the limit), the map (known, recent enough); then the core's validate_problem (model, states,
+// tolerances, footprint, start and goal inside the map and collision free, option ranges), its
+// PlanErrorCode mapped one to one (error_codes.hpp). Never plans.
 std::variant<ValidatedRequest, Rejection> validate_request(const wire::PlanRequest& request, const MapStore& maps,
                                                           const DaemonConfig& config);
 

@@ -4,6 +4,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include "error_codes.hpp"
+
 namespace bigha::service {
 
 namespace {
@@ -386,9 +388,9 @@ void SessionPool::run(const std::shared_ptr<Session>& session) {
         e.code = wire::NO_PATH_IN_BUDGET;
         e.message = result.message + "; the daemon's memory budget (limits.max_memory_mb) sets this cap";
         break;
-      case PlanStatus::kInvalidInput:
+      case PlanStatus::kInvalidInput:  // validate_request ran the same check: a map changed under it, say
         e.status = wire::ABORTED;
-        e.code = wire::INVALID_REQUEST;
+        e.code = to_wire(result.error);
         e.message = result.message;
         break;
     }

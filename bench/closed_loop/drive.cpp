@@ -105,7 +105,8 @@ MissionResult drive_mission(Client& client, WindowPublisher& windows, const Worl
       req.problem.tolerance = o.tolerance;
       req.problem.footprint = o.footprint;
       req.options.planner = config.planner;
-      req.options.max_expansions_per_direction = 0;
+      req.daemon_schedule = true;  // threads, as the study was measured (docs/CLOSED_LOOP.md)
+      req.options.max_expansions_per_direction = 0;  // up to the daemon's limit
       req.options.max_expansions_total = config.expansions_per_plan;
       req.options.deadline_ms = o.plan_deadline_ms;
       req.options.near_meet = o.near_meet;

@@ -28,7 +28,7 @@ int sample_command(const CommonArgs& args) {
       // A state must pass the facade's own validation (limits, slopes), not only the footprint check.
       auto accept = [&](const std::vector<double>& x) {
         PlanProblem p = to_plan_problem(s, ProblemRow{0, s.maps(m).name(), x, x});
-        return validate_problem(*map, p, PlanOptions{}).empty();
+        return validate_problem(*map, p, PlanOptions{}).ok();
       };
       drawn[m] = bench::sample_problems(map, s.model(), count[m], s.seed() + 1000003ull * static_cast<uint64_t>(m),
                                         s.min_distance_m() > 0 ? s.min_distance_m() : 20.0, Footprint{}, accept);

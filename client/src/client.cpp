@@ -607,6 +607,9 @@ PlanHandle Client::plan(PlanRequest request, std::function<void(const Solution&)
     throw ClientError("request id, map id and replaces must each have at most " + std::to_string(BIGHA_MAX_ID_LENGTH) +
                       " characters, the model at most " + std::to_string(BIGHA_MAX_MODEL_LENGTH));
   }
+  if (const std::string field = option_the_wire_cannot_carry(request); !field.empty()) {
+    throw ClientError("the daemon cannot take " + field + ": plan in-process (bigha::plan) for it");
+  }
   const DaemonDirectory::Seen daemon = impl_->pick_daemon();
   auto state = std::make_shared<PlanHandle::State>();
   state->request_id = id;

@@ -29,6 +29,10 @@ std::string_view to_string(ErrorCode c) {
     case ErrorCode::kOverCapacity: return "OVER_CAPACITY";
     case ErrorCode::kNoPathInBudget: return "NO_PATH_IN_BUDGET";
     case ErrorCode::kInternal: return "INTERNAL";
+    case ErrorCode::kInvalidState: return "INVALID_STATE";
+    case ErrorCode::kInvalidTolerance: return "INVALID_TOLERANCE";
+    case ErrorCode::kInvalidFootprint: return "INVALID_FOOTPRINT";
+    case ErrorCode::kInvalidOption: return "INVALID_OPTION";
   }
   return "?";
 }

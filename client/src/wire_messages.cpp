@@ -15,6 +15,24 @@ wire::GoalTolerance to_wire_tolerance(const Tolerance& t) {
 }
 }  // namespace
 
+std::string option_the_wire_cannot_carry(const PlanRequest& r) {
+  const PlanOptions d;
+  const PlanOptions& o = r.options;
+  if (o.division_factor != d.division_factor) return "division_factor";
+  if (!o.level0_cell.empty()) return "level0_cell";
+  if (o.replay_before_connect.has_value()) return "replay_before_connect";
+  if (o.max_join_attempts_per_vertex != d.max_join_attempts_per_vertex) return "max_join_attempts_per_vertex";
+  if (o.max_join_ancestors != d.max_join_ancestors) return "max_join_ancestors";
+  if (o.join_work_share != d.join_work_share) return "join_work_share";
+  if (o.join_work_base_expansions != d.join_work_base_expansions) return "join_work_base_expansions";
+  if (o.max_vertices != 0) return "max_vertices (the daemon's memory budget sets it)";
+  if (r.problem.start.size() > BIGHA_MAX_STATE_DIM || r.problem.goal.size() > BIGHA_MAX_STATE_DIM ||
+      o.lcr.size() > BIGHA_MAX_STATE_DIM) {
+    return "start, goal or lcr with more than " + std::to_string(BIGHA_MAX_STATE_DIM) + " numbers";
+  }
+  return {};
+}
+
 wire::PlanRequest to_wire_request(const PlanRequest& r, const std::string& target_daemon) {
   wire::PlanRequest w;
   w.request_id(r.request_id);
@@ -35,10 +53,26 @@ wire::PlanRequest to_wire_request(const PlanRequest& r, const std::string& targe
   budget.deadline_ms(r.options.deadline_ms);
   w.budget(budget);
   wire::PlanRequestOptions options;
-  options.bidirectional(r.options.planner == PlannerKind::kBidirectional);
-  options.hysteresis(r.options.hysteresis);
-  options.lcr(r.options.lcr);
-  options.near_meet(r.options.near_meet == NearMeetMode::kPaper ? wire::NEAR_MEET_PAPER : wire::NEAR_MEET_EXACT);
+  const PlanOptions& o = r.options;
+  switch (o.planner) {
+    case PlannerKind::kForward: options.planner(wire::PLANNER_FORWARD); break;
+    case PlannerKind::kBackward: options.planner(wire::PLANNER_BACKWARD); break;
+    case PlannerKind::kBidirectional: options.planner(wire::PLANNER_BIDIRECTIONAL); break;
+  }
+  if (r.daemon_schedule) options.schedule(wire::SCHEDULE_DAEMON_CHOICE);
+  else options.schedule(o.schedule == Schedule::kThreads ? wire::SCHEDULE_THREADS : wire::SCHEDULE_LOCKSTEP);
+  switch (o.variant) {
+    case SearchVariant::kIgha: options.variant(wire::VARIANT_IGHA); break;
+    case SearchVariant::kHybridAStar: options.variant(wire::VARIANT_HASTAR); break;
+    case SearchVariant::kRestartPerLevel: options.variant(wire::VARIANT_HASTAR_RESTART); break;
+  }
+  options.fixed_level(o.fixed_level);
+  options.levels(o.num_levels);
+  options.hysteresis(o.hysteresis);
+  options.lcr(o.lcr);
+  options.near_meet(o.near_meet == NearMeetMode::kPaper ? wire::NEAR_MEET_PAPER : wire::NEAR_MEET_EXACT);
+  options.goal_samples(o.goal_samples);
+  options.seed(o.seed);
   w.options(options);
   w.replaces(r.replaces);
   w.start_tolerance(to_wire_tolerance(r.problem.start_tolerance));
@@ -107,6 +141,28 @@ Solution from_wire(const wire::PlanSolution& s) {
   return out;
 }
 
+ErrorCode from_wire(wire::ErrorCode c) {
+  switch (c) {
+    case wire::ERROR_NONE: return ErrorCode::kNone;
+    case wire::START_OUTSIDE_MAP: return ErrorCode::kStartOutsideMap;
+    case wire::GOAL_OUTSIDE_MAP: return ErrorCode::kGoalOutsideMap;
+    case wire::START_IN_COLLISION: return ErrorCode::kStartInCollision;
+    case wire::GOAL_IN_COLLISION: return ErrorCode::kGoalInCollision;
+    case wire::UNKNOWN_MAP: return ErrorCode::kUnknownMap;
+    case wire::STALE_MAP: return ErrorCode::kStaleMap;
+    case wire::UNKNOWN_MODEL: return ErrorCode::kUnknownModel;
+    case wire::INVALID_REQUEST: return ErrorCode::kInvalidRequest;
+    case wire::OVER_CAPACITY: return ErrorCode::kOverCapacity;
+    case wire::NO_PATH_IN_BUDGET: return ErrorCode::kNoPathInBudget;
+    case wire::INTERNAL: return ErrorCode::kInternal;
+    case wire::INVALID_STATE: return ErrorCode::kInvalidState;
+    case wire::INVALID_TOLERANCE: return ErrorCode::kInvalidTolerance;
+    case wire::INVALID_FOOTPRINT: return ErrorCode::kInvalidFootprint;
+    case wire::INVALID_OPTION: return ErrorCode::kInvalidOption;
+  }
+  return ErrorCode::kInternal;  // a code this client does not know
+}
+
 StatusUpdate from_wire(const wire::PlanStatus& s) {
   StatusUpdate out;
   out.request_id = s.request_id().to_string();
@@ -119,8 +175,7 @@ StatusUpdate from_wire(const wire::PlanStatus& s) {
     case wire::ABORTED: out.status = RequestStatus::kAborted; break;
     case wire::REJECTED: out.status = RequestStatus::kRejected; break;
   }
-  const uint32_t code = static_cast<uint32_t>(s.error_code());
-  out.code = code <= static_cast<uint32_t>(ErrorCode::kInternal) ? static_cast<ErrorCode>(code) : ErrorCode::kInternal;
+  out.code = from_wire(s.error_code());
   out.message = s.message().to_string();
   out.map_version = s.map_version();
   out.solutions = s.statistics().solutions();

@@ -263,117 +263,163 @@ PlanResult run_search(const M& model, const MapSnapshotPtr& map, const PlanOptio
 
 namespace {
 
+using E = PlanErrorCode;
+PlanError err(E code, std::string message) { return PlanError{code, std::move(message)}; }
+
 // The model's own limits (e.g. speed bounds) at start and goal.
 template <class M>
-std::string check_model_limits(const M& model, const PlanProblem& p) {
-  if (!model.is_valid(model.start())) return "start " + describe(p.start) + " violates the " + p.model + "'s state limits";
-  if (!model.is_valid(model.goal())) return "goal " + describe(p.goal) + " violates the " + p.model + "'s state limits";
+PlanError check_model_limits(const M& model, const PlanProblem& p) {
+  if (!model.is_valid(model.start()))
+    return err(E::kInvalidState, "start " + describe(p.start) + " violates the " + p.model + "'s state limits");
+  if (!model.is_valid(model.goal()))
+    return err(E::kInvalidState, "goal " + describe(p.goal) + " violates the " + p.model + "'s state limits");
   return {};
 }
 
-// Everything that can be checked without building the model.
-std::string validate_without_model(const MapSnapshot& map, const PlanProblem& p, const PlanOptions& o) {
-  const int dim = model_state_dim(p.model);
-  if (dim == 0) return "unknown model '" + p.model + "' (known: point2d, kinematic_car, kinodynamic_car, hovercraft)";
-  const std::size_t n = static_cast<std::size_t>(dim);
-  if (p.start.size() != n) return "start needs " + std::to_string(dim) + " values for " + p.model + ", got " + std::to_string(p.start.size());
-  if (p.goal.size() != n) return "goal needs " + std::to_string(dim) + " values for " + p.model + ", got " + std::to_string(p.goal.size());
-  for (double v : p.start)
-    if (!std::isfinite(v)) return "start " + describe(p.start) + " holds a non-finite number";
-  for (double v : p.goal)
-    if (!std::isfinite(v)) return "goal " + describe(p.goal) + " holds a non-finite number";
+PlanError check_tolerances(const PlanProblem& p) {
   const GoalTolerance& t = p.tolerance;
   if (!(t.along_track_m > 0 && t.cross_track_m > 0 && t.heading_rad > 0 && t.speed_mps > 0) ||
       !std::isfinite(t.along_track_m) || !std::isfinite(t.cross_track_m) || !std::isfinite(t.heading_rad) ||
       std::isnan(t.speed_mps)) {
-    return "goal tolerances must be positive finite numbers";
+    return err(E::kInvalidTolerance, "goal tolerances must be positive finite numbers (along_track_m, cross_track_m "
+                                     "in m, heading_rad in rad; speed_mps in m/s may be infinite)");
   }
   // Bounds that keep the hot path finite (found by fuzzing): a region bound of huge tolerances
   // overflows, and a needle-thin footprint splits into billions of collision pieces.
-  if (t.along_track_m > 1e4 || t.cross_track_m > 1e4) return "goal position tolerances must be at most 10000 m";
-  if (t.heading_rad > kTwoPi) return "goal heading tolerance must be at most 2 pi rad (pi already accepts any heading)";
+  if (t.along_track_m > 1e4 || t.cross_track_m > 1e4)
+    return err(E::kInvalidTolerance, "goal position tolerances (along_track_m, cross_track_m) must be at most 10000 m");
+  if (t.heading_rad > kTwoPi)
+    return err(E::kInvalidTolerance, "goal heading tolerance (heading_rad) must be at most 2 pi rad (pi already accepts any heading)");
   const StartTolerance& st = p.start_tolerance;
   for (double v : {st.along_track_m, st.cross_track_m, st.heading_rad, st.speed_mps}) {
     if (!(v >= 0) || !std::isfinite(v)) {
-      return "start tolerances must be finite and >= 0 (along_track_m, cross_track_m, heading_rad, speed_mps; "
-             "0 = the exact start state)";
+      return err(E::kInvalidTolerance, "start tolerances must be finite and >= 0 (along_track_m, cross_track_m in m, "
+                                       "heading_rad in rad, speed_mps in m/s; 0 = the exact start state)");
     }
   }
-  if (st.along_track_m > 1e4 || st.cross_track_m > 1e4) return "start position tolerances must be at most 10000 m";
-  if (st.heading_rad > kTwoPi) return "start heading tolerance must be at most 2 pi rad";
+  if (st.along_track_m > 1e4 || st.cross_track_m > 1e4)
+    return err(E::kInvalidTolerance, "start position tolerances (along_track_m, cross_track_m) must be at most 10000 m");
+  if (st.heading_rad > kTwoPi) return err(E::kInvalidTolerance, "start heading tolerance (heading_rad) must be at most 2 pi rad");
   const Footprint& f = p.footprint;
   if (!(f.length_m >= 0.01 && f.length_m <= 100 && f.width_m >= 0.01 && f.width_m <= 100) ||
       f.length_m > 100 * f.width_m || f.width_m > 100 * f.length_m) {
-    return "footprint length and width must be 0.01..100 m, neither more than 100 times the other";
+    return err(E::kInvalidFootprint, "footprint length_m and width_m must be 0.01..100 m, neither more than 100 times the other");
   }
+  return {};
+}
+
+PlanError check_options(const PlanOptions& o, const std::string& model, std::size_t n) {
+  const std::string dim = std::to_string(n);
+  if (o.num_levels < 1 || o.num_levels > kMaxLevels)
+    return err(E::kInvalidOption, "num_levels (levels) must be in 1.." + std::to_string(kMaxLevels) + ", got " + std::to_string(o.num_levels));
+  if (!(o.division_factor > 1.0) || !std::isfinite(o.division_factor)) return err(E::kInvalidOption, "division_factor must be > 1");
+  if (!o.level0_cell.empty() && o.level0_cell.size() != n)
+    return err(E::kInvalidOption, "level0_cell needs " + dim + " values for " + model);
+  for (double c : o.level0_cell)
+    if (!(c > 0) || !std::isfinite(c)) return err(E::kInvalidOption, "level0_cell values must be positive (state units)");
+  if (!o.lcr.empty() && o.lcr.size() != n)
+    return err(E::kInvalidOption, "lcr needs " + dim + " values for " + model + ", got " + std::to_string(o.lcr.size()));
+  for (double c : o.lcr)
+    if (!(c > 0) || !std::isfinite(c)) return err(E::kInvalidOption, "lcr values must be positive (state units: m, rad, m/s)");
+  if (o.hysteresis < -1) return err(E::kInvalidOption, "hysteresis must be a count of pops >= 0, or -1 for infinity");
+  if (!(o.deadline_ms >= 0) || !std::isfinite(o.deadline_ms)) return err(E::kInvalidOption, "deadline_ms must be >= 0 ms");
+  if (o.variant == SearchVariant::kHybridAStar && (o.fixed_level < 0 || o.fixed_level >= o.num_levels))
+    return err(E::kInvalidOption, "fixed_level must be a level in 0..num_levels-1 (0.." + std::to_string(o.num_levels - 1) +
+                                      "), got " + std::to_string(o.fixed_level));
+  if (o.variant != SearchVariant::kIgha && o.planner == PlannerKind::kBidirectional)
+    return err(E::kInvalidOption, "variant: the hastar and hastar-m variants run one direction: use planner forward or backward");
+  if (o.max_join_attempts_per_vertex < 1 || o.max_join_attempts_per_vertex > 1000)
+    return err(E::kInvalidOption, "max_join_attempts_per_vertex must be in 1..1000");
+  if (o.max_join_ancestors < 0 || o.max_join_ancestors > 100) return err(E::kInvalidOption, "max_join_ancestors must be in 0..100");
+  if (!(o.join_work_share >= 0) || !std::isfinite(o.join_work_share) || !(o.join_work_base_expansions >= 0) ||
+      !std::isfinite(o.join_work_base_expansions))
+    return err(E::kInvalidOption, "join_work_share and join_work_base_expansions must be finite numbers >= 0");
+  if (o.goal_samples < 0 || o.goal_samples > 254)
+    return err(E::kInvalidOption, "goal_samples must be in 0..254, got " + std::to_string(o.goal_samples));
+  return {};
+}
+
+// Everything that can be checked without building the model.
+PlanError validate_without_model(const MapSnapshot& map, const PlanProblem& p, const PlanOptions& o) {
+  const int dim = model_state_dim(p.model);
+  if (dim == 0) {
+    std::string known;
+    for (const auto& name : model_names()) known += (known.empty() ? "" : ", ") + name;
+    return err(E::kUnknownModel, "unknown model '" + p.model + "' (known: " + known + ")");
+  }
+  const std::size_t n = static_cast<std::size_t>(dim);
+  if (p.start.size() != n)
+    return err(E::kInvalidState, "start needs " + std::to_string(dim) + " values for " + p.model + ", got " + std::to_string(p.start.size()));
+  if (p.goal.size() != n)
+    return err(E::kInvalidState, "goal needs " + std::to_string(dim) + " values for " + p.model + ", got " + std::to_string(p.goal.size()));
+  for (double v : p.start)
+    if (!std::isfinite(v)) return err(E::kInvalidState, "start " + describe(p.start) + " holds a non-finite number");
+  for (double v : p.goal)
+    if (!std::isfinite(v)) return err(E::kInvalidState, "goal " + describe(p.goal) + " holds a non-finite number");
+  if (PlanError e = check_tolerances(p); !e.ok()) return e;
   const GridMap& g = map.grid;
-  auto where = [&](const char* what, const std::vector<double>& s) -> std::string {
+  auto where = [&](bool start, const std::vector<double>& s) -> PlanError {
+    const char* what = start ? "start" : "goal";
     if (!g.contains(s[0], s[1])) {
       std::ostringstream m;
       m << what << " (" << s[0] << ", " << s[1] << ") m is outside the map, which spans x " << g.origin_x_m << ".."
         << g.origin_x_m + g.width_m() << " m and y " << g.origin_y_m << ".." << g.origin_y_m + g.height_m() << " m";
-      return m.str();
+      return err(start ? E::kStartOutsideMap : E::kGoalOutsideMap, m.str());
     }
     const bool free = p.model == "point2d" ? g.is_free_point(s[0], s[1])
                                            : FastCollisionChecker(std::shared_ptr<const MapSnapshot>(&map, [](auto*) {}),
                                                                   p.footprint)
                                                  .is_free(s[0], s[1], s[2]);
-    if (!free) return std::string(what) + " " + describe(s) + " is in collision with the map";
+    if (!free) {
+      return err(start ? E::kStartInCollision : E::kGoalInCollision,
+                 std::string(what) + " " + describe(s) + " is in collision with the map (the footprint touches an obstacle)");
+    }
     return {};
   };
-  if (auto e = where("start", p.start); !e.empty()) return e;
-  if (auto e = where("goal", p.goal); !e.empty()) return e;
-  if (o.num_levels < 1 || o.num_levels > 16) return "num_levels must be in 1..16";
-  if (!(o.division_factor > 1.0) || !std::isfinite(o.division_factor)) return "division_factor must be > 1";
-  if (!o.level0_cell.empty() && o.level0_cell.size() != n)
-    return "level0_cell needs " + std::to_string(dim) + " values";
-  for (double c : o.level0_cell)
-    if (!(c > 0) || !std::isfinite(c)) return "level0_cell values must be positive";
-  if (!o.lcr.empty() && o.lcr.size() != n) return "lcr needs " + std::to_string(dim) + " values for " + p.model;
-  for (double c : o.lcr)
-    if (!(c > 0) || !std::isfinite(c)) return "lcr values must be positive";
-  if (o.hysteresis < -1) return "hysteresis must be a count >= 0, or -1 for infinity";
-  if (!(o.deadline_ms >= 0) || !std::isfinite(o.deadline_ms)) return "deadline_ms must be >= 0";
-  if (o.variant == SearchVariant::kHybridAStar && (o.fixed_level < 0 || o.fixed_level >= o.num_levels))
-    return "fixed_level must be a level in 0..num_levels-1";
-  if (o.variant != SearchVariant::kIgha && o.planner == PlannerKind::kBidirectional)
-    return "the hastar and hastar-m variants run one direction: use --planner forward or backward";
-  if (o.max_join_attempts_per_vertex < 1 || o.max_join_attempts_per_vertex > 1000)
-    return "max_join_attempts_per_vertex must be in 1..1000";
-  if (o.max_join_ancestors < 0 || o.max_join_ancestors > 100) return "max_join_ancestors must be in 0..100";
-  if (!(o.join_work_share >= 0) || !std::isfinite(o.join_work_share) || !(o.join_work_base_expansions >= 0) ||
-      !std::isfinite(o.join_work_base_expansions))
-    return "join_work_share and join_work_base_expansions must be finite numbers >= 0";
-  if (o.goal_samples < 0 || o.goal_samples > 254) return "goal_samples must be in 0..254";
-  return {};
+  if (PlanError e = where(true, p.start); !e.ok()) return e;
+  if (PlanError e = where(false, p.goal); !e.ok()) return e;
+  return check_options(o, p.model, n);
 }
 
 }  // namespace
 
-std::string validate_problem(const MapSnapshot& map, const PlanProblem& p, const PlanOptions& o) {
-  if (std::string err = validate_without_model(map, p, o); !err.empty()) return err;
+std::string_view to_string(PlanErrorCode c) {
+  switch (c) {
+    case E::kNone: return "none";
+    case E::kNoMap: return "no_map";
+    case E::kUnknownModel: return "unknown_model";
+    case E::kInvalidState: return "invalid_state";
+    case E::kStartOutsideMap: return "start_outside_map";
+    case E::kGoalOutsideMap: return "goal_outside_map";
+    case E::kStartInCollision: return "start_in_collision";
+    case E::kGoalInCollision: return "goal_in_collision";
+    case E::kInvalidTolerance: return "invalid_tolerance";
+    case E::kInvalidFootprint: return "invalid_footprint";
+    case E::kInvalidOption: return "invalid_option";
+  }
+  return "?";
+}
+
+PlanError validate_problem(const MapSnapshot& map, const PlanProblem& p, const PlanOptions& o) {
+  if (PlanError e = validate_without_model(map, p, o); !e.ok()) return e;
   const MapSnapshotPtr alias(std::shared_ptr<const MapSnapshot>(&map, [](auto*) {}));
   return with_model(alias, p, [&](const auto& model) { return check_model_limits(model, p); });
 }
 
 PlanResult plan(const MapSnapshotPtr& map, const PlanProblem& problem, const PlanOptions& options,
                 const std::function<void(const PlanSolutionEvent&)>& on_solution, const std::atomic<bool>* stop) {
-  if (!map) {
+  auto invalid = [](PlanError e) {
     PlanResult r;
     r.status = PlanStatus::kInvalidInput;
-    r.message = "no map";
-    return r;
-  }
-  auto invalid = [](std::string message) {
-    PlanResult r;
-    r.status = PlanStatus::kInvalidInput;
-    r.message = std::move(message);
+    r.error = e.code;
+    r.message = std::move(e.message);
     return r;
   };
-  if (std::string err = validate_without_model(*map, problem, options); !err.empty()) return invalid(std::move(err));
+  if (!map) return invalid(err(E::kNoMap, "no map"));
+  if (PlanError e = validate_without_model(*map, problem, options); !e.ok()) return invalid(std::move(e));
   const std::vector<double> lcr = options.lcr.empty() ? default_lcr(problem.model) : options.lcr;
   return with_model(map, problem, [&](const auto& model) {
-    if (std::string err = check_model_limits(model, problem); !err.empty()) return invalid(std::move(err));
+    if (PlanError e = check_model_limits(model, problem); !e.ok()) return invalid(std::move(e));
     return run_search(model, map, options, on_solution, stop, lcr);
   });
 }
@@ -381,7 +427,7 @@ PlanResult plan(const MapSnapshotPtr& map, const PlanProblem& problem, const Pla
 std::string validate_solution(const MapSnapshotPtr& map, const PlanProblem& problem, const PlanSolutionEvent& solution,
                               bool allow_bridges) {
   if (!map) return "no map";
-  if (std::string err = validate_without_model(*map, problem, PlanOptions{}); !err.empty()) return "problem: " + err;
+  if (PlanError e = validate_without_model(*map, problem, PlanOptions{}); !e.ok()) return "problem: " + e.message;
   for (const auto& s : solution.path) {
     if (s.size() != static_cast<std::size_t>(model_state_dim(problem.model))) return "a path state has the wrong size";
   }

@@ -24,13 +24,21 @@ check "plan --daemon --json --json-path" 0 $?
 check "plan --daemon outside the map" 1 $?
 "$BIGHA" plan --daemon --map-id city --json --timeout 1 --domain-id 0 --security "$TMP" >"$TMP/ev_error"
 check "plan --daemon with a bad security folder" 4 $?
-# Options the wire request does not carry are refused before anything is sent, never dropped.
-for words in "--planner backward" "--variant hastar" "--levels 3" "--seed 5" "--schedule lockstep" "--max-expansions 0"; do
+# Every planner option travels (issue 14): the daemon's answer equals the offline plan of the same
+# problem, cost and expansions exactly (lockstep, the default schedule of both).
+for words in "--planner backward" "--planner forward --variant hastar" "--levels 3" "--goal-samples 2 --seed 5" \
+             "--hysteresis 20" "--max-total-expansions 1500"; do
   # shellcheck disable=SC2086
-  "$BIGHA" plan --daemon --map-id city $words --timeout 1 >"$TMP/out" 2>"$TMP/err"
-  rc=$?
-  if [ $rc -eq 2 ] && grep -q "^bigha: ${words%% *}" "$TMP/err"; then pass=$((pass + 1)); else
-    echo "FAIL: plan --daemon $words -> status $rc"; cat "$TMP/err"; failures=$((failures + 1)); fi
+  "$BIGHA" plan --max-expansions 1200 $words --json >"$TMP/offline" 2>"$TMP/err"
+  # shellcheck disable=SC2086
+  "$BIGHA" plan --daemon --map-id city --max-expansions 1200 $words --json --timeout 60 >"$TMP/daemon" 2>>"$TMP/err"
+  if /usr/bin/python3 - "$TMP/offline" "$TMP/daemon" <<'PY'
+import json, sys
+off, dae = ([json.loads(l) for l in open(f)][-1] for f in sys.argv[1:3])
+keys = ("status", "best_cost", "solutions", "expansions_forward", "expansions_backward")
+assert all(off[k] == dae[k] for k in keys), {k: (off[k], dae[k]) for k in keys}
+PY
+  then pass=$((pass + 1)); else echo "FAIL: plan --daemon $words differs from offline"; cat "$TMP/err"; failures=$((failures + 1)); fi
 done
 if $VALIDATE "$TMP/ev_status:daemon" "$TMP/ev_plan:status,solution,done" "$TMP/ev_rejected:done" "$TMP/ev_error:error" \
    && /usr/bin/python3 - "$TMP/ev_plan" "$TMP/ev_rejected" <<'PY'

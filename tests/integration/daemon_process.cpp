@@ -34,7 +34,6 @@ std::string test_config(const std::string& name, int slots, int queue_bound, boo
   c << "name: \"" << name << "\"\npool: \"" << pool << "\"\nslots: " << slots << "\nqueue_bound: " << queue_bound << "\n"
     << "limits { max_map_cells: 4194304 max_maps: 8 max_path_states: 20000 max_expansions: 5000000 "
        "max_deadline_ms: 60000 max_id_length: 48 }\n"
-    << "defaults { max_expansions_per_direction: 50000 deadline_ms: 20000 }\n"
     << "builtin_maps { id: \"city\" generated: \"city\" resolution_m: 0.1 seed: 7 }\n";
   if (berlin) {
     c << "builtin_maps { id: \"berlin\" path: \"" << BIGHA_DATA_DIR << "/maps/street/Berlin_0_1024.map\" resolution_m: 0.1 }\n";

@@ -64,17 +64,20 @@ TEST_F(Rejections, EachBadInputGetsItsCodeAndTheDaemonKeepsServing) {
       {"unknown map", [](PlanRequest& r) { r.map_id = "atlantis"; }, ErrorCode::kUnknownMap},
       {"stale map", [](PlanRequest& r) { r.min_map_version = 99; }, ErrorCode::kStaleMap},
       {"unknown model", [](PlanRequest& r) { r.problem.model = "submarine"; }, ErrorCode::kUnknownModel},
-      {"NaN start", [&](PlanRequest& r) { r.problem.start[2] = nan; }, ErrorCode::kInvalidRequest},
-      {"infinite goal", [](PlanRequest& r) { r.problem.goal[0] = INFINITY; }, ErrorCode::kInvalidRequest},
-      {"wrong state size", [](PlanRequest& r) { r.problem.start.push_back(1); }, ErrorCode::kInvalidRequest},
+      {"NaN start", [&](PlanRequest& r) { r.problem.start[2] = nan; }, ErrorCode::kInvalidState},
+      {"infinite goal", [](PlanRequest& r) { r.problem.goal[0] = INFINITY; }, ErrorCode::kInvalidState},
+      {"wrong state size", [](PlanRequest& r) { r.problem.start.push_back(1); }, ErrorCode::kInvalidState},
       {"negative deadline", [](PlanRequest& r) { r.options.deadline_ms = -1; }, ErrorCode::kInvalidRequest},
       {"huge deadline", [](PlanRequest& r) { r.options.deadline_ms = 1e9; }, ErrorCode::kInvalidRequest},
       {"budget over the limit", [](PlanRequest& r) { r.options.max_expansions_per_direction = 1ull << 40; }, ErrorCode::kInvalidRequest},
-      {"zero tolerance", [](PlanRequest& r) { r.problem.tolerance.heading_rad = 0; }, ErrorCode::kInvalidRequest},
-      {"negative footprint", [](PlanRequest& r) { r.problem.footprint.width_m = -1; }, ErrorCode::kInvalidRequest},
-      {"lcr of the wrong size", [](PlanRequest& r) { r.options.lcr = {1, 1}; }, ErrorCode::kInvalidRequest},
-      {"negative start tolerance", [](PlanRequest& r) { r.problem.start_tolerance.along_track_m = -1; }, ErrorCode::kInvalidRequest},
-      {"NaN start tolerance", [&](PlanRequest& r) { r.problem.start_tolerance.speed_mps = nan; }, ErrorCode::kInvalidRequest},
+      {"zero tolerance", [](PlanRequest& r) { r.problem.tolerance.heading_rad = 0; }, ErrorCode::kInvalidTolerance},
+      {"negative footprint", [](PlanRequest& r) { r.problem.footprint.width_m = -1; }, ErrorCode::kInvalidFootprint},
+      {"lcr of the wrong size", [](PlanRequest& r) { r.options.lcr = {1, 1}; }, ErrorCode::kInvalidOption},
+      {"too many levels", [](PlanRequest& r) { r.options.num_levels = 17; }, ErrorCode::kInvalidOption},
+      {"hastar both ways", [](PlanRequest& r) { r.options.variant = SearchVariant::kHybridAStar; }, ErrorCode::kInvalidOption},
+      {"goal samples", [](PlanRequest& r) { r.options.goal_samples = 255; }, ErrorCode::kInvalidOption},
+      {"negative start tolerance", [](PlanRequest& r) { r.problem.start_tolerance.along_track_m = -1; }, ErrorCode::kInvalidTolerance},
+      {"NaN start tolerance", [&](PlanRequest& r) { r.problem.start_tolerance.speed_mps = nan; }, ErrorCode::kInvalidTolerance},
       // The wire carries 64 characters; this daemon's limits.max_id_length is 48.
       {"map id longer than the daemon allows", [](PlanRequest& r) { r.map_id = std::string(60, 'x'); }, ErrorCode::kInvalidRequest},
   };
@@ -82,7 +85,8 @@ TEST_F(Rejections, EachBadInputGetsItsCodeAndTheDaemonKeepsServing) {
     SCOPED_TRACE(c.name);
     PlanRequest r = city_request();
     c.spoil(r);
-    const PlanOutcome* outcome = client_->plan(r).wait_for(std::chrono::seconds(10));
+    const PlanHandle handle = client_->plan(r);  // kept: the outcome lives in the handle's state
+    const PlanOutcome* outcome = handle.wait_for(std::chrono::seconds(10));
     ASSERT_NE(outcome, nullptr);
     EXPECT_EQ(outcome->final_status.status, RequestStatus::kRejected) << outcome->final_status.message;
     EXPECT_EQ(outcome->final_status.code, c.code) << to_string(outcome->final_status.code) << ": " << outcome->final_status.message;

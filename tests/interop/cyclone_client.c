@@ -178,10 +178,9 @@ int main(int argc, char** argv) {
     r.budget.max_expansions_per_direction = hold ? 5000000 : 3000;
     if (hold) {  /* a goal no search reaches exactly: it runs to its deadline */
       r.tolerance.along_track_m = r.tolerance.cross_track_m = r.tolerance.heading_rad = 1e-6;
-      r.options.bidirectional = false;
       r.budget.deadline_ms = 60000;
     }
-    r.options.bidirectional = true;
+    r.options.planner = bigha_wire_PLANNER_BIDIRECTIONAL;  /* schedule 0: the daemon's choice */
     r.options.hysteresis = -1;
     if (dds_write(w_req, &r) < 0) fprintf(stderr, "cyclone: request %d not written\n", i);
   }

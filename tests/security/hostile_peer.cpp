@@ -86,7 +86,9 @@ std::vector<uint8_t> RawRequest::encode() const {
   b.f64(0).f64(0);                         // footprint: default
   b.string(map_id).u64(0);                 // map, min version
   b.u64(max_expansions_per_direction).u64(0).f64(0);  // budget
-  b.u8(1).u32(static_cast<uint32_t>(-1)).doubles({}).u32(0);  // options: bidirectional, hysteresis, lcr, near_meet EXACT
+  // options: planner BIDIRECTIONAL, schedule DAEMON_CHOICE, variant IGHA, fixed_level 2, levels 0 (default),
+  // hysteresis -1, lcr, near_meet EXACT, goal_samples 0, seed 1
+  b.u32(2).u32(0).u32(0).u32(2).u32(0).u32(static_cast<uint32_t>(-1)).doubles({}).u32(0).u32(0).u64(1);
   b.string(replaces);
   b.f64(0).f64(0).f64(0).f64(0);  // start_tolerance: the start itself
   return b.bytes();

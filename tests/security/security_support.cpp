@@ -13,7 +13,6 @@ std::string daemon_config(const std::string& name, int slots, int queue_bound, c
     << "limits { max_map_cells: 4194304 max_maps: 8 max_path_states: 20000 max_expansions: 5000000 "
        "max_deadline_ms: 60000 max_id_length: 64 "
     << limits << " }\n"
-    << "defaults { max_expansions_per_direction: 50000 deadline_ms: 20000 }\n"
     << "builtin_maps { id: \"city\" generated: \"city\" resolution_m: 0.1 seed: 7 }\n"
     << "status_period_s: 0.25\nlog_level: \"info\"\n"
     << extra;

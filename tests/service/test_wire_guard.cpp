@@ -59,7 +59,9 @@ TEST(WireGuard, EveryTypeAtItsBoundsIsReadWhole) {
   r.goal(doubles(BIGHA_MAX_STATE_DIM));
   r.map_id(full_string<BIGHA_MAX_ID_LENGTH>('i'));
   r.options().lcr(doubles(BIGHA_MAX_STATE_DIM));
-  r.options().bidirectional(true);  // a 1-byte field before a 4-byte one: alignment matters
+  r.options().planner(wire::PLANNER_BIDIRECTIONAL);
+  r.options().goal_samples(3);  // a 4-byte field before an 8-byte one (seed): alignment matters
+  r.options().seed(7);
   r.replaces(full_string<BIGHA_MAX_ID_LENGTH>('p'));
   expect_read_whole<wire::PlanRequestPubSubType>(r, wire::plan_request_schema());
 

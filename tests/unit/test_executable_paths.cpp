@@ -48,7 +48,7 @@ std::vector<PlanProblem> problems(const MapSnapshotPtr& map, const std::string& 
     p.goal = bench::sample_free_state(rng, fast, model);
     p.tolerance.speed_mps = speed_tolerance;
     const double d = std::hypot(p.goal[0] - p.start[0], p.goal[1] - p.start[1]);
-    if (d >= min_m && d <= max_m && validate_problem(*map, p, PlanOptions{}).empty()) out.push_back(p);
+    if (d >= min_m && d <= max_m && validate_problem(*map, p, PlanOptions{}).ok()) out.push_back(p);
   }
   return out;
 }

@@ -158,20 +158,24 @@ TEST(Planner, StopEndsTheSearchWithinMilliseconds) {
 
 TEST(Planner, RejectsBadInputWithActionableMessages) {
   PlanOptions o;
-  auto message = [&](PlanProblem p) { return validate_problem(*berlin(), p, o); };
+  auto message = [&](PlanProblem p) { return validate_problem(*berlin(), p, o).message; };
+  auto code = [&](PlanProblem p) { return validate_problem(*berlin(), p, o).code; };
   PlanProblem p = berlin_case(0);
   EXPECT_EQ(message(p), "");
   p.start[0] = std::nan("");
   EXPECT_NE(message(p).find("non-finite"), std::string::npos);
+  EXPECT_EQ(code(p), PlanErrorCode::kInvalidState);
   p = berlin_case(0);
   p.goal = {500.0, 10.0, 0.0};
   EXPECT_NE(message(p).find("outside the map"), std::string::npos);
+  EXPECT_EQ(code(p), PlanErrorCode::kGoalOutsideMap);
   p = berlin_case(0);
   p.start = {1.0, 1.0};
   EXPECT_NE(message(p).find("needs 3 values"), std::string::npos);
   p = berlin_case(0);
   p.model = "submarine";
   EXPECT_NE(message(p).find("unknown model"), std::string::npos);
+  EXPECT_EQ(code(p), PlanErrorCode::kUnknownModel);
   // A pose on a building of Berlin (the map's top-left block is blocked at (1.5, 0.5)?) found by search.
   p = berlin_case(0);
   const GridMap& g = berlin()->grid;
@@ -182,25 +186,35 @@ TEST(Planner, RejectsBadInputWithActionableMessages) {
         break;
       }
   EXPECT_NE(message(p).find("in collision"), std::string::npos);
+  EXPECT_EQ(code(p), PlanErrorCode::kStartInCollision);
   p = berlin_case(0);
   p.tolerance.heading_rad = -1;
   EXPECT_NE(message(p).find("tolerances"), std::string::npos);
+  EXPECT_EQ(code(p), PlanErrorCode::kInvalidTolerance);
   p = berlin_case(0);
   p.tolerance.along_track_m = 1.49e308;  // fuzz_request finding: overflowed the Reeds-Shepp region bound
   EXPECT_NE(message(p).find("at most 10000 m"), std::string::npos);
   p = berlin_case(0);
   p.footprint = {2.7e-7, 2.2e-16};  // fuzz_request finding: a billion collision pieces per check
   EXPECT_NE(message(p).find("footprint"), std::string::npos);
+  EXPECT_EQ(code(p), PlanErrorCode::kInvalidFootprint);
   PlanOptions bad;
   bad.lcr = {1.0, 1.0};
-  EXPECT_NE(validate_problem(*berlin(), berlin_case(0), bad).find("lcr needs 3"), std::string::npos);
+  EXPECT_NE(validate_problem(*berlin(), berlin_case(0), bad).message.find("lcr needs 3"), std::string::npos);
   bad = PlanOptions{};
   bad.variant = SearchVariant::kHybridAStar;
-  EXPECT_NE(validate_problem(*berlin(), berlin_case(0), bad).find("one direction"), std::string::npos);
+  EXPECT_NE(validate_problem(*berlin(), berlin_case(0), bad).message.find("one direction"), std::string::npos);
   // plan() refuses without planning.
   p = berlin_case(0);
   p.goal[2] = std::numeric_limits<double>::infinity();
   EXPECT_EQ(plan(berlin(), p, o).status, PlanStatus::kInvalidInput);
+  EXPECT_EQ(plan(berlin(), p, o).error, PlanErrorCode::kInvalidState);
+  bad = PlanOptions{};
+  bad.num_levels = kMaxLevels + 1;  // one bound for the planner and the search (search/levels.hpp)
+  EXPECT_EQ(validate_problem(*berlin(), berlin_case(0), bad).code, PlanErrorCode::kInvalidOption);
+  bad.num_levels = kMaxLevels;
+  EXPECT_TRUE(validate_problem(*berlin(), berlin_case(0), bad).ok());
+  EXPECT_EQ(validate_problem(*berlin(), berlin_case(0), PlanOptions{}).code, PlanErrorCode::kNone);
 }
 
 // Issue 3: on the bottleneck maps and Berlin, Bi-IGHA* reaches a first solution in fewer expansions

@@ -57,10 +57,13 @@ enum class RequestStatus : uint8_t { kAccepted, kExecuting, kSucceeded, kCancele
 std::string_view to_string(RequestStatus s);
 inline bool is_terminal(RequestStatus s) { return s != RequestStatus::kAccepted && s != RequestStatus::kExecuting; }
 
-// The wire's error codes (bigha.idl ErrorCode), in the same order.
+// The wire's error codes (bigha.idl ErrorCode), in the same order. The last four (issue 14) are the
+// core's PlanErrorCode refusals the daemon reports one to one (validate_problem, planner.hpp);
+// kInvalidRequest is what only the daemon checks (ids, budgets against its limits, enum values).
 enum class ErrorCode : uint8_t {
   kNone, kStartOutsideMap, kGoalOutsideMap, kStartInCollision, kGoalInCollision, kUnknownMap, kStaleMap,
-  kUnknownModel, kInvalidRequest, kOverCapacity, kNoPathInBudget, kInternal
+  kUnknownModel, kInvalidRequest, kOverCapacity, kNoPathInBudget, kInternal,
+  kInvalidState, kInvalidTolerance, kInvalidFootprint, kInvalidOption
 };
 std::string_view to_string(ErrorCode c);  // e.g. "START_OUTSIDE_MAP"
 
@@ -69,7 +72,15 @@ struct PlanRequest {
   std::string map_id;
   uint64_t min_map_version = 0;
   PlanProblem problem;
-  PlanOptions options;            // planner (bidirectional or forward), budgets, hysteresis, lcr, near_meet; the daemon picks the schedule
+  // Every planner option travels (bigha.idl PlanRequestOptions): planner, schedule, variant,
+  // fixed_level, num_levels, hysteresis, lcr, near_meet, goal_samples, seed and the budgets, where 0
+  // means "up to the daemon's limit" (limits.max_expansions, limits.max_deadline_ms). Not sent:
+  // division_factor, level0_cell, replay_before_connect and the join tuning (defaults only: a value
+  // other than the default makes plan() throw ClientError naming it), max_vertices (the daemon's
+  // memory budget sets it), validate_solutions and record_tree.
+  PlanOptions options;
+  // true: let the daemon pick the schedule (SCHEDULE_DAEMON_CHOICE: threads), ignoring options.schedule.
+  bool daemon_schedule = false;
   std::string replaces;           // this client's previous request that this one supersedes
 };
 

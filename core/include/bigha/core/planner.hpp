@@ -13,6 +13,7 @@
 #include "bigha/core/map_snapshot.hpp"
 #include "bigha/core/models/goal_tolerance.hpp"
 #include "bigha/core/search/join_types.hpp"
+#include "bigha/core/search/levels.hpp"
 #include "bigha/core/search/planned_path.hpp"
 
 namespace bigha {
@@ -61,7 +62,7 @@ struct PlanOptions {
   // ends the search with kVertexCap, or kSolved with a message when it had found a solution.
   uint64_t max_vertices = 0;
   int hysteresis = -1;                       // pops before dropping a level; -1 = infinity (never drop)
-  int num_levels = 5;
+  int num_levels = 5;                        // 1..kMaxLevels (search/levels.hpp)
   double division_factor = 2.0;
   std::vector<double> level0_cell;           // empty = the model's default
   std::vector<double> lcr;                   // local controllability radius per dimension; empty = model default
@@ -95,6 +96,32 @@ struct PlanSolutionEvent {
   double elapsed_ms = 0;                     // since the search started
 };
 
+// Why validate_problem (or plan) refused a problem. The daemon maps each one to one wire::ErrorCode
+// (service/error_codes.cpp); append new codes at the end, before kLast.
+enum class PlanErrorCode : uint8_t {
+  kNone,
+  kNoMap,              // plan() without a map
+  kUnknownModel,       // PlanProblem::model names no model
+  kInvalidState,       // start or goal: wrong size, a non-finite number, or outside the model's limits
+  kStartOutsideMap,
+  kGoalOutsideMap,
+  kStartInCollision,   // the footprint (point2d: the cell) touches an obstacle
+  kGoalInCollision,
+  kInvalidTolerance,   // goal or start tolerance out of range
+  kInvalidFootprint,   // footprint out of range
+  kInvalidOption,      // a PlanOptions field out of range, or a combination the planner does not run
+  kLast = kInvalidOption
+};
+std::string_view to_string(PlanErrorCode c);  // e.g. "start_outside_map"
+
+// The outcome of validate_problem: kNone and an empty message when the problem may be planned, else
+// the reason and a message naming the field, with its units.
+struct PlanError {
+  PlanErrorCode code = PlanErrorCode::kNone;
+  std::string message;
+  bool ok() const { return code == PlanErrorCode::kNone; }
+};
+
 enum class PlanStatus : uint8_t { kSolved, kNoPathInBudget, kExhausted, kStopped, kInvalidInput, kVertexCap };
 std::string_view to_string(PlanStatus s);
 
@@ -108,6 +135,7 @@ struct TreeVertex {
 struct PlanResult {
   PlanStatus status = PlanStatus::kNoPathInBudget;
   std::string message;                       // why, for kInvalidInput and failures
+  PlanErrorCode error = PlanErrorCode::kNone; // for kInvalidInput: which check refused the problem
   std::optional<PlanSolutionEvent> best;
   uint32_t solutions = 0;
   uint64_t expansions_forward = 0, expansions_backward = 0;
@@ -126,8 +154,8 @@ struct PlanResult {
 };
 
 // Checks a problem before planning: known model, state sizes, finite numbers, start and goal inside
-// the map and collision free, sane options. Returns an empty string when fine, else a message.
-std::string validate_problem(const MapSnapshot& map, const PlanProblem& problem, const PlanOptions& options);
+// the map and collision free, sane options. Returns PlanError::ok() when fine, else the reason.
+PlanError validate_problem(const MapSnapshot& map, const PlanProblem& problem, const PlanOptions& options);
 
 // Is this emitted path drivable? validate_path (search/path_validator.hpp) for the problem's model on
 // this map: exact start, goal region, every step reproduced, exact collision checks, limits, cost.

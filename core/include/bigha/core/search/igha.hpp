@@ -25,6 +25,7 @@
 #include "bigha/core/angles.hpp"
 #include "bigha/core/models/model.hpp"
 #include "bigha/core/search/cell_map.hpp"
+#include "bigha/core/search/levels.hpp"
 #include "bigha/core/search/vertex_pool.hpp"
 
 namespace bigha {
@@ -80,7 +81,7 @@ class Igha {
 
   Igha(const M& model, Direction direction, IghaConfig config, const std::atomic<double>* incumbent_cost)
       : model_(model), dir_(direction), cfg_(std::move(config)), incumbent_(incumbent_cost) {
-    if (cfg_.num_levels < 1 || cfg_.num_levels > 250) throw std::invalid_argument("num_levels must be in [1, 250]");
+    if (cfg_.num_levels < 1 || cfg_.num_levels > kMaxLevels) throw std::invalid_argument("num_levels must be in [1, 16]");
     if (!(cfg_.division_factor > 1.0)) throw std::invalid_argument("division_factor must be > 1");
     std::array<double, N> base = model_.level0_cell();
     if (!cfg_.level0_cell.empty()) {
