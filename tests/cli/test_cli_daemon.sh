@@ -40,6 +40,9 @@ assert all(off[k] == dae[k] for k in keys), {k: (off[k], dae[k]) for k in keys}
 PY
   then pass=$((pass + 1)); else echo "FAIL: plan --daemon $words differs from offline"; cat "$TMP/err"; failures=$((failures + 1)); fi
 done
+# The threads schedule (not deterministic: only that the daemon runs it).
+"$BIGHA" plan --daemon --map-id city --max-expansions 2000 --schedule threads --timeout 60 >"$TMP/out" 2>&1
+check "plan --daemon --schedule threads" 0 $?
 if $VALIDATE "$TMP/ev_status:daemon" "$TMP/ev_plan:status,solution,done" "$TMP/ev_rejected:done" "$TMP/ev_error:error" \
    && /usr/bin/python3 - "$TMP/ev_plan" "$TMP/ev_rejected" <<'PY'
 import json, sys

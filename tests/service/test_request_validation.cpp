@@ -1,0 +1,132 @@
+// The daemon's boundary check (service/request_validation.cpp, issue 14): every wire option reaches
+// the core's PlanOptions, an all-zero request keeps its meaning (forward IGHA*, the daemon's schedule,
+// 5 levels), a budget of 0 means up to the daemon's limit, an enum value the daemon does not know is
+// refused by name, and problem errors carry the core's code.
+#include <gtest/gtest.h>
+
+#include <functional>
+#include <string>
+#include <variant>
+
+#include "bigha/core/map_generator.hpp"
+#include "config_loader.hpp"
+#include "request_validation.hpp"
+
+namespace bigha::service {
+namespace {
+
+struct Fixture {
+  DaemonConfig config = parse_config(default_config_text(), "<embedded>");
+  MapStore maps{MapStoreLimits{}};
+  Fixture() { maps.install(MapSnapshot::build(generate_city_map(7), "city")); }
+};
+
+wire::PlanRequest city_request() {
+  const DemoProblem demo = city_demo_problem(7);
+  wire::PlanRequest r;
+  r.request_id("r1");
+  r.model("kinematic_car");
+  r.start(demo.start);
+  r.goal(demo.goal);
+  wire::GoalTolerance t;
+  t.along_track_m(2), t.cross_track_m(2), t.heading_rad(0.2), t.speed_mps(1e9);
+  r.tolerance(t);
+  r.map_id("city");
+  return r;
+}
+
+const ValidatedRequest& accepted(const std::variant<ValidatedRequest, Rejection>& v) {
+  if (const auto* bad = std::get_if<Rejection>(&v)) ADD_FAILURE() << bad->message;
+  static const ValidatedRequest none;
+  const auto* ok = std::get_if<ValidatedRequest>(&v);
+  return ok ? *ok : none;
+}
+
+TEST(RequestValidation, AllZeroOptionsKeepTheirOldMeaningAndBudgetsOfZeroGetTheLimits) {
+  Fixture f;
+  const auto v = validate_request(city_request(), f.maps, f.config);
+  const PlanOptions& o = accepted(v).options;
+  EXPECT_EQ(o.planner, PlannerKind::kForward);
+  EXPECT_EQ(o.schedule, Schedule::kThreads);  // SCHEDULE_DAEMON_CHOICE
+  EXPECT_EQ(o.variant, SearchVariant::kIgha);
+  EXPECT_EQ(o.num_levels, 5);
+  EXPECT_EQ(o.hysteresis, 0);
+  EXPECT_EQ(o.max_expansions_per_direction, f.config.limits().max_expansions());
+  EXPECT_EQ(o.max_expansions_total, f.config.limits().max_expansions());
+  EXPECT_EQ(o.deadline_ms, f.config.limits().max_deadline_ms());
+}
+
+TEST(RequestValidation, EveryOptionReachesThePlanner) {
+  Fixture f;
+  wire::PlanRequest r = city_request();
+  wire::PlanRequestOptions& w = r.options();
+  w.planner(wire::PLANNER_BACKWARD);
+  w.schedule(wire::SCHEDULE_LOCKSTEP);
+  w.variant(wire::VARIANT_HASTAR);
+  w.fixed_level(3);
+  w.levels(4);
+  w.hysteresis(12);
+  w.lcr({2.0, 2.0, 1.0});
+  w.near_meet(wire::NEAR_MEET_PAPER);
+  w.goal_samples(5);
+  w.seed(99);
+  r.budget().max_expansions_per_direction(1234);
+  r.budget().max_expansions_total(2345);
+  r.budget().deadline_ms(456);
+  const auto v = validate_request(r, f.maps, f.config);
+  const PlanOptions& o = accepted(v).options;
+  EXPECT_EQ(o.planner, PlannerKind::kBackward);
+  EXPECT_EQ(o.schedule, Schedule::kLockstep);
+  EXPECT_EQ(o.variant, SearchVariant::kHybridAStar);
+  EXPECT_EQ(o.fixed_level, 3);
+  EXPECT_EQ(o.num_levels, 4);
+  EXPECT_EQ(o.hysteresis, 12);
+  EXPECT_EQ(o.lcr, (std::vector<double>{2.0, 2.0, 1.0}));
+  EXPECT_EQ(o.near_meet, NearMeetMode::kPaper);
+  EXPECT_EQ(o.goal_samples, 5);
+  EXPECT_EQ(o.seed, 99u);
+  EXPECT_EQ(o.max_expansions_per_direction, 1234u);
+  EXPECT_EQ(o.max_expansions_total, 2345u);
+  EXPECT_EQ(o.deadline_ms, 456);
+}
+
+TEST(RequestValidation, WhatTheDaemonCannotHonourIsRefusedByName) {
+  Fixture f;
+  auto refusal = [&](const std::function<void(wire::PlanRequest&)>& spoil) {
+    wire::PlanRequest r = city_request();
+    spoil(r);
+    const auto v = validate_request(r, f.maps, f.config);
+    const auto* bad = std::get_if<Rejection>(&v);
+    return bad ? *bad : Rejection{wire::ERROR_NONE, "accepted"};
+  };
+  Rejection e = refusal([](wire::PlanRequest& r) { r.options().planner(static_cast<wire::PlannerKind>(7)); });
+  EXPECT_EQ(e.code, wire::INVALID_REQUEST);
+  EXPECT_NE(e.message.find("options.planner"), std::string::npos) << e.message;
+  e = refusal([](wire::PlanRequest& r) { r.options().schedule(static_cast<wire::ScheduleKind>(3)); });
+  EXPECT_NE(e.message.find("options.schedule"), std::string::npos) << e.message;
+  e = refusal([](wire::PlanRequest& r) { r.options().variant(static_cast<wire::VariantKind>(3)); });
+  EXPECT_NE(e.message.find("options.variant"), std::string::npos) << e.message;
+  e = refusal([&](wire::PlanRequest& r) { r.budget().max_expansions_total(f.config.limits().max_expansions() + 1); });
+  EXPECT_EQ(e.code, wire::INVALID_REQUEST);
+  EXPECT_NE(e.message.find("budget.max_expansions_total"), std::string::npos) << e.message;
+  // The core's checks, with the core's codes.
+  e = refusal([](wire::PlanRequest& r) { r.options().levels(17); });
+  EXPECT_EQ(e.code, wire::INVALID_OPTION);
+  EXPECT_NE(e.message.find("num_levels"), std::string::npos) << e.message;
+  e = refusal([](wire::PlanRequest& r) { r.options().variant(wire::VARIANT_HASTAR), r.options().planner(wire::PLANNER_BIDIRECTIONAL); });
+  EXPECT_EQ(e.code, wire::INVALID_OPTION);
+  e = refusal([](wire::PlanRequest& r) { r.options().goal_samples(-1); });
+  EXPECT_EQ(e.code, wire::INVALID_OPTION);
+  e = refusal([](wire::PlanRequest& r) { r.tolerance().heading_rad(0); });
+  EXPECT_EQ(e.code, wire::INVALID_TOLERANCE);
+  e = refusal([](wire::PlanRequest& r) { r.start({1.0, 2.0}); });
+  EXPECT_EQ(e.code, wire::INVALID_STATE);
+  e = refusal([](wire::PlanRequest& r) { r.start({-5.0, 2.0, 0.0}); });
+  EXPECT_EQ(e.code, wire::START_OUTSIDE_MAP);
+  EXPECT_NE(e.message.find(" m "), std::string::npos) << "units: " << e.message;
+  e = refusal([](wire::PlanRequest& r) { r.model("submarine"); });
+  EXPECT_EQ(e.code, wire::UNKNOWN_MODEL);
+}
+
+}  // namespace
+}  // namespace bigha::service
