@@ -32,6 +32,9 @@ std::string pool_from_env() {
 }
 
 // ---- bigha plan --daemon -------------------------------------------------------------------------
+// Search-tree vertices `--png` asks the daemon for; it caps them at its limits.max_debug_tree_vertices
+// (the embedded configuration's 2000; the wire's bound is 20000).
+constexpr uint32_t kDaemonPngTreeVertices = 20000;
 // The outcome word of a terminal status, in the vocabulary of offline "done" events.
 std::string request_outcome(const StatusUpdate& u) {
   switch (u.status) {
@@ -253,6 +256,8 @@ int run_daemon_plan(PlanArgs a) {
   request.map_id = a.map_id;
   request.problem = a.problem;
   request.options = a.options;
+  // --png draws both search trees, as offline: a sample of them arrives with the final status.
+  if (!a.png_path.empty()) request.debug_tree_max_vertices = kDaemonPngTreeVertices;
   const std::string model = a.problem.model;
   const bool with_path = a.json_path;
   std::optional<Client> client;
@@ -288,6 +293,7 @@ int run_daemon_plan(PlanArgs a) {
     r.expansions_forward = outcome.final_status.expansions_forward;
     r.expansions_backward = outcome.final_status.expansions_backward;
     r.elapsed_ms = outcome.final_status.planning_ms;
+    r.tree = outcome.final_status.tree;
     write_plan_png(a.png_path, *map, a.problem, r, model + " on '" + a.map_id + "' via " + outcome.final_status.daemon);
     if (!json) std::printf("wrote %s\n", a.png_path.c_str());
   }

@@ -7,6 +7,7 @@ namespace bigha::wire {
 namespace {
 
 using K = WireField::Kind;
+static_assert(BIGHA_MAX_TREE_COORDS == 4 * BIGHA_MAX_TREE_EDGES, "bigha.idl: four coordinates per tree edge");
 
 WireField u32(const char* n) { return {n, K::kU32}; }
 WireField u64(const char* n) { return {n, K::kU64}; }
@@ -31,7 +32,7 @@ const WireSchema& plan_request_options() {
   static const WireSchema s{"PlanRequestOptions",
                             {u32("planner"), u32("schedule"), u32("variant"), u32("fixed_level"), u32("levels"),
                              u32("hysteresis"), doubles("lcr", BIGHA_MAX_STATE_DIM), u32("near_meet"), u32("goal_samples"),
-                             u64("seed")}};
+                             u64("seed"), u32("debug_tree_max_vertices")}};
   return s;
 }
 const WireSchema& path_piece() {
@@ -115,8 +116,14 @@ const WireSchema& plan_status_schema() {
                             {str("request_id", BIGHA_MAX_ID_LENGTH), str("requester", BIGHA_MAX_IDENTITY_LENGTH),
                              str("daemon", BIGHA_MAX_ID_LENGTH), u32("status"), u32("error_code"),
                              str("message", BIGHA_MAX_MESSAGE_LENGTH), u64("map_version"),
-                             nested("statistics", plan_statistics())}};
+                             nested("statistics", plan_statistics()),
+                             {"tree_xy_m", K::kFloats, BIGHA_MAX_TREE_COORDS},
+                             {"tree_flags", K::kOctets, BIGHA_MAX_TREE_EDGES}}};
   return s;
+}
+
+WireSchema plan_status_schema_within(uint32_t max_tree_edges) {
+  return with_bound(with_bound(plan_status_schema(), "tree_xy_m", 4 * max_tree_edges), "tree_flags", max_tree_edges);
 }
 
 const WireSchema& daemon_status_schema() {

@@ -90,6 +90,7 @@ void validate_config(const DaemonConfig& c, const std::string& source) {
       fail(source, "limits.max_requests_per_s_per_client", "must be at most 1e6 requests/s");
     }
   }
+  require_at_most<uint32_t>(source, "limits.max_debug_tree_vertices", l.max_debug_tree_vertices(), BIGHA_MAX_TREE_EDGES);
   const Defaults& d = c.defaults();
   if (c.has_defaults()) {
     spdlog::warn("{}: defaults is obsolete and ignored: a request's budget of 0 means up to limits.max_expansions "

@@ -84,7 +84,7 @@ MemoryBudget plan_memory(const DaemonConfig& c, bool secure) {
   const uint64_t pairs = secure ? wire::kMaxReplyIdentities : 1;
   const uint64_t writers = pairs * (uint64_t(wire::writer_max_samples(wire::TopicKind::kPlanSolution, secure)) * solution +
                                     uint64_t(wire::writer_max_samples(wire::TopicKind::kPlanStatus, secure)) *
-                                        wire::max_payload_bytes(wire::plan_status_schema()));
+                                        wire::max_payload_bytes(wire::plan_status_schema_within(l.max_debug_tree_vertices())));
   const uint64_t outboxes = uint64_t{b.slots} * kOutboxSolutions * solution;
   b.reserve_bytes = kProcessBytes + readers + writers + outboxes;
 

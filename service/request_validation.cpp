@@ -57,6 +57,14 @@ std::optional<Rejection> convert_options(const wire::PlanRequestOptions& w, Plan
   return std::nullopt;
 }
 
+// A sample of the search trees with the final status: what the request asks, capped at
+// limits.max_debug_tree_vertices (a sample's size changes nothing about the plan).
+void convert_tree_request(uint32_t max_vertices, const Limits& limits, PlanOptions& o) {
+  const uint32_t n = std::min(max_vertices, limits.max_debug_tree_vertices());
+  o.record_tree = n > 0;
+  o.record_tree_max_vertices = n;
+}
+
 // 0 = up to this daemon's limit; above the limit: refused (bigha.idl PlanBudget).
 std::optional<Rejection> convert_budget(const wire::PlanBudget& b, const Limits& limits, PlanOptions& o) {
   for (const auto& [name, value] : {std::pair{"budget.max_expansions_per_direction", b.max_expansions_per_direction()},
@@ -108,6 +116,7 @@ std::variant<ValidatedRequest, Rejection> validate_request(const wire::PlanReque
   PlanOptions& o = out.options;
   if (auto bad = convert_options(r.options(), o)) return *bad;
   if (auto bad = convert_budget(r.budget(), limits, o)) return *bad;
+  convert_tree_request(r.options().debug_tree_max_vertices(), limits, o);
 
   out.map = maps.get(map_id);
   if (!out.map) {

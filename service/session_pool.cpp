@@ -352,6 +352,7 @@ void SessionPool::run(const std::shared_ptr<Session>& session) {
     e.expansions_forward = result.expansions_forward;
     e.expansions_backward = result.expansions_backward;
     e.vertices = result.vertices;
+    e.tree = std::move(result.tree);  // empty unless the request asked (options.record_tree)
     if (result.best) e.best_cost = result.best->cost;
     expansions_total_ += result.expansions_forward + result.expansions_backward;
     switch (result.status) {

@@ -37,6 +37,7 @@ struct StatusEvent {
   double best_cost = 0;
   uint64_t expansions_forward = 0, expansions_backward = 0, vertices = 0;
   double planning_ms = 0, total_ms = 0;
+  std::vector<TreeVertex> tree;  // a sample of both search trees, when the request asked (terminal only)
 };
 
 // Where the pool's events go (the DDS publishers, or a test double). Called from pool and search

@@ -1,6 +1,9 @@
 #include "wire_convert.hpp"
 
 #include <algorithm>
+#include <vector>
+
+#include "bigha/core/models/model.hpp"
 
 namespace bigha::service {
 
@@ -98,6 +101,20 @@ wire::PlanStatus to_wire_status(const std::string& daemon, const StatusEvent& e)
   st.planning_ms(e.planning_ms);
   st.total_ms(e.total_ms);
   s.statistics(st);
+  // validate_request capped the request's sample at limits.max_debug_tree_vertices (<= the wire's bound).
+  const std::size_t edges = std::min<std::size_t>(e.tree.size(), BIGHA_MAX_TREE_EDGES);
+  std::vector<float> xy;
+  std::vector<uint8_t> flags;
+  xy.reserve(4 * edges);
+  flags.reserve(edges);
+  for (std::size_t i = 0; i < edges; ++i) {
+    const TreeVertex& v = e.tree[i];
+    xy.insert(xy.end(), {v.x, v.y, v.parent_x, v.parent_y});
+    flags.push_back(static_cast<uint8_t>((v.direction == static_cast<uint8_t>(Direction::kBackward) ? 1 : 0) |
+                                         (v.expanded ? 2 : 0)));
+  }
+  s.tree_xy_m(std::move(xy));
+  s.tree_flags(std::move(flags));
   return s;
 }
 

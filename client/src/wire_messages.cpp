@@ -1,5 +1,7 @@
 #include "wire_messages.hpp"
 
+#include <algorithm>
+
 namespace bigha::client_detail {
 
 namespace {
@@ -73,6 +75,7 @@ wire::PlanRequest to_wire_request(const PlanRequest& r, const std::string& targe
   options.near_meet(o.near_meet == NearMeetMode::kPaper ? wire::NEAR_MEET_PAPER : wire::NEAR_MEET_EXACT);
   options.goal_samples(o.goal_samples);
   options.seed(o.seed);
+  options.debug_tree_max_vertices(r.debug_tree_max_vertices);
   w.options(options);
   w.replaces(r.replaces);
   w.start_tolerance(to_wire_tolerance(r.problem.start_tolerance));
@@ -186,6 +189,13 @@ StatusUpdate from_wire(const wire::PlanStatus& s) {
   out.vertices = s.statistics().vertices();
   out.planning_ms = s.statistics().planning_ms();
   out.total_ms = s.statistics().total_ms();
+  const std::size_t edges = std::min(s.tree_flags().size(), s.tree_xy_m().size() / 4);
+  out.tree.reserve(edges);
+  for (std::size_t i = 0; i < edges; ++i) {
+    const float* xy = &s.tree_xy_m()[4 * i];
+    const uint8_t flags = s.tree_flags()[i];
+    out.tree.push_back(TreeVertex{xy[0], xy[1], xy[2], xy[3], static_cast<uint8_t>(flags & 1), (flags & 2) != 0});
+  }
   return out;
 }
 

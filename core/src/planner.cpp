@@ -244,12 +244,18 @@ PlanResult run_search(const M& model, const MapSnapshotPtr& map, const PlanOptio
                           : "no path found within the expansion or time budget";
   }
   if (o.record_tree) {
+    // Every step-th vertex of both trees together: at most record_tree_max_vertices, none copied twice.
+    uint64_t total = 0;
+    for (const Igha<M>* s : {bi.forward(), bi.backward()}) total += s ? s->pool().size() : 0;
+    const uint64_t cap = o.record_tree_max_vertices;
+    const uint64_t step = cap == 0 || total <= cap ? 1 : (total + cap - 1) / cap;
+    uint64_t index = 0;
     for (const Igha<M>* s : {bi.forward(), bi.backward()}) {
       if (!s) continue;
       const auto& pool = s->pool();
-      for (uint32_t id = 0; id < pool.size(); ++id) {
+      for (uint32_t id = 0; id < pool.size(); ++id, ++index) {
         const auto& v = pool[id];
-        if (v.parent == kNoVertex) continue;
+        if (v.parent == kNoVertex || index % step != 0) continue;
         const auto& p = pool[v.parent];
         r.tree.push_back({v.state[0], v.state[1], p.state[0], p.state[1], static_cast<uint8_t>(s->direction()),
                           v.status == VertexStatus::kExpanded});

@@ -40,6 +40,10 @@ assert all(off[k] == dae[k] for k in keys), {k: (off[k], dae[k]) for k in keys}
 PY
   then pass=$((pass + 1)); else echo "FAIL: plan --daemon $words differs from offline"; cat "$TMP/err"; failures=$((failures + 1)); fi
 done
+# --png through the daemon draws the search trees too: a sample of them comes with the final status.
+"$BIGHA" plan --daemon --map-id city --max-expansions 2000 --png "$TMP/daemon.png" --timeout 60 >"$TMP/out" 2>&1
+check "plan --daemon --png" 0 $?
+[ -s "$TMP/daemon.png" ] && pass=$((pass + 1)) || { echo "FAIL: no $TMP/daemon.png"; failures=$((failures + 1)); }
 # The threads schedule (not deterministic: only that the daemon runs it).
 "$BIGHA" plan --daemon --map-id city --max-expansions 2000 --schedule threads --timeout 60 >"$TMP/out" 2>&1
 check "plan --daemon --schedule threads" 0 $?

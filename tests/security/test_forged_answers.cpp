@@ -21,6 +21,7 @@ std::vector<uint8_t> forged_status(const std::string& request_id, const std::str
   CdrBuilder b;
   b.string(request_id).string(requester).string("forged").u32(status).u32(0).string("forged by the attacker").u64(1);
   b.u32(1).u32(0).f64(1.0).u64(1).u64(1).u64(1).f64(1).f64(1);  // statistics: one solution
+  b.u32(0).u32(0);  // no search trees (tree_xy_m, tree_flags)
   return b.bytes();
 }
 

@@ -89,6 +89,8 @@ TEST(WireGuard, EveryTypeAtItsBoundsIsReadWhole) {
   st.requester(full_string<BIGHA_MAX_IDENTITY_LENGTH>('q'));
   st.daemon(full_string<BIGHA_MAX_ID_LENGTH>('d'));
   st.message(full_string<BIGHA_MAX_MESSAGE_LENGTH>('w'));
+  st.tree_xy_m(std::vector<float>(BIGHA_MAX_TREE_COORDS, 1.5f));
+  st.tree_flags(std::vector<uint8_t>(BIGHA_MAX_TREE_EDGES, 3));
   expect_read_whole<wire::PlanStatusPubSubType>(st, wire::plan_status_schema());
 
   wire::DaemonStatus d;

@@ -81,6 +81,9 @@ struct PlanRequest {
   PlanOptions options;
   // true: let the daemon pick the schedule (SCHEDULE_DAEMON_CHOICE: threads), ignoring options.schedule.
   bool daemon_schedule = false;
+  // A sample of both search trees with the terminal status (StatusUpdate::tree): at most this many
+  // vertices; 0 = none. The daemon caps it at its limits.max_debug_tree_vertices (0: no trees).
+  uint32_t debug_tree_max_vertices = 0;
   std::string replaces;           // this client's previous request that this one supersedes
 };
 
@@ -120,6 +123,9 @@ struct StatusUpdate {
   double best_cost = 0;
   uint64_t expansions_forward = 0, expansions_backward = 0, vertices = 0;
   double planning_ms = 0, total_ms = 0;
+  // Terminal statuses of a request with debug_tree_max_vertices: the sampled vertices' edges from
+  // their parents (metres, the map's frame), as PlanResult::tree offline.
+  std::vector<TreeVertex> tree;
 };
 
 struct PlanOutcome {

@@ -78,6 +78,7 @@ struct PlanOptions {
   int goal_samples = 0;                      // extra Backward roots sampled in the goal region
   uint64_t seed = 1;
   bool record_tree = false;                  // keep vertices for rendering (PlanResult::tree)
+  uint64_t record_tree_max_vertices = 0;     // with record_tree: at most this many, evenly spread; 0 = all
 };
 
 struct PlanSolutionEvent {

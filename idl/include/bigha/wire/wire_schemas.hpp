@@ -15,6 +15,9 @@ const WireSchema& map_update_schema();
 WireSchema map_update_schema_within(uint32_t max_cells);
 const WireSchema& plan_solution_schema();
 const WireSchema& plan_status_schema();
+// The plan status schema with at most `max_tree_edges` search-tree edges (a daemon's
+// limits.max_debug_tree_vertices), for its memory budget.
+WireSchema plan_status_schema_within(uint32_t max_tree_edges);
 const WireSchema& daemon_status_schema();
 
 }  // namespace bigha::wire
