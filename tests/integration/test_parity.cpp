@@ -129,6 +129,10 @@ std::vector<Combination> combinations(const Scenario& s) {
   });
   add("max_expansions 400", [](PlanProblem&, PlanOptions& o) { o.max_expansions_per_direction = 400; });
   add("max_expansions 0 (= daemon limit)", [](PlanProblem&, PlanOptions& o) { o.max_expansions_per_direction = 0; });
+  // One direction: 0 gives it the daemon's whole limit (both caps are the limit), not kBudget.
+  add("forward max_expansions 0 (= daemon limit)", [](PlanProblem&, PlanOptions& o) {
+    o.planner = PlannerKind::kForward, o.max_expansions_per_direction = 0;
+  });
   add("max_total_expansions 1000", [](PlanProblem&, PlanOptions& o) { o.max_expansions_total = 1000; });
   add("deadline_ms 30000", [](PlanProblem&, PlanOptions& o) { o.deadline_ms = 30000; });
   return out;
