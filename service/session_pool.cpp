@@ -4,6 +4,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include "error_codes.hpp"
+
 namespace bigha::service {
 
 namespace {
@@ -350,6 +352,7 @@ void SessionPool::run(const std::shared_ptr<Session>& session) {
     e.expansions_forward = result.expansions_forward;
     e.expansions_backward = result.expansions_backward;
     e.vertices = result.vertices;
+    e.tree = std::move(result.tree);  // empty unless the request asked (options.record_tree)
     if (result.best) e.best_cost = result.best->cost;
     expansions_total_ += result.expansions_forward + result.expansions_backward;
     switch (result.status) {
@@ -386,9 +389,9 @@ void SessionPool::run(const std::shared_ptr<Session>& session) {
         e.code = wire::NO_PATH_IN_BUDGET;
         e.message = result.message + "; the daemon's memory budget (limits.max_memory_mb) sets this cap";
         break;
-      case PlanStatus::kInvalidInput:
+      case PlanStatus::kInvalidInput:  // validate_request ran the same check: a map changed under it, say
         e.status = wire::ABORTED;
-        e.code = wire::INVALID_REQUEST;
+        e.code = to_wire(result.error);
         e.message = result.message;
         break;
     }
