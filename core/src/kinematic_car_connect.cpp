@@ -70,6 +70,20 @@ std::optional<Connection<KinematicCar::State, KinematicCar::Steer>> KinematicCar
   return std::nullopt;
 }
 
+bool KinematicCar::steer_feasible(const State& a, const Steer& u, const State& b) const {
+  const double top = u.ds_m > 0 ? forward_speed_ : reverse_speed_;  // the speed a connection drives at
+  if (!(top > 0) || !(std::abs(u.speed_mps - top) <= 1e-6 * top)) return false;
+  if (!(std::abs(u.ds_m) <= top * params_.dt_s * (1 + 1e-9))) return false;  // the integration spacing
+  if (!(u.curvature >= min_curvature_ - 1e-9 && u.curvature <= max_curvature_ + 1e-9)) return false;
+  if (!checker_.is_free(b[0], b[1], b[2])) return false;
+  const int n = sweep_subdivisions(u.ds_m, u.curvature * u.ds_m, circumscribed_m_, checker_.map().grid.resolution_m);
+  for (int k = 1; k < n; ++k) {
+    const State p = steer_step(a, Steer{u.curvature, u.ds_m * k / n, u.speed_mps}, Direction::kForward);
+    if (!checker_.is_free(p[0], p[1], p[2])) return false;
+  }
+  return true;
+}
+
 bool KinematicCar::straight_line_free(const State& a, const State& b) const {
   const double dtheta = angle_diff(b[2], a[2]);
   const double dist = std::hypot(b[0] - a[0], b[1] - a[1]);

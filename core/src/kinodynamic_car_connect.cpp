@@ -84,23 +84,16 @@ std::optional<Connection<KinodynamicCar::State, KinodynamicCar::Steer>> Kinodyna
   const double dist = std::hypot(to[0] - from[0], to[1] - from[1]);
   const double guess = std::clamp(std::abs(mean_speed) > 0.2 ? dist / std::abs(mean_speed) : t_first, t_first, t_last);
   const double c0 = std::cos(from[2]), s0 = std::sin(from[2]);
-  // The same steps as steer_step, with the heading carried as (cos, sin): no libm call per step.
+  // The same steps as steer_step (one Integrator), the heading's (cos, sin) carried along.
   auto residual = [&](const BlockSchedule& plan, const ShootParams& q, Eigen::Matrix<double, 4, 1>& r) {
     const double h = plan.step_s(q);
-    double x = from[0], y = from[1], th = from[2], vel = from[3], c = c0, sn = s0;
+    Integrator in{from[0], from[1], from[2], from[3], c0, s0};
     for (int i = 0; i < plan.steps; ++i) {
       double k, a;
       plan.controls(q, i, k, a);
-      const double v_next = vel + a * h;
-      const double ds = 0.5 * (vel + v_next) * h;
-      const double half = 0.5 * k * ds;
-      double hs, hc;
-      sincos_small(half, hs, hc);
-      arc_step(x, y, c, sn, ds * sinc_small(half), hc, hs);
-      th += 2.0 * half;
-      vel = v_next;
+      in.step(k, a * h, 1.0, h);
     }
-    r << x - to[0], y - to[1], angle_diff(th, to[2]), vel - to[3];
+    r << in.x - to[0], in.y - to[1], angle_diff(in.th, to[2]), in.v - to[3];
     return r.allFinite();
   };
   // Start from one curvature that turns the heading over the guessed arc, and one acceleration.

@@ -52,9 +52,8 @@
 #include "bigha/core/models/edge_collision.hpp"
 #include "bigha/core/models/model.hpp"
 #include "bigha/core/models/planar_step.hpp"
-#include "bigha/core/models/pose_box.hpp"
 #include "bigha/core/models/start_memo.hpp"
-#include "bigha/core/models/goal_tolerance.hpp"
+#include "bigha/core/models/target_region.hpp"
 
 namespace bigha {
 
@@ -86,46 +85,9 @@ class Hovercraft {
     double dt_s;
   };
 
+  // Throws std::invalid_argument for parameters outside their ranges (hovercraft.cpp).
   Hovercraft(MapSnapshotPtr map, Footprint footprint, State start, State goal, GoalTolerance tolerance,
-             HovercraftParams params = {}, StartTolerance start_tolerance = {})
-      : checker_(std::move(map), footprint), start_(start), goal_(goal), params_(params),
-        speed_tol_(tolerance.speed_mps), start_speed_tol_(start_tolerance.speed_mps) {
-    const HovercraftParams& p = params_;
-    if (!(p.dt_s > 0) || p.steps_per_edge < 1 || !(p.max_speed_mps > 0) || !(p.max_yaw_rate_radps > 0) ||
-        !(p.thrust_mps2 >= 0) || !(p.torque_radps2 >= 0) || !(p.linear_damping_per_s >= 0) ||
-        !(p.angular_damping_per_s >= 0) || !(speed_tol_ >= 0) || !(start_speed_tol_ >= 0)) {
-      throw std::invalid_argument(
-          "hovercraft: dt, steps, max speed and yaw rate must be positive; thrust, torque, damping and the "
-          "speed tolerance >= 0");
-    }
-    if (params_.level0_cell[5] <= 0) params_.level0_cell[5] = 2.0 * p.max_yaw_rate_radps;
-    start_[2] = wrap_angle(start_[2]);
-    goal_[2] = wrap_angle(goal_[2]);
-    for (double thrust : {-p.thrust_mps2, 0.0, p.thrust_mps2}) {
-      for (double torque : {-p.torque_radps2, 0.0, p.torque_radps2}) controls_.push_back({thrust, torque});
-    }
-    edge_time_s_ = p.dt_s * p.steps_per_edge;
-    circumscribed_m_ = footprint.circumscribed_radius_m();
-    undamp_half_ = std::exp(0.5 * p.dt_s * p.linear_damping_per_s);
-    for (Direction dir : {Direction::kForward, Direction::kBackward}) {
-      const int d = static_cast<int>(dir);
-      dt_[d] = dir == Direction::kForward ? p.dt_s : -p.dt_s;  // Backward integrates with -dt
-      damp_[d] = std::exp(-0.5 * dt_[d] * p.linear_damping_per_s);
-      damp_w_[d] = std::exp(-0.5 * dt_[d] * p.angular_damping_per_s);
-    }
-    max_speed2_ = p.max_speed_mps * p.max_speed_mps;
-    const double half = 0.5 * p.dt_s;
-    inv_drift_speed_ = 1.0 / (p.max_speed_mps + half * p.thrust_mps2);
-    const double accel = p.thrust_mps2 + p.linear_damping_per_s * p.max_speed_mps;
-    inv_accel_ = accel > 0 ? 1.0 / accel : kInf;
-    inv_yaw_rate_ = 1.0 / (p.max_yaw_rate_radps + half * p.torque_radps2);
-    const double yaw_accel = p.torque_radps2 + p.angular_damping_per_s * p.max_yaw_rate_radps;
-    inv_yaw_accel_ = yaw_accel > 0 ? 1.0 / yaw_accel : kInf;
-    goal_box_ = PoseBox(goal_[0], goal_[1], goal_[2], tolerance.along_track_m, tolerance.cross_track_m,
-                        tolerance.heading_rad);
-    start_box_ = PoseBox(start_[0], start_[1], start_[2], start_tolerance.along_track_m, start_tolerance.cross_track_m,
-                         start_tolerance.heading_rad);
-  }
+             HovercraftParams params = {}, StartTolerance start_tolerance = {});
 
   int num_controls() const { return static_cast<int>(controls_.size()); }
 
@@ -157,25 +119,25 @@ class Hovercraft {
   }
 
   double heuristic(const State& s, Direction dir) const {
-    const PoseBox& box = dir == Direction::kForward ? goal_box_ : start_box_;
+    const PoseBox& box = regions_.box(dir);
     const State& ref = dir == Direction::kForward ? goal_ : start_;
     const double t_pos = box.distance_m(s[0], s[1]) * inv_drift_speed_;
-    const double t_vel = time_for(std::hypot(s[3] - ref[3], s[4] - ref[4]) - speed_tolerance(dir), inv_accel_);
+    const double t_vel = time_for(std::hypot(s[3] - ref[3], s[4] - ref[4]) - regions_.speed_mps(dir), inv_accel_);
     const double t_turn = box.heading_excess_rad(s[2]) * inv_yaw_rate_;
     return std::max({t_pos, t_vel, t_turn});
   }
 
   bool in_target(const State& s, Direction dir) const {
-    const PoseBox& box = dir == Direction::kForward ? goal_box_ : start_box_;
+    const PoseBox& box = regions_.box(dir);
     const State& ref = dir == Direction::kForward ? goal_ : start_;
-    return box.contains(s[0], s[1], s[2]) && std::hypot(s[3] - ref[3], s[4] - ref[4]) <= speed_tolerance(dir);
+    return box.contains(s[0], s[1], s[2]) && std::hypot(s[3] - ref[3], s[4] - ref[4]) <= regions_.speed_mps(dir);
   }
 
   State sample_goal(std::mt19937_64& rng) const {
     State g = goal_;
-    goal_box_.sample(rng, g[0], g[1], g[2]);
+    regions_.goal.sample(rng, g[0], g[1], g[2]);
     std::uniform_real_distribution<double> unit(0.0, 1.0);
-    const double r = std::min(speed_tol_, 2.0 * params_.max_speed_mps) * std::sqrt(unit(rng));
+    const double r = std::min(regions_.goal_speed_mps, 2.0 * params_.max_speed_mps) * std::sqrt(unit(rng));
     const double a = kTwoPi * unit(rng);
     g[3] = goal_[3] + r * std::cos(a);
     g[4] = goal_[4] + r * std::sin(a);
@@ -242,7 +204,9 @@ class Hovercraft {
     double torque;  // rad/s^2
   };
 
-  // The splitting scheme with signed dt (negative for Backward), heading carried as (cos, sin).
+  // The one integrator of every motion (propagate, edge_samples, steer_step and the shooting
+  // residual of hovercraft_connect.cpp): the splitting scheme with signed dt (negative for
+  // Backward), heading carried as (cos, sin).
   struct Integrator {
     double x, y, th, vx, vy, w, c, s;
     double dt, half_thrust, half_torque, damp, damp_w;
@@ -293,18 +257,16 @@ class Hovercraft {
     return vx * vx + vy * vy <= max_speed2_ && std::abs(w) <= params_.max_yaw_rate_radps;
   }
   static double time_for(double excess, double inv_rate) { return excess > 0 ? excess * inv_rate : 0.0; }
-  double speed_tolerance(Direction dir) const { return dir == Direction::kForward ? speed_tol_ : start_speed_tol_; }
 
   uint64_t serial_ = next_model_serial();  // identifies this model's per-thread memos (start_memo.hpp)
   FastCollisionChecker checker_;
   State start_, goal_;
   HovercraftParams params_;
-  double speed_tol_, start_speed_tol_;
   std::vector<Control> controls_;
   double edge_time_s_ = 0, max_speed2_ = 0, circumscribed_m_ = 0, undamp_half_ = 1;
   double dt_[2] = {0, 0}, damp_[2] = {1, 1}, damp_w_[2] = {1, 1};  // signed step and damping factors per direction
   double inv_drift_speed_ = 0, inv_accel_ = 0, inv_yaw_rate_ = 0, inv_yaw_accel_ = 0;
-  PoseBox goal_box_, start_box_;
+  TargetRegions regions_;
 };
 
 static_assert(ConnectingModel<Hovercraft>);

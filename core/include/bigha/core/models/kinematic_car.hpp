@@ -51,10 +51,9 @@
 #include "bigha/core/models/edge_collision.hpp"
 #include "bigha/core/models/model.hpp"
 #include "bigha/core/models/planar_step.hpp"
-#include "bigha/core/models/pose_box.hpp"
 #include "bigha/core/models/reeds_shepp.hpp"
 #include "bigha/core/models/start_memo.hpp"
-#include "bigha/core/models/goal_tolerance.hpp"
+#include "bigha/core/models/target_region.hpp"
 
 namespace bigha {
 
@@ -91,87 +90,19 @@ class KinematicCar {
     double speed_mps;
   };
 
+  // Throws std::invalid_argument for parameters outside their ranges (kinematic_car.cpp).
   KinematicCar(MapSnapshotPtr map, Footprint footprint, State start, State goal, GoalTolerance tolerance,
-               KinematicCarParams params = {}, StartTolerance start_tolerance = {})
-      : checker_(std::move(map), footprint), start_(start), goal_(goal), params_(std::move(params)) {
-    const KinematicCarParams& p = params_;
-    if (!(p.wheelbase_m > 0) || !(p.dt_s > 0) || p.steps_per_edge < 1 || p.steering_deg.empty() ||
-        p.speeds_mps.empty()) {
-      throw std::invalid_argument("kinematic_car: wheelbase, dt and steps must be positive, controls non-empty");
-    }
-    if (!(p.reverse_penalty >= 1.0) || !std::isfinite(p.reverse_penalty)) {
-      throw std::invalid_argument("kinematic_car: reverse_penalty must be finite and >= 1 (keeps the heuristic admissible)");
-    }
-    start_[2] = wrap_angle(start_[2]);
-    goal_[2] = wrap_angle(goal_[2]);
-    double max_steer = 0;
-    for (double steer_deg : p.steering_deg) {
-      if (!(std::abs(steer_deg) < 89.0)) throw std::invalid_argument("kinematic_car: |steering| must be < 89 degrees");
-      max_steer = std::max(max_steer, std::abs(steer_deg) * kPi / 180.0);
-      const double k = std::tan(steer_deg * kPi / 180.0) / p.wheelbase_m;
-      min_curvature_ = std::min(min_curvature_, k);
-      max_curvature_ = std::max(max_curvature_, k);
-      for (double v : p.speeds_mps) {
-        if (v == 0 || !std::isfinite(v)) throw std::invalid_argument("kinematic_car: speeds must be finite and non-zero");
-        Arc a;
-        a.curvature = std::tan(steer_deg * kPi / 180.0) / p.wheelbase_m;
-        const double ds = v * p.dt_s;
-        const double half = 0.5 * a.curvature * ds;
-        a.dtheta = 2.0 * half;
-        a.chord = ds * sinc_small(half);
-        sincos_small(half, a.half_sin, a.half_cos);
-        a.cost = std::abs(ds) * p.steps_per_edge * (v < 0 ? p.reverse_penalty : 1.0);
-        a.step_length_m = std::abs(ds);
-        arcs_.push_back(a);
-        (v > 0 ? forward_speed_ : reverse_speed_) = std::max(v > 0 ? forward_speed_ : reverse_speed_, std::abs(v));
-      }
-    }
-    // A straight-only car has no finite turning radius; RS with a huge radius degrades gracefully.
-    radius_m_ = max_steer > 0 ? p.wheelbase_m / std::tan(max_steer) : 1e9;
-    inv_radius_ = 1.0 / radius_m_;
-    for (const Arc& a : arcs_) max_edge_m_ = std::max(max_edge_m_, a.step_length_m * p.steps_per_edge);
-    // Rounding of the integrated end pose (~1e-14 m) can change RS by up to ~4 sqrt(1e-14 m * r) (a
-    // sideways shift is the costliest); far more than the RS evaluation's own rounding.
-    rs_margin_m_ = 1e-3 + 1e-6 * radius_m_;
-    circumscribed_m_ = footprint.circumscribed_radius_m();
-    goal_box_ = PoseBox(goal_[0], goal_[1], goal_[2], tolerance.along_track_m, tolerance.cross_track_m,
-                        tolerance.heading_rad);
-    start_box_ = PoseBox(start_[0], start_[1], start_[2], start_tolerance.along_track_m, start_tolerance.cross_track_m,
-                         start_tolerance.heading_rad);
-    const bool exact_start =
-        start_tolerance.along_track_m == 0 && start_tolerance.cross_track_m == 0 && start_tolerance.heading_rad == 0;
-    start_bound_m_ = exact_start ? 0.0
-                                 : reeds_shepp_box_bound_cached(start_tolerance.along_track_m, start_tolerance.cross_track_m,
-                                                                start_tolerance.heading_rad, radius_m_, p.goal_bound_samples);
-    // Connections turn at the tighter of the two sides' radii, so both L and R words are drivable.
-    const double connect_curvature = std::min(max_curvature_, -min_curvature_);
-    connect_radius_m_ = connect_curvature > 0 ? 1.0 / connect_curvature : 0.0;
-    if (p.goal_form == GoalRegionForm::kBox) {
-      region_bound_m_ = reeds_shepp_box_bound_cached(tolerance.along_track_m, tolerance.cross_track_m, tolerance.heading_rad,
-                                              radius_m_, p.goal_bound_samples);
-    } else {
-      if (!(p.rs_threshold_m >= 0) || !std::isfinite(p.rs_threshold_m)) {
-        throw std::invalid_argument("kinematic_car: rs_threshold_m must be finite and >= 0");
-      }
-      region_bound_m_ = p.rs_threshold_m;
-    }
-  }
+               KinematicCarParams params = {}, StartTolerance start_tolerance = {});
 
   int num_controls() const { return static_cast<int>(arcs_.size()); }
 
   double propagate(const State& s, int control, Direction dir, State& out) const {
     const Arc& a = arcs_[control];
-    const double sign = dir == Direction::kForward ? 1.0 : -1.0;
-    const double chord = sign * a.chord, hs = sign * a.half_sin, dth = sign * a.dtheta;
     const StartPose start = start_pose(serial_, checker_, s[0], s[1], s[2]);
-    double x = s[0], y = s[1], c = start.c, sn = start.s;
     EdgeCollision collision(checker_, circumscribed_m_, a.step_length_m);
     collision.start_from_clearance(0, start.clearance);
-    for (int i = 1; i <= params_.steps_per_edge; ++i) {
-      arc_step(x, y, c, sn, chord, a.half_cos, hs);
-      if (!collision.free(i, x, y, c, sn)) return kInf;
-    }
-    out = {x, y, wrap_near(s[2] + params_.steps_per_edge * dth)};
+    auto free = [&](int i, double x, double y, double c, double sn, double /*theta*/) { return collision.free(i, x, y, c, sn); };
+    if (!drive(s, start.c, start.s, a, dir, free, out)) return kInf;
     EdgeMemo& e = edge_memo();
     e.serial = serial_;
     e.dir = dir;
@@ -182,18 +113,16 @@ class KinematicCar {
   }
 
   void edge_samples(const State& s, int control, Direction dir, std::vector<State>& samples) const {
-    const Arc& a = arcs_[control];
-    const double sign = dir == Direction::kForward ? 1.0 : -1.0;
-    const double chord = sign * a.chord, hs = sign * a.half_sin, dth = sign * a.dtheta;
-    double x = s[0], y = s[1], c = std::cos(s[2]), sn = std::sin(s[2]);
-    for (int i = 1; i <= params_.steps_per_edge; ++i) {
-      arc_step(x, y, c, sn, chord, a.half_cos, hs);
-      samples.push_back({x, y, wrap_near(s[2] + i * dth)});
-    }
+    auto keep = [&](int /*i*/, double x, double y, double /*c*/, double /*sn*/, double theta) {
+      samples.push_back({x, y, wrap_near(theta)});
+      return true;
+    };
+    State end{};
+    drive(s, std::cos(s[2]), std::sin(s[2]), arcs_[control], dir, keep, end);
   }
 
   double heuristic(const State& s, Direction dir) const {
-    const PoseBox& box = dir == Direction::kForward ? goal_box_ : start_box_;
+    const PoseBox& box = regions_.box(dir);
     const double bound = region_bound(dir);
     const double base = heuristic_base(box, s, dir);
     // Only an RS length above base + D can raise h. Usually RS is below: the edge s came from proves
@@ -205,7 +134,7 @@ class KinematicCar {
   }
 
   bool in_target(const State& s, Direction dir) const {
-    const PoseBox& box = dir == Direction::kForward ? goal_box_ : start_box_;
+    const PoseBox& box = regions_.box(dir);
     if (rs_ball(dir)) {
       // The same evaluation as the heuristic's, so that h is exactly 0 wherever this holds.
       return rs_from_reference(box, s, region_bound_m_) <= region_bound_m_;
@@ -216,7 +145,7 @@ class KinematicCar {
   State sample_goal(std::mt19937_64& rng) const {
     State g;
     if (params_.goal_form == GoalRegionForm::kBox) {
-      goal_box_.sample(rng, g[0], g[1], g[2]);
+      regions_.goal.sample(rng, g[0], g[1], g[2]);
       return g;
     }
     // Rejection sampling from the ball's bounding box: |dx|, |dy| <= threshold, |dtheta| <= threshold / r.
@@ -236,13 +165,10 @@ class KinematicCar {
 
   // --- connections (connection.hpp) ---
   State steer_step(const State& s, const Steer& u, Direction dir) const {
-    const double ds = dir == Direction::kForward ? u.ds_m : -u.ds_m;
-    const double half = 0.5 * u.curvature * ds;
-    double hs, hc;
-    sincos_small(half, hs, hc);
+    const Arc a = make_arc(u.curvature, dir == Direction::kForward ? u.ds_m : -u.ds_m);
     double x = s[0], y = s[1], c = std::cos(s[2]), sn = std::sin(s[2]);
-    arc_step(x, y, c, sn, ds * sinc_small(half), hc, hs);
-    return {x, y, wrap_angle(s[2] + 2.0 * half)};
+    arc_step(x, y, c, sn, a.chord, a.half_cos, a.half_sin);
+    return {x, y, wrap_angle(s[2] + a.dtheta)};
   }
   std::optional<Steer> infer_steer(const State& a, const State& b, double dt_s) const {
     if (!(dt_s > 0)) return std::nullopt;
@@ -255,19 +181,7 @@ class KinematicCar {
     return Steer{dtheta / ds, ds, std::abs(ds) / dt_s};
   }
   double steer_duration_s(const Steer& u) const { return std::abs(u.ds_m) / u.speed_mps; }
-  bool steer_feasible(const State& a, const Steer& u, const State& b) const {
-    const double top = u.ds_m > 0 ? forward_speed_ : reverse_speed_;  // the speed a connection drives at
-    if (!(top > 0) || !(std::abs(u.speed_mps - top) <= 1e-6 * top)) return false;
-    if (!(std::abs(u.ds_m) <= top * params_.dt_s * (1 + 1e-9))) return false;  // the integration spacing
-    if (!(u.curvature >= min_curvature_ - 1e-9 && u.curvature <= max_curvature_ + 1e-9)) return false;
-    if (!checker_.is_free(b[0], b[1], b[2])) return false;
-    const int n = sweep_subdivisions(u.ds_m, u.curvature * u.ds_m, circumscribed_m_, checker_.map().grid.resolution_m);
-    for (int k = 1; k < n; ++k) {
-      const State p = steer_step(a, Steer{u.curvature, u.ds_m * k / n, u.speed_mps}, Direction::kForward);
-      if (!checker_.is_free(p[0], p[1], p[2])) return false;
-    }
-    return true;
-  }
+  bool steer_feasible(const State& a, const Steer& u, const State& b) const;
   double connection_cost(const std::vector<State>& /*states*/, const std::vector<Steer>& steers) const {
     double c = 0;
     for (const Steer& u : steers) c += std::abs(u.ds_m) * (u.ds_m < 0 ? params_.reverse_penalty : 1.0);
@@ -343,7 +257,7 @@ class KinematicCar {
     };
     static thread_local ParentMemo parent;
     if (parent.serial != serial_ || parent.dir != dir || !same_bits(parent.s, e.from)) {
-      const PoseBox& box = dir == Direction::kForward ? goal_box_ : start_box_;
+      const PoseBox& box = regions_.box(dir);
       // A child's base is at least the parent's minus one edge (both terms are 1-Lipschitz along an
       // edge), so a bound below this floor serves every child; above it the RS search is exact.
       const double parent_floor = heuristic_base(box, e.from, dir) + region_bound(dir) - 2 * max_edge_m_ - rs_margin_m_;
@@ -363,6 +277,34 @@ class KinematicCar {
     double cost = 0;
     double step_length_m = 0;  // arc length of one integration step
   };
+  // One exact arc step of curvature k (1/m) and signed length ds (m), as edges and connections drive it.
+  static Arc make_arc(double k, double ds) {
+    Arc a;
+    a.curvature = k;
+    const double half = 0.5 * k * ds;
+    a.dtheta = 2.0 * half;
+    a.chord = ds * sinc_small(half);
+    sincos_small(half, a.half_sin, a.half_cos);
+    a.step_length_m = std::abs(ds);
+    return a;
+  }
+
+  // The one integration loop of an edge (propagate, edge_samples): steps_per_edge steps of arc a
+  // (Backward: the same steps with time reversed) from s, whose heading has cosine and sine (c, sn).
+  // After step i (1-based) visit(i, x, y, c, sn, theta) runs (theta unwrapped); false stops the
+  // edge, and drive returns false. Otherwise end is the edge's last state.
+  template <class Visit>
+  bool drive(const State& s, double c, double sn, const Arc& a, Direction dir, Visit&& visit, State& end) const {
+    const double sign = dir == Direction::kForward ? 1.0 : -1.0;
+    const double chord = sign * a.chord, hs = sign * a.half_sin, dth = sign * a.dtheta;
+    double x = s[0], y = s[1];
+    for (int i = 1; i <= params_.steps_per_edge; ++i) {
+      arc_step(x, y, c, sn, chord, a.half_cos, hs);
+      if (!visit(i, x, y, c, sn, s[2] + i * dth)) return false;
+    }
+    end = {x, y, wrap_near(s[2] + params_.steps_per_edge * dth)};
+    return true;
+  }
   uint64_t serial_ = next_model_serial();  // identifies this model's per-thread memos (start_memo.hpp)
   FastCollisionChecker checker_;
   State start_, goal_;
@@ -375,7 +317,7 @@ class KinematicCar {
   double min_curvature_ = kInf, max_curvature_ = -kInf;  // of the steering set, 1/m (connections stay inside)
   double forward_speed_ = 0, reverse_speed_ = 0;   // fastest |v| of each sign, m/s (0: none)
   double connect_radius_m_ = 0;                    // turning radius of connections; 0: no connections
-  PoseBox goal_box_, start_box_;
+  TargetRegions regions_;
 };
 
 static_assert(ConnectingModel<KinematicCar>);

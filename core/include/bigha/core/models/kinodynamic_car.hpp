@@ -62,9 +62,8 @@
 #include "bigha/core/models/edge_collision.hpp"
 #include "bigha/core/models/model.hpp"
 #include "bigha/core/models/planar_step.hpp"
-#include "bigha/core/models/pose_box.hpp"
 #include "bigha/core/models/start_memo.hpp"
-#include "bigha/core/models/goal_tolerance.hpp"
+#include "bigha/core/models/target_region.hpp"
 
 namespace bigha {
 
@@ -98,75 +97,9 @@ class KinodynamicCar {
     double dt_s;
   };
 
+  // Throws std::invalid_argument for parameters outside their ranges (kinodynamic_car.cpp).
   KinodynamicCar(MapSnapshotPtr map, Footprint footprint, State start, State goal, GoalTolerance tolerance,
-                 KinodynamicCarParams params = {}, StartTolerance start_tolerance = {})
-      : checker_(std::move(map), footprint), start_(start), goal_(goal),
-        params_(std::move(params)), speed_tol_(tolerance.speed_mps), start_speed_tol_(start_tolerance.speed_mps) {
-    const KinodynamicCarParams& p = params_;
-    if (!(p.wheelbase_m > 0) || !(p.dt_s > 0) || p.steps_per_edge < 1 || p.steering_deg.empty() ||
-        p.accelerations_mps2.empty() || !(p.max_speed_mps > 0) || !(p.gravity_mps2 > 0)) {
-      throw std::invalid_argument(
-          "kinodynamic_car: wheelbase, dt, steps, max speed and gravity must be positive, controls non-empty");
-    }
-    if (!(p.max_roll_rad > 0 && p.max_roll_rad < kPi / 2) || !(p.max_pitch_rad > 0 && p.max_pitch_rad < kPi / 2)) {
-      throw std::invalid_argument("kinodynamic_car: roll and pitch limits must lie in (0, pi/2)");
-    }
-    if (!(p.reversal_penalty_s >= 0) || !(speed_tol_ >= 0) || !(start_speed_tol_ >= 0)) {
-      throw std::invalid_argument("kinodynamic_car: reversal penalty and speed tolerance must be >= 0");
-    }
-    if (!(footprint.length_m > 0) || !(footprint.width_m > 0)) {
-      throw std::invalid_argument("kinodynamic_car: footprint length and width must be positive");
-    }
-    start_[2] = wrap_angle(start_[2]);
-    goal_[2] = wrap_angle(goal_[2]);
-    double max_curvature = 0, max_accel = 0;
-    for (double steer_deg : p.steering_deg) {
-      if (!(std::abs(steer_deg) < 89.0)) throw std::invalid_argument("kinodynamic_car: |steering| must be < 89 degrees");
-      const double k = std::tan(steer_deg * kPi / 180.0) / p.wheelbase_m;
-      max_curvature = std::max(max_curvature, std::abs(k));
-      min_curvature_ = std::min(min_curvature_, k);
-      max_curvature_ = std::max(max_curvature_, k);
-      for (double a : p.accelerations_mps2) {
-        if (!std::isfinite(a)) throw std::invalid_argument("kinodynamic_car: accelerations must be finite");
-        max_accel = std::max(max_accel, std::abs(a));
-        min_accel_ = std::min(min_accel_, a);
-        max_accel_ = std::max(max_accel_, a);
-        controls_.push_back({k, a});
-      }
-    }
-    edge_time_s_ = p.dt_s * p.steps_per_edge;
-    inv_max_speed_ = 1.0 / p.max_speed_mps;
-    inv_max_accel_ = max_accel > 0 ? 1.0 / max_accel : kInf;
-    const double max_yaw_rate = p.max_speed_mps * max_curvature;
-    inv_max_yaw_rate_ = max_yaw_rate > 0 ? 1.0 / max_yaw_rate : kInf;
-    circumscribed_m_ = footprint.circumscribed_radius_m();
-    inv_length_ = 1.0 / footprint.length_m;
-    inv_width_ = 1.0 / footprint.width_m;
-    inv_half_length2_ = 4.0 * inv_length_ * inv_length_;
-    const GridMap& grid = checker_.map().grid;
-    if (grid.has_elevation()) elevation_ = grid.elevation_m.data();
-    inv_res_ = 1.0 / grid.resolution_m;
-    origin_x_ = grid.origin_x_m;
-    origin_y_ = grid.origin_y_m;
-    width_ = grid.width;
-    height_ = grid.height;
-    max_col_ = grid.width - 1;
-    max_row_ = grid.height - 1;
-    half_length_ = 0.5 * footprint.length_m;
-    half_width_ = 0.5 * footprint.width_m;
-    // A centre this many cells (the corner distance plus a hundredth of a cell for rounding) inside
-    // the elevation samples' span puts every corner inside it too.
-    const double corner_cells = std::hypot(half_length_, half_width_) * inv_res_ + 0.01;
-    interior_lo_ = corner_cells;
-    interior_hi_x_ = max_col_ - corner_cells;
-    interior_hi_y_ = max_row_ - corner_cells;
-    tan_max_roll_ = std::tan(p.max_roll_rad);
-    tan_max_pitch_ = std::tan(p.max_pitch_rad);
-    goal_box_ = PoseBox(goal_[0], goal_[1], goal_[2], tolerance.along_track_m, tolerance.cross_track_m,
-                        tolerance.heading_rad);
-    start_box_ = PoseBox(start_[0], start_[1], start_[2], start_tolerance.along_track_m, start_tolerance.cross_track_m,
-                         start_tolerance.heading_rad);
-  }
+                 KinodynamicCarParams params = {}, StartTolerance start_tolerance = {});
 
   int num_controls() const { return static_cast<int>(controls_.size()); }
 
@@ -174,16 +107,15 @@ class KinodynamicCar {
     const Control& u = controls_[control];
     const double sign = dir == Direction::kForward ? 1.0 : -1.0;
     const double dv = sign * u.accel * params_.dt_s;  // signed change of v per integration step
-    double x = s[0], y = s[1], th = s[2], v = s[3];
     // The checks of s_0 but the rollover limit are the same for every control: memoised.
     const StartChecks start = start_checks(s);
-    if (!start.free || !rollover_ok(v, u.curvature, start.a_z)) return kInf;
-    double c = start.c, sn = start.s;
+    if (!start.free || !rollover_ok(s[3], u.curvature, start.a_z)) return kInf;
+    Integrator in{s[0], s[1], s[2], s[3], start.c, start.s};
     // v is linear in time, so no step is longer than dt times the larger end speed.
-    const double step_reach = params_.dt_s * std::max(std::abs(v), std::abs(v + params_.steps_per_edge * dv));
+    const double step_reach = params_.dt_s * std::max(std::abs(s[3]), std::abs(s[3] + params_.steps_per_edge * dv));
     EdgeCollision collision(checker_, circumscribed_m_, step_reach);
     collision.start_from_clearance(0, start.clearance);
-    double vmin = v, vmax = v;
+    double vmin = s[3], vmax = s[3];
     // Steps in chunks: integrate and check speed and footprint, then the terrain (the costliest
     // check, skipped when the edge collides; its states' look-ups overlap better back to back). All
     // checks are pure, so the edge passes exactly when every state passes every check, as before.
@@ -195,26 +127,18 @@ class KinodynamicCar {
     for (int i = 0; i < params_.steps_per_edge;) {
       int n = 0;
       for (; n < kChunk && i < params_.steps_per_edge; ++n, ++i) {
-        const double v_next = v + dv;
-        // Forward: ds from (v, v_next); Backward: the same pair in the other order, negated.
-        const double ds = sign * 0.5 * (v + v_next) * params_.dt_s;
-        const double half = 0.5 * u.curvature * ds;
-        double hs, hc;
-        sincos_small(half, hs, hc);
-        arc_step(x, y, c, sn, ds * sinc_small(half), hc, hs);
-        th += 2.0 * half;
-        v = v_next;
-        if (!speed_ok(v) || !collision.free(i + 1, x, y, c, sn)) return kInf;
-        vmin = std::min(vmin, v);
-        vmax = std::max(vmax, v);
-        chunk[n] = {x, y, c, sn, v};
+        in.step(u.curvature, dv, sign, params_.dt_s);
+        if (!speed_ok(in.v) || !collision.free(i + 1, in.x, in.y, in.c, in.s)) return kInf;
+        vmin = std::min(vmin, in.v);
+        vmax = std::max(vmax, in.v);
+        chunk[n] = {in.x, in.y, in.c, in.s, in.v};
       }
       for (int j = 0; j < n; ++j) {
         const Sample& p = chunk[j];
         if (!dynamics_ok(p.x, p.y, p.c, p.s, p.v, u.curvature)) return kInf;
       }
     }
-    out = {x, y, wrap_near(th), v};
+    out = in.state();
     return edge_cost(vmin, vmax);
   }
 
@@ -222,41 +146,33 @@ class KinodynamicCar {
     const Control& u = controls_[control];
     const double sign = dir == Direction::kForward ? 1.0 : -1.0;
     const double dv = sign * u.accel * params_.dt_s;
-    double x = s[0], y = s[1], th = s[2], v = s[3];
-    double c = std::cos(th), sn = std::sin(th);
+    Integrator in{s[0], s[1], s[2], s[3], std::cos(s[2]), std::sin(s[2])};
     for (int i = 0; i < params_.steps_per_edge; ++i) {
-      const double v_next = v + dv;
-      const double ds = sign * 0.5 * (v + v_next) * params_.dt_s;
-      const double half = 0.5 * u.curvature * ds;
-      double hs, hc;
-      sincos_small(half, hs, hc);
-      arc_step(x, y, c, sn, ds * sinc_small(half), hc, hs);
-      th += 2.0 * half;
-      v = v_next;
-      samples.push_back({x, y, wrap_near(th), v});
+      in.step(u.curvature, dv, sign, params_.dt_s);
+      samples.push_back(in.state());
     }
   }
 
   double heuristic(const State& s, Direction dir) const {
-    const PoseBox& box = dir == Direction::kForward ? goal_box_ : start_box_;
+    const PoseBox& box = regions_.box(dir);
     const double v_ref = dir == Direction::kForward ? goal_[3] : start_[3];
     const double t_pos = box.distance_m(s[0], s[1]) * inv_max_speed_;
-    const double t_speed = time_for(std::abs(s[3] - v_ref) - speed_tolerance(dir), inv_max_accel_);
+    const double t_speed = time_for(std::abs(s[3] - v_ref) - regions_.speed_mps(dir), inv_max_accel_);
     const double t_turn = time_for(box.heading_excess_rad(s[2]), inv_max_yaw_rate_);
     return std::max({t_pos, t_speed, t_turn});
   }
 
   bool in_target(const State& s, Direction dir) const {
-    const PoseBox& box = dir == Direction::kForward ? goal_box_ : start_box_;
+    const PoseBox& box = regions_.box(dir);
     const double v_ref = dir == Direction::kForward ? goal_[3] : start_[3];
-    return box.contains(s[0], s[1], s[2]) && std::abs(s[3] - v_ref) <= speed_tolerance(dir);
+    return box.contains(s[0], s[1], s[2]) && std::abs(s[3] - v_ref) <= regions_.speed_mps(dir);
   }
 
   State sample_goal(std::mt19937_64& rng) const {
     State g;
-    goal_box_.sample(rng, g[0], g[1], g[2]);
-    const double lo = std::max(goal_[3] - speed_tol_, -params_.max_speed_mps);
-    const double hi = std::min(goal_[3] + speed_tol_, params_.max_speed_mps);
+    regions_.goal.sample(rng, g[0], g[1], g[2]);
+    const double lo = std::max(goal_[3] - regions_.goal_speed_mps, -params_.max_speed_mps);
+    const double hi = std::min(goal_[3] + regions_.goal_speed_mps, params_.max_speed_mps);
     g[3] = lo < hi ? std::uniform_real_distribution<double>(lo, hi)(rng) : goal_[3];
     return g;
   }
@@ -280,14 +196,9 @@ class KinodynamicCar {
   // --- connections (connection.hpp; connect in kinodynamic_car_connect.cpp) ---
   State steer_step(const State& s, const Steer& u, Direction dir) const {
     const double sign = dir == Direction::kForward ? 1.0 : -1.0;
-    const double v_next = s[3] + sign * u.accel_mps2 * u.dt_s;
-    const double ds = sign * 0.5 * (s[3] + v_next) * u.dt_s;
-    const double half = 0.5 * u.curvature * ds;
-    double hs, hc;
-    sincos_small(half, hs, hc);
-    double x = s[0], y = s[1], c = std::cos(s[2]), sn = std::sin(s[2]);
-    arc_step(x, y, c, sn, ds * sinc_small(half), hc, hs);
-    return {x, y, wrap_angle(s[2] + 2.0 * half), v_next};
+    Integrator in{s[0], s[1], s[2], s[3], std::cos(s[2]), std::sin(s[2])};
+    in.step(u.curvature, sign * u.accel_mps2 * u.dt_s, sign, u.dt_s);
+    return {in.x, in.y, wrap_angle(in.th), in.v};
   }
   std::optional<Steer> infer_steer(const State& a, const State& b, double dt_s) const {
     if (!(dt_s > 0)) return std::nullopt;
@@ -439,11 +350,30 @@ class KinodynamicCar {
     double accel;      // m/s^2
   };
 
+  // The one integration step of every motion: edges (propagate, edge_samples), connection steps
+  // (steer_step) and the shooting residual (kinodynamic_car_connect.cpp). With the signed speed
+  // change dv and sign -1 for Backward: v' = v + dv, ds = sign (v + v') / 2 h, an exact arc of
+  // curvature k over ds (planar_step.hpp). Heading both unwrapped (th) and as (c, s).
+  struct Integrator {
+    double x, y, th, v, c, s;
+
+    void step(double k, double dv, double sign, double h) {
+      const double v_next = v + dv;
+      // Forward: ds from (v, v_next); Backward: the same pair in the other order, negated.
+      const double ds = sign * 0.5 * (v + v_next) * h;
+      const double half = 0.5 * k * ds;
+      double hs, hc;
+      sincos_small(half, hs, hc);
+      arc_step(x, y, c, s, ds * sinc_small(half), hc, hs);
+      th += 2.0 * half;
+      v = v_next;
+    }
+    State state() const { return {x, y, wrap_near(th), v}; }
+  };
+
   // Time to cover `excess` at rate 1 / inv_rate; 0 when nothing is left (also for an infinite inverse
   // rate, i.e. a quantity the controls cannot change).
   static double time_for(double excess, double inv_rate) { return excess > 0 ? excess * inv_rate : 0.0; }
-
-  double speed_tolerance(Direction dir) const { return dir == Direction::kForward ? speed_tol_ : start_speed_tol_; }
 
   double edge_cost(double vmin, double vmax) const {
     const bool reverses = vmin < -kSpeedSignEps && vmax > kSpeedSignEps;
@@ -454,7 +384,6 @@ class KinodynamicCar {
   FastCollisionChecker checker_;
   State start_, goal_;
   KinodynamicCarParams params_;
-  double speed_tol_, start_speed_tol_;
   std::vector<Control> controls_;
   double min_curvature_ = kInf, max_curvature_ = -kInf;  // ranges of the control set (connections stay inside)
   double min_accel_ = kInf, max_accel_ = -kInf;
@@ -467,7 +396,7 @@ class KinodynamicCar {
   int width_ = 0, height_ = 0;          // of the map, cells
   double half_length_ = 0, half_width_ = 0;  // of the footprint, metres
   double interior_lo_ = 0, interior_hi_x_ = -1, interior_hi_y_ = -1;  // grid coordinates (vertical_load)
-  PoseBox goal_box_, start_box_;
+  TargetRegions regions_;
 };
 
 static_assert(ConnectingModel<KinodynamicCar>);

@@ -33,6 +33,7 @@
 #include <vector>
 
 #include "bigha/core/angles.hpp"
+#include "bigha/core/collision.hpp"
 #include "bigha/core/map_snapshot.hpp"
 #include "bigha/core/models/connection.hpp"
 #include "bigha/core/models/goal_tolerance.hpp"
@@ -47,33 +48,7 @@ struct Point2DParams {
 
 // True when the closed segment (x0, y0)-(x1, y1) meets only free cells of the map (outside the map
 // counts as obstacle). Exact for closed cell squares, up to rounding of the cell coordinates.
-inline bool segment_free(const GridMap& g, double x0, double y0, double x1, double y1) {
-  const double inv = 1.0 / g.resolution_m;
-  // Cell coordinates: cell (c, r) is the closed square [c, c+1] x [r, r+1].
-  const double u0 = (x0 - g.origin_x_m) * inv, v0 = (y0 - g.origin_y_m) * inv;
-  const double u1 = (x1 - g.origin_x_m) * inv, v1 = (y1 - g.origin_y_m) * inv;
-  const double vmin = std::min(v0, v1), vmax = std::max(v0, v1);
-  const int r_lo = static_cast<int>(std::ceil(vmin)) - 1, r_hi = static_cast<int>(std::floor(vmax));
-  for (int r = r_lo; r <= r_hi; ++r) {
-    // The part of the segment with v in [r, r + 1].
-    double ua, ub;
-    if (v1 == v0) {
-      ua = std::min(u0, u1);
-      ub = std::max(u0, u1);
-    } else {
-      const double ta = std::clamp((r - v0) / (v1 - v0), 0.0, 1.0);
-      const double tb = std::clamp((r + 1 - v0) / (v1 - v0), 0.0, 1.0);
-      const double pa = u0 + (u1 - u0) * ta, pb = u0 + (u1 - u0) * tb;
-      ua = std::min(pa, pb);
-      ub = std::max(pa, pb);
-    }
-    const int c_lo = static_cast<int>(std::ceil(ua)) - 1, c_hi = static_cast<int>(std::floor(ub));
-    for (int c = c_lo; c <= c_hi; ++c) {
-      if (!g.is_free_cell(c, r)) return false;
-    }
-  }
-  return true;
-}
+bool segment_free(const GridMap& g, double x0, double y0, double x1, double y1);
 
 class Point2D {
  public:
@@ -86,34 +61,14 @@ class Point2D {
 
   // footprint is ignored (a point robot); tolerance.along_track_m is the goal radius and
   // start_tolerance.along_track_m the start radius.
-  Point2D(MapSnapshotPtr map, Footprint /*footprint*/, State start, State goal, GoalTolerance tolerance,
-          Point2DParams params = {}, StartTolerance start_tolerance = {})
-      : map_(std::move(map)), start_(start), goal_(goal), radius_m_(tolerance.along_track_m),
-        start_radius_m_(start_tolerance.along_track_m), params_(params) {
-    if (!map_) throw std::invalid_argument("point2d: no map");
-    if (!(params_.step_m > 0) || !std::isfinite(params_.step_m)) {
-      throw std::invalid_argument("point2d: step_m must be a positive number of metres");
-    }
-    if (!(radius_m_ >= 0) || !std::isfinite(radius_m_)) {
-      throw std::invalid_argument("point2d: goal radius (tolerance.along_track_m) must be finite and >= 0");
-    }
-    if (!(start_radius_m_ >= 0) || !std::isfinite(start_radius_m_)) {
-      throw std::invalid_argument("point2d: start radius (start_tolerance.along_track_m) must be finite and >= 0");
-    }
-    static constexpr int kDx[8] = {0, 1, 1, 1, 0, -1, -1, -1};
-    static constexpr int kDy[8] = {1, 1, 0, -1, -1, -1, 0, 1};
-    for (int u = 0; u < 8; ++u) {
-      dx_[u] = kDx[u] * params_.step_m;
-      dy_[u] = kDy[u] * params_.step_m;
-      cost_[u] = (kDx[u] != 0 && kDy[u] != 0) ? params_.step_m * std::numbers::sqrt2 : params_.step_m;
-    }
-  }
+  // Throws std::invalid_argument without a map or for a step or radius outside its range (point2d.cpp).
+  Point2D(MapSnapshotPtr map, Footprint footprint, State start, State goal, GoalTolerance tolerance,
+          Point2DParams params = {}, StartTolerance start_tolerance = {});
 
   int num_controls() const { return 8; }
 
   double propagate(const State& s, int control, Direction dir, State& out) const {
-    const double sign = dir == Direction::kForward ? 1.0 : -1.0;
-    const State to = {s[0] + sign * dx_[control], s[1] + sign * dy_[control]};
+    const State to = move(s, control, dir);
     const GridMap& g = map_->grid;
     if (!g.contains(to[0], to[1])) return kInf;
     // The whole segment lies within cost_ of s: free if s is that far from every obstacle.
@@ -125,8 +80,7 @@ class Point2D {
   }
 
   void edge_samples(const State& s, int control, Direction dir, std::vector<State>& samples) const {
-    const double sign = dir == Direction::kForward ? 1.0 : -1.0;
-    samples.push_back({s[0] + sign * dx_[control], s[1] + sign * dy_[control]});
+    samples.push_back(move(s, control, dir));
   }
 
   double heuristic(const State& s, Direction dir) const {
@@ -175,23 +129,7 @@ class Point2D {
     for (const Steer& u : steers) c += std::hypot(u[0], u[1]);
     return c;
   }
-  std::optional<Connection<State, Steer>> connect(const State& u, const State& v, Direction dir, double max_cost) const {
-    const double length = std::hypot(v[0] - u[0], v[1] - u[1]);
-    if (!(length < max_cost) || !segment_free(map_->grid, u[0], u[1], v[0], v[1])) return std::nullopt;
-    const State& from = dir == Direction::kForward ? u : v;
-    const State& to = dir == Direction::kForward ? v : u;
-    const int n = std::max(1, static_cast<int>(std::ceil(length / params_.step_m)));
-    connect_work_steps += static_cast<uint64_t>(n);
-    Connection<State, Steer> c;
-    c.states.push_back(from);
-    for (int k = 1; k <= n; ++k) {
-      const double t = static_cast<double>(k) / n;
-      c.states.push_back(k == n ? to : State{from[0] + t * (to[0] - from[0]), from[1] + t * (to[1] - from[1])});
-      c.steers.push_back({c.states[k][0] - c.states[k - 1][0], c.states[k][1] - c.states[k - 1][1]});
-    }
-    c.cost = connection_cost(c.states, c.steers);
-    return c;
-  }
+  std::optional<Connection<State, Steer>> connect(const State& u, const State& v, Direction dir, double max_cost) const;
   double edge_step_duration_s(int control) const { return cost_[control]; }
   bool straight_line_free(const State& a, const State& b) const { return segment_free(map_->grid, a[0], a[1], b[0], b[1]); }
   double bridge_duration_s(const State& a, const State& b) const { return cost_lower_bound(a, b); }
@@ -210,6 +148,12 @@ class Point2D {
   double radius_m_, start_radius_m_;
   Point2DParams params_;
   double dx_[8], dy_[8], cost_[8];
+
+  // The one move of an edge (propagate, edge_samples): control's step, against it Backward.
+  State move(const State& s, int control, Direction dir) const {
+    const double sign = dir == Direction::kForward ? 1.0 : -1.0;
+    return {s[0] + sign * dx_[control], s[1] + sign * dy_[control]};
+  }
 };
 
 static_assert(ConnectingModel<Point2D>);
