@@ -1,6 +1,8 @@
 # Google Benchmark binaries (bench/bigha_bench), the experiment runner and the closed-loop simulator.
-add_executable(bigha_bench bigha_bench.cpp)
+add_executable(bigha_bench bigha_bench.cpp model_bench.cpp)
 target_link_libraries(bigha_bench PRIVATE bigha_core benchmark::benchmark)
+# The model micro-benchmarks draw their maps and states as the model tests do.
+target_include_directories(bigha_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit)
 target_compile_definitions(bigha_bench PRIVATE BIGHA_DATA_DIR="${BIGHA_DATA_DIR}")
 bigha_warnings(bigha_bench)
 add_executable(bigha-bi-compare bi_compare.cpp bi_compare_rows.cpp)
