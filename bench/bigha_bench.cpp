@@ -43,7 +43,7 @@ void expand_forward(benchmark::State& state, const M& model, uint64_t budget) {
   for (auto _ : state) {
     Incumbent<int> inc;
     IghaConfig cfg;
-    cfg.max_expansions = budget;
+    cfg.termination.max_expansions = budget;
     Igha<M> search(model, Direction::kForward, cfg, &inc.cost_atomic());
     // Keep searching after solutions: only expansions are measured here.
     search.set_target_hook([](uint32_t) { return false; });

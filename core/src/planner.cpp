@@ -154,9 +154,9 @@ PlanResult run_search(const M& model, const MapSnapshotPtr& map, const PlanOptio
   cfg.search.hysteresis = o.hysteresis;
   cfg.search.variant = static_cast<IghaVariant>(o.variant);
   cfg.search.fixed_level = o.fixed_level;
-  cfg.search.stop = stop;
+  cfg.search.termination.caller_stop = stop;
   if (o.deadline_ms > 0) {
-    cfg.search.deadline = std::chrono::steady_clock::now() +
+    cfg.search.termination.deadline = std::chrono::steady_clock::now() +
                           std::chrono::microseconds(static_cast<int64_t>(o.deadline_ms * 1000.0));
   }
   cfg.max_expansions_per_direction = o.max_expansions_per_direction;

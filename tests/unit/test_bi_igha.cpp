@@ -215,7 +215,7 @@ TEST(BiIgha, TotalBudgetAndStopAreHonoured) {
   EXPECT_EQ(q.eb, 30u);
   std::atomic<bool> stop{false};
   auto st = config(BiPlanner::kBidirectional, BiSchedule::kThreads);
-  st.search.stop = &stop;
+  st.search.termination.caller_stop = &stop;
   BiIgha<LatticeModel> bi(m, st);
   std::thread stopper([&] {
     std::this_thread::sleep_for(std::chrono::milliseconds(2));

@@ -132,17 +132,17 @@ TEST(Igha, BudgetStopAndDeadlineEndTheSearch) {
   const Problem p = random_problem(9, 200, 200, 20);
   const LatticeModel m(p.w, p.h, p.blocked, p.start, p.goal);
   IghaConfig cfg;
-  cfg.max_expansions = 50;
+  cfg.termination.max_expansions = 50;
   EXPECT_EQ(run_igha(m, cfg).expansions, 50u);
   EXPECT_EQ(run_igha(m, cfg).end, IghaEnd::kBudget);
   std::atomic<bool> stop{true};
   IghaConfig stopped;
-  stopped.stop = &stop;
+  stopped.termination.caller_stop = &stop;
   const SearchRun rs = run_igha(m, stopped);
   EXPECT_EQ(rs.end, IghaEnd::kStopped);
   EXPECT_EQ(rs.expansions, 0u);
   IghaConfig late;
-  late.deadline = std::chrono::steady_clock::now();
+  late.termination.deadline = std::chrono::steady_clock::now();
   EXPECT_EQ(run_igha(m, late).end, IghaEnd::kDeadline);
 }
 

@@ -94,12 +94,12 @@ class BiIgha {
   using SolutionCallback = std::function<void(const BiSolutionEvent<M>&)>;
 
   BiIgha(const M& model, BiIghaConfig<M> config) : model_(model), cfg_(std::move(config)) {
-    cfg_.search.halt = &stop_all_;  // set when the total budget is spent
+    cfg_.search.termination.driver_stop = &stop_all_;  // set when the total budget is spent
     IghaConfig fc = cfg_.search, bc = cfg_.search;
-    fc.max_expansions = bc.max_expansions = cfg_.max_expansions_per_direction;
+    fc.termination.max_expansions = bc.termination.max_expansions = cfg_.max_expansions_per_direction;
     // Each direction owns its share, so that the cap needs no counter shared between the threads.
     const uint64_t directions = cfg_.planner == BiPlanner::kBidirectional ? 2 : 1;
-    fc.max_vertices = bc.max_vertices = cfg_.max_vertices_total == 0 ? 0 : std::max<uint64_t>(cfg_.max_vertices_total / directions, 1);
+    fc.termination.max_vertices = bc.termination.max_vertices = cfg_.max_vertices_total == 0 ? 0 : std::max<uint64_t>(cfg_.max_vertices_total / directions, 1);
     if (cfg_.planner != BiPlanner::kBackward)
       forward_ = std::make_unique<Igha<M>>(model_, Direction::kForward, fc, &incumbent_cost());
     if (cfg_.planner != BiPlanner::kForward) {

@@ -15,7 +15,6 @@
 // deterministically (lockstep) or run on their own threads.
 #include <algorithm>
 #include <atomic>
-#include <chrono>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -25,44 +24,11 @@
 #include "bigha/core/angles.hpp"
 #include "bigha/core/models/model.hpp"
 #include "bigha/core/search/cell_map.hpp"
+#include "bigha/core/search/igha_config.hpp"
 #include "bigha/core/search/levels.hpp"
 #include "bigha/core/search/vertex_pool.hpp"
 
 namespace bigha {
-
-enum class IghaVariant : uint8_t {
-  kIgha,            // freeze and re-activate across levels
-  kHybridAStar,     // one fixed level; dominated vertices are never revisited; stops at the first solution
-  kRestartPerLevel  // HA*M: Hybrid A* from scratch at level 0, 1, ..., keeping the incumbent cost
-};
-
-struct IghaConfig {
-  int num_levels = 5;                 // levels 0..num_levels-1; past the last the level is clamped
-  double division_factor = 2.0;
-  std::vector<double> level0_cell;    // per dimension; empty = the model's level0_cell()
-  int hysteresis = -1;                // H; < 0 means infinity (the level never drops); IGHA* only
-  IghaVariant variant = IghaVariant::kIgha;
-  int fixed_level = 2;                // level of kHybridAStar
-  // Drop a successor when a vertex of no higher cost already sits in its cell one level finer than
-  // the finest: states closer than that are not worth telling apart, and the tree stays finite.
-  bool dedupe = true;
-  uint64_t max_expansions = 0;        // 0 = unlimited
-  // Vertices this direction may store (0 = unlimited): a memory cap. The search ends with kVertexCap
-  // before the expansion that would pass it (one expansion may add its successors beyond it).
-  uint64_t max_vertices = 0;
-  std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
-  const std::atomic<bool>* stop = nullptr;  // the caller's stop request
-  const std::atomic<bool>* halt = nullptr;  // a second one, for a driver's own reasons (total budget)
-  bool record_expansions = false;     // keep the order of expansions (tests)
-};
-
-enum class IghaEnd : uint8_t { kRunning, kExhausted, kBudget, kDeadline, kStopped, kExternal, kVertexCap };
-
-struct SolutionRecord {
-  double cost;
-  uint64_t expansions;
-  int level;
-};
 
 template <SearchModel M>
 class Igha {
@@ -123,11 +89,9 @@ class Igha {
   // Expands at most one vertex. Returns false once the search has finished.
   bool step() {
     if (end_ != IghaEnd::kRunning) return false;
-    if (stopping()) return finish(IghaEnd::kStopped);
-    if (cfg_.max_expansions && expansions_.load(std::memory_order_relaxed) >= cfg_.max_expansions)
-      return finish(IghaEnd::kBudget);
-    if (cfg_.max_vertices && pool_.size() >= cfg_.max_vertices) return finish(IghaEnd::kVertexCap);
-    if ((++steps_ & 31) == 0 && std::chrono::steady_clock::now() >= cfg_.deadline) return finish(IghaEnd::kDeadline);
+    const IghaEnd must_end =
+        cfg_.termination.reason(expansions_.load(std::memory_order_relaxed), pool_.size(), (++steps_ & 31) == 0);
+    if (must_end != IghaEnd::kRunning) return finish(must_end);
 
     uint32_t id = kNoVertex;
     while (end_ == IghaEnd::kRunning) {
@@ -140,7 +104,7 @@ class Igha {
         pop_heap();
         continue;
       }
-      if (top.f >= bound()) {
+      if (top.f >= incumbent_cost()) {
         end_iteration(level_ + 1);
         continue;
       }
@@ -155,7 +119,7 @@ class Igha {
       // A new incumbent: the iteration ends and the search goes on one level finer.
       pop_heap();
       v.status = VertexStatus::kTarget;
-      solutions_.push_back({bound(), expansions_.load(std::memory_order_relaxed), level_});
+      solutions_.push_back({incumbent_cost(), expansions_.load(std::memory_order_relaxed), level_});
       end_iteration(level_ + 1);
       return end_ == IghaEnd::kRunning;
     }
@@ -253,7 +217,8 @@ class Igha {
     uint8_t index;
   };
 
-  double bound() const { return incumbent_ ? incumbent_->load(std::memory_order_acquire) : kInf; }
+  // The cost of the best solution known to either direction (the paper's c*); infinity before one.
+  double incumbent_cost() const { return incumbent_ ? incumbent_->load(std::memory_order_acquire) : kInf; }
   bool is_target(const State& s) const { return target_test_ ? target_test_(target_ctx_, s) : model_.in_target(s, dir_); }
   // Only this direction's thread adds vertices: a load and a store, no atomic read-modify-write.
   void count_generated() { generated_.store(generated_.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed); }
@@ -324,7 +289,7 @@ class Igha {
       }
       const double g = g_parent + cost;
       const double h = model_.heuristic(out, dir_);
-      if (g + h >= bound()) continue;  // branch and bound: it could never improve the incumbent
+      if (g + h >= incumbent_cost()) continue;  // branch and bound: it could never improve the incumbent
       if (cfg_.dedupe) {
         bool ins = false;
         const uint32_t next_id = pool_.size();
@@ -386,29 +351,14 @@ class Igha {
       if (pool_[e.id].status == VertexStatus::kActive) demote(e.id);
     }
     heap_.clear();
-    const double c_star = bound();
-    std::vector<uint32_t> kept;
-    kept.reserve(frozen_.size());
-    for (uint32_t id : frozen_) {
-      if (stop_requested(id)) {
-        finish(IghaEnd::kStopped);
-        return;
-      }
-      Vertex<N>& v = pool_[id];
-      if (v.status != VertexStatus::kFrozen) continue;  // stale entry (re-activated and expanded since)
-      if (static_cast<double>(v.g) + v.h >= c_star) {
-        v.status = VertexStatus::kPruned;
-        continue;
-      }
-      v.status = VertexStatus::kPruned;  // marks "already in kept"; restored below
-      kept.push_back(id);
+    if (!bound_frozen(incumbent_cost())) {
+      finish(IghaEnd::kStopped);
+      return;
     }
-    for (uint32_t id : kept) pool_[id].status = VertexStatus::kFrozen;
-    frozen_.swap(kept);
 
     for (int l = std::clamp(next_level, 0, cfg_.num_levels - 1);; ++l) {
       set_level(l);
-      if (!project_and_activate()) {
+      if (!project() || !activate()) {
         finish(IghaEnd::kStopped);
         return;
       }
@@ -420,17 +370,35 @@ class Igha {
     }
   }
 
-  // A stop request is honoured inside these linear passes too, so it takes effect within about a
-  // millisecond even on large trees. Returns false when stopped.
-  bool stop_requested(uint32_t i) const { return (i & 4095) == 0 && stopping(); }
-  bool stopping() const {
-    return (cfg_.stop && cfg_.stop->load(std::memory_order_relaxed)) ||
-           (cfg_.halt && cfg_.halt->load(std::memory_order_relaxed));
+  // Bound: drops the frozen vertices that cannot improve the incumbent (g + h >= c*). Returns false
+  // when stopped.
+  bool bound_frozen(double c_star) {
+    std::vector<uint32_t> kept;
+    kept.reserve(frozen_.size());
+    for (uint32_t id : frozen_) {
+      if (stop_requested(id)) return false;
+      Vertex<N>& v = pool_[id];
+      if (v.status != VertexStatus::kFrozen) continue;  // stale entry (re-activated and expanded since)
+      if (static_cast<double>(v.g) + v.h >= c_star) {
+        v.status = VertexStatus::kPruned;
+        continue;
+      }
+      v.status = VertexStatus::kPruned;  // marks "already in kept"; restored below
+      kept.push_back(id);
+    }
+    for (uint32_t id : kept) pool_[id].status = VertexStatus::kFrozen;
+    frozen_.swap(kept);
+    return true;
   }
 
-  bool project_and_activate() {
+  // A stop request is honoured inside these linear passes too, so it takes effect within about a
+  // millisecond even on large trees. Returns false when stopped.
+  bool stop_requested(uint32_t i) const { return (i & 4095) == 0 && cfg_.termination.stop_requested(); }
+
+  // Project: every expanded (or target) vertex registers its cost in its cell at the new level.
+  // Returns false when stopped.
+  bool project() {
     CellMap<N>& dom = dominance_[level_];
-    // Project: every expanded (or target) vertex registers its cost in its cell at this level.
     for (uint32_t id = 0; id < pool_.size(); ++id) {
       if (stop_requested(id)) return false;
       const Vertex<N>& v = pool_[id];
@@ -439,7 +407,13 @@ class Igha {
       uint32_t& e = dom.find_or_insert(cell_of(state_of(id), level_), id, ins);
       if (!ins && v.g < pool_[e].g) e = id;
     }
-    // The cheapest frozen vertex of each cell (ties: the older one).
+    return true;
+  }
+
+  // Activate: per cell, the cheapest frozen vertex (ties: the older one) becomes active unless a
+  // registered vertex of lower cost holds the cell. Returns false when stopped.
+  bool activate() {
+    CellMap<N>& dom = dominance_[level_];
     CellMap<N> cheapest(frozen_.size());
     for (uint32_t id : frozen_) {
       if (stop_requested(id)) return false;
