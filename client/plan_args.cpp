@@ -1,5 +1,11 @@
 #include "plan_args.hpp"
 
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+
 #include <cstdlib>
 
 #include "bigha/cli_support/app.hpp"
@@ -103,6 +109,23 @@ void add_plan_options(CLI::App& cmd, PlanArgs& a) {
       ->check(cs::non_empty("a folder (the one with cert.pem, key.pem and the CAs)"));
 }
 
+namespace {
+// An output that cannot be written is refused before planning, not after minutes of it.
+void check_writable(const char* flag, const std::string& file) {
+  if (file.empty()) return;
+  namespace fs = std::filesystem;
+  const fs::path p(file);
+  const fs::path folder = p.has_parent_path() ? p.parent_path() : fs::path(".");
+  std::error_code ec;
+  if (fs::is_directory(p, ec)) throw UsageError(std::string(flag) + " " + file + ": is a folder; give a file name");
+  if (!fs::is_directory(folder, ec))
+    throw UsageError(std::string(flag) + " " + file + ": the folder " + folder.string() + " does not exist");
+  const bool exists = fs::exists(p, ec);
+  if (::access(exists ? p.c_str() : folder.c_str(), W_OK) != 0)
+    throw UsageError(std::string(flag) + " " + file + ": cannot be written (" + std::strerror(errno) + ")");
+}
+}  // namespace
+
 void finish_plan_args(PlanArgs& a) {
   const auto& t = a.text;
   if (!t.model.empty()) a.problem.model = t.model;
@@ -133,6 +156,8 @@ void finish_plan_args(PlanArgs& a) {
   if (!a.security_dir.empty() && !a.daemon)
     throw UsageError("--security: applies only with --daemon (offline planning uses no DDS)");
   if (a.json_path && !a.json) throw UsageError("--json-path: applies only with --json");
+  check_writable("--path-out", a.path_out);
+  check_writable("--png", a.png_path);
 }
 
 }  // namespace bigha::cli

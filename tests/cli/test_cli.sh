@@ -104,6 +104,8 @@ expect 1 "broken.map.*row" -- "$BIGHA" plan --map "$TMP/broken.map" --start 0.1,
 expect 1 "missing.map" -- "$BIGHA" plan --map "$TMP/missing.map" --start 1,1,0 --goal 2,2,0
 echo "not a png" >"$TMP/fake.png"
 expect 1 "fake.png" -- "$BIGHA" plan --map "$TMP/fake.png" --start 1,1,0 --goal 2,2,0
+expect 2 "folder .*/no/such/dir does not exist" -- "$BIGHA" plan --path-out "$TMP/no/such/dir/p.json"
+expect 2 "is a folder" -- "$BIGHA" plan --png "$TMP"
 expect 2 "not a finite number" -- "$BIGHA" plan --start nan,1,0
 expect 2 "not a finite number" -- "$BIGHA" plan --goal 1,inf,0
 expect 2 "not a number" -- "$BIGHA" plan --start 1,abc,0

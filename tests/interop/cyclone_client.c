@@ -180,7 +180,8 @@ int main(int argc, char** argv) {
       r.tolerance.along_track_m = r.tolerance.cross_track_m = r.tolerance.heading_rad = 1e-6;
       r.budget.deadline_ms = 60000;
     }
-    r.options.planner = bigha_wire_PLANNER_BIDIRECTIONAL;  /* schedule 0: the daemon's choice */
+    /* hold: forward only; a backward search starts at the goal itself and would reach it */
+    r.options.planner = hold ? bigha_wire_PLANNER_FORWARD : bigha_wire_PLANNER_BIDIRECTIONAL;  /* schedule 0: the daemon's choice */
     r.options.hysteresis = -1;
     if (dds_write(w_req, &r) < 0) fprintf(stderr, "cyclone: request %d not written\n", i);
   }
