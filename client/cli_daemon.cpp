@@ -289,12 +289,14 @@ int run_daemon_plan(PlanArgs a) {
     PlanResult r;
     r.status = outcome.final_status.status == RequestStatus::kSucceeded ? PlanStatus::kSolved : PlanStatus::kNoPathInBudget;
     if (auto best = outcome.best()) r.best = as_plan_event(*best);
-    r.solutions = static_cast<uint32_t>(outcome.solutions.size());
+    r.solutions = outcome.final_status.solutions;  // found by the daemon, as offline; the title says how many arrived
     r.expansions_forward = outcome.final_status.expansions_forward;
     r.expansions_backward = outcome.final_status.expansions_backward;
     r.elapsed_ms = outcome.final_status.planning_ms;
     r.tree = outcome.final_status.tree;
-    write_plan_png(a.png_path, *map, a.problem, r, model + " on '" + a.map_id + "' via " + outcome.final_status.daemon);
+    write_plan_png(a.png_path, *map, a.problem, r,
+                   model + " on '" + a.map_id + "' via " + outcome.final_status.daemon + " (" +
+                       std::to_string(outcome.solutions.size()) + " of its solutions received)");
     if (!json) std::printf("wrote %s\n", a.png_path.c_str());
   }
   switch (outcome.final_status.status) {
