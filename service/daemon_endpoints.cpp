@@ -15,6 +15,7 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <spdlog/spdlog.h>
 
+#include "bigha/wire/endpoints.hpp"
 #include "bigha/wire/matched_peers.hpp"
 #include "bigha/wire/topics.hpp"
 #include "bigha/wire/wire_topics.hpp"
@@ -56,6 +57,21 @@ struct DaemonEndpoints::ReplyPair {
   dds::DataWriter* status = nullptr;
   dds::DataWriter* solution = nullptr;
   std::unique_ptr<wire::MatchingWriterListener> status_listener, solution_listener;
+
+  // The answer writers (the publisher made): statuses and solutions, each with a listener of its
+  // matches. False when Fast DDS refuses one.
+  bool make_writers(const wire::WireTopics& topics, const std::function<void()>& on_match_change, bool per_identity) {
+    status_listener = std::make_unique<wire::MatchingWriterListener>(on_match_change);
+    solution_listener = std::make_unique<wire::MatchingWriterListener>(on_match_change);
+    try {
+      status = wire::create_writer({}, publisher, topics.status, wire::TopicKind::kPlanStatus, status_listener.get(), per_identity);
+      solution = wire::create_writer({}, publisher, topics.solution, wire::TopicKind::kPlanSolution, solution_listener.get(),
+                                     per_identity);
+    } catch (const wire::EndpointRefused&) {
+      return false;
+    }
+    return true;
+  }
 };
 
 // Discovery events of the daemon's participant: identities of writers, participants that left.
@@ -129,17 +145,6 @@ struct DaemonEndpoints::Impl {
       : callbacks(std::move(cb)), discovery(peers, callbacks, std::move(pool)) {}
 };
 
-namespace {
-std::runtime_error refused(const std::string& what, dds::Topic* topic, const std::string& subject, const std::string& dir) {
-  std::string message = "cannot create a " + what + " of " + topic->get_name();
-  if (!subject.empty()) {
-    message += ": the DDS Security permissions of certificate '" + subject + "' do not grant it (" + dir +
-               "/permissions.p7s must hold the daemon's grant)";
-  }
-  return std::runtime_error(message);
-}
-}  // namespace
-
 DaemonEndpoints::DaemonEndpoints(EndpointsConfig config, EndpointsCallbacks callbacks, PeerRegistry& peers,
                                  std::shared_ptr<wire::RefusalLog> refusals)
     : config_(std::move(config)), impl_(std::make_unique<Impl>(std::move(callbacks), peers, config_.pool)) {
@@ -159,27 +164,22 @@ DaemonEndpoints::DaemonEndpoints(EndpointsConfig config, EndpointsCallbacks call
   dds::DomainParticipant* p = impl_->participant.get();
   impl_->topics = wire::make_wire_topics(p, std::move(refusals), {config_.max_map_cells});
 
-  auto partitioned = [](auto qos, const std::string& partition) {
-    qos.partition().push_back(partition.c_str());
-    return qos;
-  };
   const std::string pool = wire::pool_partition(config_.pool);
-  impl_->pool_publisher = wire::create_publisher(impl_->participant, partitioned(dds::PUBLISHER_QOS_DEFAULT, pool));
-  impl_->pool_subscriber = p->create_subscriber(partitioned(dds::SUBSCRIBER_QOS_DEFAULT, pool));
+  impl_->pool_publisher = wire::create_publisher(impl_->participant, wire::with_partition(dds::PUBLISHER_QOS_DEFAULT, pool));
+  impl_->pool_subscriber = p->create_subscriber(wire::with_partition(dds::SUBSCRIBER_QOS_DEFAULT, pool));
   impl_->identity_subscriber =
-      secure() ? p->create_subscriber(partitioned(dds::SUBSCRIBER_QOS_DEFAULT, wire::identity_partitions_pattern(config_.pool)))
+      secure() ? p->create_subscriber(wire::with_partition(dds::SUBSCRIBER_QOS_DEFAULT, wire::identity_partitions_pattern(config_.pool)))
                : impl_->pool_subscriber;
   if (!impl_->pool_publisher || !impl_->pool_subscriber || !impl_->identity_subscriber) {
     throw std::runtime_error("cannot create a DDS publisher or subscriber");
   }
 
   EndpointsCallbacks& cb = impl_->callbacks;
+  const wire::EndpointOwner owner{security_subject_, config_.security_dir};
   auto add_reader = [&](dds::Subscriber* sub, dds::Topic* topic, wire::TopicKind kind, auto listener, int32_t instances) {
     wire::ReaderLimits limits;
     limits.max_instances = instances;
-    dds::DataReader* r = sub->create_datareader(topic, wire::reader_qos(kind, limits), listener.get(), dds::StatusMask::all());
-    if (r == nullptr) throw refused("reader", topic, security_subject_, config_.security_dir);
-    impl_->readers.push_back(r);
+    impl_->readers.push_back(wire::create_reader(owner, sub, topic, kind, listener.get(), limits));
     impl_->reader_listeners.push_back(std::move(listener));
   };
   add_reader(impl_->identity_subscriber, impl_->topics.request, wire::TopicKind::kPlanRequest,
@@ -202,17 +202,12 @@ DaemonEndpoints::DaemonEndpoints(EndpointsConfig config, EndpointsCallbacks call
   if (!secure()) {
     ReplyPair& s = impl_->shared;
     s.publisher = impl_->pool_publisher;
-    s.status_listener = std::make_unique<wire::MatchingWriterListener>(cb.on_match_change);
-    s.solution_listener = std::make_unique<wire::MatchingWriterListener>(cb.on_match_change);
-    s.status = s.publisher->create_datawriter(impl_->topics.status, wire::writer_qos(wire::TopicKind::kPlanStatus),
-                                              s.status_listener.get(), dds::StatusMask::publication_matched());
-    s.solution = s.publisher->create_datawriter(impl_->topics.solution, wire::writer_qos(wire::TopicKind::kPlanSolution),
-                                                s.solution_listener.get(), dds::StatusMask::publication_matched());
-    if (!s.status || !s.solution) throw std::runtime_error("cannot create the writers of plan statuses and solutions");
+    if (!s.make_writers(impl_->topics, cb.on_match_change, false)) {
+      throw std::runtime_error("cannot create the writers of plan statuses and solutions");
+    }
   }
-  impl_->daemon_status_writer = impl_->pool_publisher->create_datawriter(impl_->topics.daemon_status,
-                                                                         wire::writer_qos(wire::TopicKind::kDaemonStatus));
-  if (!impl_->daemon_status_writer) throw refused("writer", impl_->topics.daemon_status, security_subject_, config_.security_dir);
+  impl_->daemon_status_writer =
+      wire::create_writer(owner, impl_->pool_publisher, impl_->topics.daemon_status, wire::TopicKind::kDaemonStatus);
 }
 
 DaemonEndpoints::~DaemonEndpoints() { close(); }
@@ -230,18 +225,10 @@ DaemonEndpoints::ReplyPair* DaemonEndpoints::pair_for(const ReplyRoute& route) {
   }
   // This identity's own partition: only its grant lets a reader match these writers.
   auto pair = std::make_unique<ReplyPair>();
-  dds::PublisherQos qos = dds::PUBLISHER_QOS_DEFAULT;
-  qos.partition().push_back(wire::identity_partition(config_.pool, subject).c_str());
-  pair->publisher = wire::create_publisher(impl_->participant, qos);
+  pair->publisher = wire::create_publisher(
+      impl_->participant, wire::with_partition(dds::PUBLISHER_QOS_DEFAULT, wire::identity_partition(config_.pool, subject)));
   if (pair->publisher == nullptr) return nullptr;
-  pair->status_listener = std::make_unique<wire::MatchingWriterListener>(impl_->callbacks.on_match_change);
-  pair->solution_listener = std::make_unique<wire::MatchingWriterListener>(impl_->callbacks.on_match_change);
-  pair->status = pair->publisher->create_datawriter(impl_->topics.status, wire::writer_qos(wire::TopicKind::kPlanStatus, true),
-                                                    pair->status_listener.get(), dds::StatusMask::publication_matched());
-  pair->solution = pair->publisher->create_datawriter(impl_->topics.solution,
-                                                      wire::writer_qos(wire::TopicKind::kPlanSolution, true),
-                                                      pair->solution_listener.get(), dds::StatusMask::publication_matched());
-  if (!pair->status || !pair->solution) {
+  if (!pair->make_writers(impl_->topics, impl_->callbacks.on_match_change, true)) {
     wire::delete_publisher(impl_->participant, pair->publisher);
     return nullptr;
   }
@@ -285,16 +272,16 @@ bool DaemonEndpoints::solution_matched(const ReplyRoute& route) {
 
 bool DaemonEndpoints::write_status(const ReplyRoute& route, wire::PlanStatus& sample) {
   ReplyPair* p = pair_for(route);
-  return p && p->status->write(&sample);
+  return p && wire::write_sample(p->status, &sample);
 }
 
 bool DaemonEndpoints::write_solution(const ReplyRoute& route, wire::PlanSolution& sample) {
   ReplyPair* p = pair_for(route);
-  return p && p->solution->write(&sample);
+  return p && wire::write_sample(p->solution, &sample);
 }
 
 bool DaemonEndpoints::write_daemon_status(wire::DaemonStatus& sample) {
-  return impl_->daemon_status_writer && impl_->daemon_status_writer->write(&sample);
+  return wire::write_sample(impl_->daemon_status_writer, &sample);
 }
 
 void DaemonEndpoints::stop_input() {

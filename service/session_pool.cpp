@@ -4,6 +4,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include "bigha/wire/status_names.hpp"
 #include "error_codes.hpp"
 
 namespace bigha::service {
@@ -11,17 +12,6 @@ namespace bigha::service {
 namespace {
 double ms_since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
-}
-const char* status_name(wire::StatusKind s) {
-  switch (s) {
-    case wire::ACCEPTED: return "ACCEPTED";
-    case wire::EXECUTING: return "EXECUTING";
-    case wire::SUCCEEDED: return "SUCCEEDED";
-    case wire::CANCELED: return "CANCELED";
-    case wire::ABORTED: return "ABORTED";
-    case wire::REJECTED: return "REJECTED";
-  }
-  return "?";
 }
 }  // namespace
 
@@ -53,7 +43,7 @@ void SessionPool::publish_status(Session& s, wire::StatusKind status, std::strin
   if (s.job.request.map) e.map_id = s.job.request.map->id;
   std::lock_guard lock(s.mutex);
   if (s.terminal) return;
-  spdlog::info("request {} {} ({}, map '{}' v{}){}{}", e.route.request_id, status_name(status), e.route.identity,
+  spdlog::info("request {} {} ({}, map '{}' v{}){}{}", e.route.request_id, wire::status_kind_name(status), e.route.identity,
                s.job.request.map ? s.job.request.map->id : "", e.map_version, e.message.empty() ? "" : ": ", e.message);
   sink_.on_status(e);
 }
@@ -79,10 +69,10 @@ bool SessionPool::finish(Session& s, StatusEvent e) {
   if (e.best_cost == 0) e.best_cost = s.best_cost;
   if (e.code == wire::ERROR_NONE) {
     spdlog::info("request {} {} after {:.1f} ms: {} solution(s), best cost {:.3f}{}{}", e.route.request_id,
-                 status_name(e.status), e.total_ms, e.solutions, e.best_cost, e.message.empty() ? "" : "; ",
+                 wire::status_kind_name(e.status), e.total_ms, e.solutions, e.best_cost, e.message.empty() ? "" : "; ",
                  e.message);
   } else {
-    spdlog::info("request {} {} (error {}) after {:.1f} ms: {}", e.route.request_id, status_name(e.status),
+    spdlog::info("request {} {} (error {}) after {:.1f} ms: {}", e.route.request_id, wire::status_kind_name(e.status),
                  static_cast<int>(e.code), e.total_ms, e.message);
   }
   sink_.on_status(e);
