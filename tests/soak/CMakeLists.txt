@@ -1,7 +1,8 @@
 # bigha-soak: one bighad under N replanning clients, map updates, cancels and invalid requests
-# (tests/soak/soak_main.cpp). CTest runs it for 30 s (label soak, DDS domain 190); hours by hand with
-# --duration. The ThreadSanitizer and ASan+UBSan runs are scripts/test.sh (stages 2 and 3).
-add_executable(bigha-soak soak_main.cpp)
+# (split like bench/closed_loop/: main.cpp parses the options, run.cpp runs the phases, one unit per
+# class). CTest runs it for 30 s (label soak, DDS domain 190); hours by hand with --duration. The
+# ThreadSanitizer and ASan+UBSan runs are scripts/test.sh (stages 2 and 3).
+add_executable(bigha-soak main.cpp run.cpp load.cpp monitor.cpp soak_options.cpp verdicts.cpp)
 target_link_libraries(bigha-soak PRIVATE bigha_client bigha_idl bigha_core bigha_child_daemon bigha_cli_support
                                          Threads::Threads)
 target_compile_definitions(bigha-soak PRIVATE BIGHA_BIGHAD_PATH="$<TARGET_FILE:bighad>")

@@ -1,0 +1,40 @@
+#include "soak_options.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+namespace bigha::soak {
+
+double ms_between(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double, std::milli>(b - a).count();
+}
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const std::size_t i = std::min(v.size() - 1, static_cast<std::size_t>(std::ceil(p * static_cast<double>(v.size())) - 1));
+  return v[i];
+}
+
+long rss_kib(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("VmRSS:", 0) == 0) return std::stol(line.substr(6));
+  }
+  return -1;
+}
+
+std::string daemon_config(const Options& o) {
+  std::ostringstream c;
+  c << "name: \"soak\" pool: \"default\" slots: " << o.slots << " queue_bound: " << o.queue_bound << "\n"
+    << "limits { max_map_cells: 4194304 max_maps: 8 max_path_states: 20000 max_expansions: 1000000 "
+       "max_deadline_ms: 10000 max_id_length: 128 }\n"
+    << "defaults { max_expansions_per_direction: 20000 deadline_ms: 500 }\n"
+    << "status_period_s: 0.5 log_level: \"info\"\n";
+  return c.str();
+}
+
+}  // namespace bigha::soak
