@@ -2,6 +2,10 @@
 # BIGHA_BUILD_SERVICE is on). The CLI's daemon subcommands live in bigha_cli_daemon.
 add_library(bigha_client STATIC
   ${CMAKE_CURRENT_LIST_DIR}/src/client.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/client_discovery.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/client_endpoints.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/client_maps.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/client_requests.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/daemon_directory.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/plan_handle.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/solution_event.cpp
