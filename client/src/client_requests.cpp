@@ -40,39 +40,57 @@ std::shared_ptr<PlanHandle::State> Client::Impl::request_of(const std::string& i
   return nullptr;
 }
 
+namespace {
+// Records an answer under its request's lock (`record` returns false to drop it), then calls the
+// user's callback outside the lock and lets the request complete.
+template <class Record, class Notify>
+void deliver(PlanHandle::State& state, Record record, Notify notify) {
+  {
+    std::lock_guard lock(state.mutex);
+    if (!record()) return;
+    state.answered = true;
+  }
+  notify();
+  std::lock_guard lock(state.mutex);
+  state.maybe_complete_locked();
+}
+}  // namespace
+
 void Client::Impl::on_solution(const wire::PlanSolution& s, const Info& info) {
   auto state = request_of(s.request_id().to_string(), info);
   if (!state) return;
-  Solution solution = from_wire(s);
-  {
-    std::lock_guard lock(state->mutex);
-    if (state->done) return;
-    state->answered = true;
-    state->outcome.solutions.push_back(solution);
-  }
-  if (state->on_solution) state->on_solution(solution);
-  std::lock_guard lock(state->mutex);
-  state->maybe_complete_locked();
+  const Solution solution = from_wire(s);
+  deliver(
+      *state,
+      [&] {
+        if (state->done) return false;
+        state->outcome.solutions.push_back(solution);
+        return true;
+      },
+      [&] {
+        if (state->on_solution) state->on_solution(solution);
+      });
 }
 
 void Client::Impl::on_status(const wire::PlanStatus& s, const Info& info) {
   auto state = request_of(s.request_id().to_string(), info);
   if (!state) return;
-  StatusUpdate update = from_wire(s);
-  {
-    std::lock_guard lock(state->mutex);
-    if (state->terminal) return;
-    state->answered = true;
-    state->outcome.statuses.push_back(update.status);
-    if (is_terminal(update.status)) {
-      state->terminal = true;
-      state->terminal_at = Clock::now();
-      state->outcome.final_status = update;
-    }
-  }
-  if (state->on_status) state->on_status(update);
-  std::lock_guard lock(state->mutex);
-  state->maybe_complete_locked();
+  const StatusUpdate update = from_wire(s);
+  deliver(
+      *state,
+      [&] {
+        if (state->terminal) return false;
+        state->outcome.statuses.push_back(update.status);
+        if (is_terminal(update.status)) {
+          state->terminal = true;
+          state->terminal_at = Clock::now();
+          state->outcome.final_status = update;
+        }
+        return true;
+      },
+      [&] {
+        if (state->on_status) state->on_status(update);
+      });
 }
 
 PlanHandle Client::plan(PlanRequest request, std::function<void(const Solution&)> on_solution,
