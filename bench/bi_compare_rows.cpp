@@ -1,5 +1,7 @@
 #include "bi_compare_rows.hpp"
 
+#include "bigha/cli_support/stats.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -10,14 +12,7 @@
 namespace bigha::bench {
 namespace {
 
-double percentile(std::vector<double> v, double q) {
-  v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  const double pos = q * (v.size() - 1);
-  const std::size_t i = static_cast<std::size_t>(pos);
-  return i + 1 < v.size() ? v[i] + (pos - i) * (v[i + 1] - v[i]) : v[i];
-}
+using cli_support::percentile;
 
 double share_above_one(const std::vector<double>& v) {
   int n = 0;

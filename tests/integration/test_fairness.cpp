@@ -5,6 +5,8 @@
 // refused and its median latency stays within a small factor of its latency alone.
 #include <gtest/gtest.h>
 
+#include "bigha/cli_support/stats.hpp"
+
 #include <algorithm>
 #include <atomic>
 #include <cstdio>
@@ -22,12 +24,7 @@ struct Latencies {
   std::vector<double> ms;
   int not_succeeded = 0;
   std::string last_problem;
-  double percentile(double p) const {
-    if (ms.empty()) return 0;
-    std::vector<double> s = ms;
-    std::sort(s.begin(), s.end());
-    return s[std::min(s.size() - 1, static_cast<std::size_t>(p * static_cast<double>(s.size())))];
-  }
+  double percentile(double p) const { return bigha::cli_support::percentile(ms, p); }
 };
 
 PlanRequest normal_request() {

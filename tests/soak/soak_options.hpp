@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "bigha/cli_support/stats.hpp"
+
 #ifndef BIGHA_BIGHAD_PATH
 #define BIGHA_BIGHAD_PATH "bighad"
 #endif
@@ -29,7 +31,7 @@ struct Options {
 
 double ms_between(Clock::time_point a, Clock::time_point b);
 // The p-quantile (0..1) of `v` by the nearest-rank method; 0 for none.
-double percentile(std::vector<double> v, double p);
+using cli_support::percentile;  // bigha/cli_support/stats.hpp
 // The resident set of process `pid` in KiB (VmRSS); -1 when unknown.
 long rss_kib(pid_t pid);
 // The daemon under test: a child process (tests/support/child_daemon.hpp) on this configuration.
