@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "bigha/cli_support/app.hpp"
+#include "bigha/cli_support/process.hpp"
 #include "bigha/client/client.hpp"
 #include "bigha/core/map_generator.hpp"
 #include "bigha/core/planner.hpp"
@@ -54,14 +55,7 @@ Stats stats_of(std::vector<double> v) {
   return s;
 }
 
-long rss_kib(pid_t pid) {
-  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.rfind("VmRSS:", 0) == 0) return std::stol(line.substr(6));
-  }
-  return -1;
-}
+using cli_support::rss_kib;
 
 pid_t start_daemon(const std::string& path, int domain, const std::string& config_path, const std::string& security_dir = "") {
   const std::string domain_text = std::to_string(domain);

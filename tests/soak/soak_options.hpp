@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "bigha/cli_support/process.hpp"
 #include "bigha/cli_support/stats.hpp"
 
 #ifndef BIGHA_BIGHAD_PATH
@@ -33,7 +34,7 @@ double ms_between(Clock::time_point a, Clock::time_point b);
 // The p-quantile (0..1) of `v` by the nearest-rank method; 0 for none.
 using cli_support::percentile;  // bigha/cli_support/stats.hpp
 // The resident set of process `pid` in KiB (VmRSS); -1 when unknown.
-long rss_kib(pid_t pid);
+using cli_support::rss_kib;  // bigha/cli_support/process.hpp
 // The daemon under test: a child process (tests/support/child_daemon.hpp) on this configuration.
 std::string daemon_config(const Options& o);
 
