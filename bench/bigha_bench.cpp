@@ -60,7 +60,7 @@ void expand_forward(benchmark::State& state, const M& model, uint64_t budget) {
 }
 
 template <class M>
-void bi_search(benchmark::State& state, const M& model, uint64_t budget, BiSchedule schedule,
+void bi_search(benchmark::State& state, const M& model, uint64_t budget, Schedule schedule,
                std::array<double, M::kDim> lcr, NearMeetMode mode = NearMeetMode::kExact) {
   uint64_t expansions = 0;
   double bytes_per_vertex = 0, first = 0, attempts = 0, successes = 0, solutions = 0;
@@ -106,29 +106,29 @@ void BM_Expand_KinematicCar_Berlin(benchmark::State& s) { expand_forward(s, berl
 void BM_Expand_KinodynamicCar_Race2(benchmark::State& s) { expand_forward(s, race_car(), 20000); }
 void BM_Expand_Hovercraft_Berlin(benchmark::State& s) { expand_forward(s, berlin_hovercraft(), 20000); }
 void BM_BiIgha_KinematicCar_Berlin_Lockstep(benchmark::State& s) {
-  bi_search(s, berlin_car(), 20000, BiSchedule::kLockstep, {1.0, 1.0, kPi / 2});
+  bi_search(s, berlin_car(), 20000, Schedule::kLockstep, {1.0, 1.0, kPi / 2});
 }
 void BM_BiIgha_KinematicCar_Berlin_Threads(benchmark::State& s) {
-  bi_search(s, berlin_car(), 20000, BiSchedule::kThreads, {1.0, 1.0, kPi / 2});
+  bi_search(s, berlin_car(), 20000, Schedule::kThreads, {1.0, 1.0, kPi / 2});
 }
 void BM_BiIgha_KinodynamicCar_Race2_Lockstep(benchmark::State& s) {
-  bi_search(s, race_car(), 20000, BiSchedule::kLockstep, {1.0, 1.0, kPi / 2, 2.5});
+  bi_search(s, race_car(), 20000, Schedule::kLockstep, {1.0, 1.0, kPi / 2, 2.5});
 }
 // Per expansion against BM_Expand: 10k per direction, lockstep, exact joins (or the paper's bridges).
 constexpr std::array<double, 3> kLcr3{1.0, 1.0, kPi / 2};
 constexpr std::array<double, 4> kLcr4{1.0, 1.0, kPi / 2, 2.5};
 constexpr std::array<double, 6> kLcr6{1.0, 1.0, kPi / 2, 2.5, 2.5, kPi / 2};
-void BM_ExpandBi_KinematicCar_Berlin(benchmark::State& s) { bi_search(s, berlin_car(), 10000, BiSchedule::kLockstep, kLcr3); }
-void BM_ExpandBi_KinodynamicCar_Race2(benchmark::State& s) { bi_search(s, race_car(), 10000, BiSchedule::kLockstep, kLcr4); }
-void BM_ExpandBi_Hovercraft_Berlin(benchmark::State& s) { bi_search(s, berlin_hovercraft(), 10000, BiSchedule::kLockstep, kLcr6); }
+void BM_ExpandBi_KinematicCar_Berlin(benchmark::State& s) { bi_search(s, berlin_car(), 10000, Schedule::kLockstep, kLcr3); }
+void BM_ExpandBi_KinodynamicCar_Race2(benchmark::State& s) { bi_search(s, race_car(), 10000, Schedule::kLockstep, kLcr4); }
+void BM_ExpandBi_Hovercraft_Berlin(benchmark::State& s) { bi_search(s, berlin_hovercraft(), 10000, Schedule::kLockstep, kLcr6); }
 void BM_ExpandBi_KinematicCar_Berlin_Paper(benchmark::State& s) {
-  bi_search(s, berlin_car(), 10000, BiSchedule::kLockstep, kLcr3, NearMeetMode::kPaper);
+  bi_search(s, berlin_car(), 10000, Schedule::kLockstep, kLcr3, NearMeetMode::kPaper);
 }
 void BM_ExpandBi_KinodynamicCar_Race2_Paper(benchmark::State& s) {
-  bi_search(s, race_car(), 10000, BiSchedule::kLockstep, kLcr4, NearMeetMode::kPaper);
+  bi_search(s, race_car(), 10000, Schedule::kLockstep, kLcr4, NearMeetMode::kPaper);
 }
 void BM_ExpandBi_Hovercraft_Berlin_Paper(benchmark::State& s) {
-  bi_search(s, berlin_hovercraft(), 10000, BiSchedule::kLockstep, kLcr6, NearMeetMode::kPaper);
+  bi_search(s, berlin_hovercraft(), 10000, Schedule::kLockstep, kLcr6, NearMeetMode::kPaper);
 }
 
 // Queries per second of a collision checker on 4096 seeded random Berlin poses.

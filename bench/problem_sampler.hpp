@@ -6,11 +6,13 @@
 #include <cstdint>
 #include <functional>
 #include <random>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "bigha/core/angles.hpp"
 #include "bigha/core/collision.hpp"
+#include "bigha/core/models/model_info.hpp"
 #include "bigha/core/planner.hpp"
 
 namespace bigha::bench {
@@ -32,14 +34,19 @@ using StateFilter = std::function<bool(const std::vector<double>&)>;
 inline std::vector<double> sample_free_state(std::mt19937_64& rng, const FastCollisionChecker& fast,
                                              const std::string& model, const StateFilter& accept = {}) {
   const GridMap& g = fast.map().grid;
-  const int dim = model_state_dim(model);
+  const ModelInfo* info = find_model(model);
+  if (!info) throw std::invalid_argument("sample_free_state: unknown model " + model);
+  const int dim = static_cast<int>(info->dim);
   while (true) {
     std::vector<double> s(static_cast<std::size_t>(dim), 0.0);
     s[0] = g.origin_x_m + uniform01(rng) * g.width_m();
     s[1] = g.origin_y_m + uniform01(rng) * g.height_m();
     if (dim >= 3) s[2] = -kPi + uniform01(rng) * kTwoPi;
-    if (model == "kinodynamic_car") s[3] = 2.0 + uniform01(rng) * 3.0;  // 2..5 m/s forward
-    const bool free = dim == 2 ? g.is_free_point(s[0], s[1]) : fast.is_free(s[0], s[1], s[2]);
+    if (info->sampled_speed_index < info->dim) {  // the kinodynamic car: 2..5 m/s forward
+      const auto [lo, hi] = info->sampled_speed_mps;
+      s[info->sampled_speed_index] = lo + uniform01(rng) * (hi - lo);
+    }
+    const bool free = !info->uses_footprint ? g.is_free_point(s[0], s[1]) : fast.is_free(s[0], s[1], s[2]);
     if (free && (!accept || accept(s))) return s;
   }
 }

@@ -235,7 +235,6 @@ int run_daemon_plan(PlanArgs a) {
       demo = city_demo_problem(7);
     } else if (a.map_id == "terrain") {
       demo = terrain_demo_problem();
-      if (a.problem.model == "kinematic_car") demo.start.resize(3), demo.goal.resize(3);
     } else {
       throw UsageError("--start and --goal are required for map '" + a.map_id + "' (only city and terrain have demo problems)");
     }

@@ -6,18 +6,19 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "bigha/core/models/model_info.hpp"
+
 namespace bigha::cli {
 
 const char* cost_unit(const std::string& model) {
-  return (model == "kinodynamic_car" || model == "hovercraft") ? "s" : "m";
+  const ModelInfo* m = find_model(model);
+  return m ? m->cost_unit.data() : "m";  // the registry's units are string literals: NUL-terminated
 }
 
 std::vector<std::string> state_keys(const std::string& model) {
-  if (model == "point2d") return {"x", "y"};
-  if (model == "kinematic_car") return {"x", "y", "theta"};
-  if (model == "kinodynamic_car") return {"x", "y", "theta", "v"};
-  if (model == "hovercraft") return {"x", "y", "theta", "vx", "vy", "omega"};
-  return {};
+  const ModelInfo* m = find_model(model);
+  if (!m) return {};
+  return {m->state_names.begin(), m->state_names.end()};
 }
 
 nlohmann::ordered_json path_document(const std::string& model, const PlanSolutionEvent& path) {

@@ -122,8 +122,7 @@ void finish_plan_args(PlanArgs& a) {
   if (!t.planner.empty()) a.options.planner = *parse_planner_kind(t.planner);
   if (!t.schedule.empty()) a.options.schedule = *parse_schedule(t.schedule);
   if (!t.near_meet.empty()) a.options.near_meet = *parse_near_meet_mode(t.near_meet);
-  if (t.variant == "hastar") a.options.variant = SearchVariant::kHybridAStar;
-  else if (t.variant == "hastar-m") a.options.variant = SearchVariant::kRestartPerLevel;
+  if (!t.variant.empty()) a.options.variant = *parse_search_variant(t.variant);
   if (!t.lcr.empty()) a.options.lcr = cli_support::numbers(t.lcr);
   if (!t.hysteresis.empty() && t.hysteresis != "inf" && t.hysteresis != "infinity") {
     const unsigned long long pops = std::stoull(t.hysteresis);

@@ -2,34 +2,16 @@
 #include "bigha/core/planner.hpp"
 
 #include <cmath>
+#include <span>
 #include <sstream>
+#include <stdexcept>
 
-#include "bigha/core/models/hovercraft.hpp"
-#include "bigha/core/models/kinematic_car.hpp"
-#include "bigha/core/models/kinodynamic_car.hpp"
-#include "bigha/core/models/point2d.hpp"
+#include "bigha/core/models/registry.hpp"
 #include "bigha/core/search/bi_igha.hpp"
 #include "bigha/core/search/path_validator.hpp"
 
 namespace bigha {
 
-std::string_view to_string(PlannerKind k) {
-  switch (k) {
-    case PlannerKind::kForward: return "forward";
-    case PlannerKind::kBackward: return "backward";
-    case PlannerKind::kBidirectional: return "bi";
-  }
-  return "?";
-}
-std::string_view to_string(Schedule s) { return s == Schedule::kLockstep ? "lockstep" : "threads"; }
-std::string_view to_string(SolutionSource s) {
-  switch (s) {
-    case SolutionSource::kForwardGoal: return "forward";
-    case SolutionSource::kBackwardGoal: return "backward";
-    case SolutionSource::kNearMeet: return "near-meet";
-  }
-  return "?";
-}
 std::string_view to_string(PlanStatus s) {
   switch (s) {
     case PlanStatus::kSolved: return "solved";
@@ -41,36 +23,41 @@ std::string_view to_string(PlanStatus s) {
   }
   return "?";
 }
-std::optional<PlannerKind> parse_planner_kind(std::string_view s) {
-  if (s == "forward") return PlannerKind::kForward;
-  if (s == "backward") return PlannerKind::kBackward;
-  if (s == "bi" || s == "bidirectional") return PlannerKind::kBidirectional;
-  return std::nullopt;
+std::string_view to_string(SearchVariant v) {
+  switch (v) {
+    case SearchVariant::kIgha: return "igha";
+    case SearchVariant::kHybridAStar: return "hastar";
+    case SearchVariant::kRestartPerLevel: return "hastar-m";
+  }
+  return "?";
 }
-std::optional<Schedule> parse_schedule(std::string_view s) {
-  if (s == "lockstep") return Schedule::kLockstep;
-  if (s == "threads") return Schedule::kThreads;
+std::optional<SearchVariant> parse_search_variant(std::string_view s) {
+  if (s == "igha") return SearchVariant::kIgha;
+  if (s == "hastar") return SearchVariant::kHybridAStar;
+  if (s == "hastar-m") return SearchVariant::kRestartPerLevel;
   return std::nullopt;
 }
 
-std::vector<std::string> model_names() { return {"point2d", "kinematic_car", "kinodynamic_car", "hovercraft"}; }
+std::vector<std::string> model_names() {
+  std::vector<std::string> names;
+  for (const ModelInfo& m : builtin_models()) names.emplace_back(m.name);
+  return names;
+}
 int model_state_dim(std::string_view model) {
-  if (model == "point2d") return 2;
-  if (model == "kinematic_car") return 3;
-  if (model == "kinodynamic_car") return 4;
-  if (model == "hovercraft") return 6;
-  return 0;
+  const ModelInfo* m = find_model(model);
+  return m ? static_cast<int>(m->dim) : 0;
 }
 
 namespace {
 
-// Default near-meet radius per dimension: 1 m in position, pi/2 in heading, 2.5 m/s in speed
-// (the paper's base LCR for R3, R4 and R6).
-std::vector<double> default_lcr(const std::string& model) {
-  if (model == "point2d") return {1.0, 1.0};
-  if (model == "kinematic_car") return {1.0, 1.0, kPi / 2};
-  if (model == "kinodynamic_car") return {1.0, 1.0, kPi / 2, 2.5};
-  return {1.0, 1.0, kPi / 2, 2.5, 2.5, kPi / 2};
+// The one checked conversion between the facade's variant and the search's.
+IghaVariant to_igha_variant(SearchVariant v) {
+  switch (v) {
+    case SearchVariant::kIgha: return IghaVariant::kIgha;
+    case SearchVariant::kHybridAStar: return IghaVariant::kHybridAStar;
+    case SearchVariant::kRestartPerLevel: return IghaVariant::kRestartPerLevel;
+  }
+  throw std::invalid_argument("unknown search variant");
 }
 
 std::string describe(const std::vector<double>& s) {
@@ -81,30 +68,14 @@ std::string describe(const std::vector<double>& s) {
   return o.str();
 }
 
-template <class State>
-State to_state(const std::vector<double>& v) {
-  State s{};
-  for (std::size_t i = 0; i < s.size(); ++i) s[i] = v[i];
-  return s;
-}
-
-// Builds the named model and calls f(model).
+// Builds the named model (known: checked by validate_without_model) and calls f(model).
 template <class F>
 auto with_model(const MapSnapshotPtr& map, const PlanProblem& p, F&& f) {
-  if (p.model == "point2d") {
-    return f(Point2D(map, p.footprint, to_state<Point2D::State>(p.start), to_state<Point2D::State>(p.goal), p.tolerance,
-                     {}, p.start_tolerance));
-  }
-  if (p.model == "kinematic_car") {
-    return f(KinematicCar(map, p.footprint, to_state<KinematicCar::State>(p.start),
-                          to_state<KinematicCar::State>(p.goal), p.tolerance, {}, p.start_tolerance));
-  }
-  if (p.model == "kinodynamic_car") {
-    return f(KinodynamicCar(map, p.footprint, to_state<KinodynamicCar::State>(p.start),
-                            to_state<KinodynamicCar::State>(p.goal), p.tolerance, {}, p.start_tolerance));
-  }
-  return f(Hovercraft(map, p.footprint, to_state<Hovercraft::State>(p.start), to_state<Hovercraft::State>(p.goal),
-                      p.tolerance, {}, p.start_tolerance));
+  auto r = for_model(p.model, [&]<class M>() {
+    return f(M(map, p.footprint, to_model_state<M>(p.start), to_model_state<M>(p.goal), p.tolerance, {}, p.start_tolerance));
+  });
+  if (!r) throw std::invalid_argument("unknown model " + p.model);
+  return std::move(*r);
 }
 
 template <class M>
@@ -117,13 +88,13 @@ void fill_path(const BiPath<M>& path, PlanSolutionEvent& e) {
   e.executable = path.executable;
   e.depth = path.depth;
   e.cost = path.cost;
-  e.source = static_cast<SolutionSource>(path.source);
+  e.source = path.source;
 }
 
 template <class M>
 PlannedPath<typename M::State> to_planned_path(const PlanSolutionEvent& e) {
   PlannedPath<typename M::State> p;
-  for (const auto& s : e.path) p.states.push_back(to_state<typename M::State>(s));
+  for (const auto& s : e.path) p.states.push_back(to_model_state<M>(s));
   p.times_s = e.times_s;
   p.pieces = e.pieces;
   p.cost = e.cost;
@@ -146,13 +117,13 @@ PlanResult run_search(const M& model, const MapSnapshotPtr& map, const PlanOptio
                       const std::function<void(const PlanSolutionEvent&)>& on_solution, const std::atomic<bool>* stop,
                       const std::vector<double>& lcr) {
   BiIghaConfig<M> cfg;
-  cfg.planner = static_cast<BiPlanner>(o.planner);
-  cfg.schedule = o.schedule == Schedule::kThreads ? BiSchedule::kThreads : BiSchedule::kLockstep;
+  cfg.planner = o.planner;
+  cfg.schedule = o.schedule;
   cfg.search.num_levels = o.num_levels;
   cfg.search.division_factor = o.division_factor;
   cfg.search.level0_cell = o.level0_cell;
   cfg.search.hysteresis = o.hysteresis;
-  cfg.search.variant = static_cast<IghaVariant>(o.variant);
+  cfg.search.variant = to_igha_variant(o.variant);
   cfg.search.fixed_level = o.fixed_level;
   cfg.search.stop = stop;
   if (o.deadline_ms > 0) {
@@ -226,7 +197,7 @@ PlanResult run_search(const M& model, const MapSnapshotPtr& map, const PlanOptio
     best.joins = r.joins;
     best.elapsed_ms = r.elapsed_ms;
     r.best = std::move(best);
-    if (path.source == BiSource::kNearMeet) {
+    if (path.source == SolutionSource::kNearMeet) {
       r.near_meet.emplace_back(path.meet_forward.begin(), path.meet_forward.end());
       r.near_meet.emplace_back(path.meet_backward.begin(), path.meet_backward.end());
     }
@@ -347,17 +318,18 @@ PlanError check_options(const PlanOptions& o, const std::string& model, std::siz
 
 // Everything that can be checked without building the model.
 PlanError validate_without_model(const MapSnapshot& map, const PlanProblem& p, const PlanOptions& o) {
-  const int dim = model_state_dim(p.model);
-  if (dim == 0) {
+  const ModelInfo* info = find_model(p.model);
+  if (!info) {
     std::string known;
     for (const auto& name : model_names()) known += (known.empty() ? "" : ", ") + name;
     return err(E::kUnknownModel, "unknown model '" + p.model + "' (known: " + known + ")");
   }
-  const std::size_t n = static_cast<std::size_t>(dim);
+  const std::size_t n = info->dim;
+  const std::string dim = std::to_string(n);
   if (p.start.size() != n)
-    return err(E::kInvalidState, "start needs " + std::to_string(dim) + " values for " + p.model + ", got " + std::to_string(p.start.size()));
+    return err(E::kInvalidState, "start needs " + dim + " values for " + p.model + ", got " + std::to_string(p.start.size()));
   if (p.goal.size() != n)
-    return err(E::kInvalidState, "goal needs " + std::to_string(dim) + " values for " + p.model + ", got " + std::to_string(p.goal.size()));
+    return err(E::kInvalidState, "goal needs " + dim + " values for " + p.model + ", got " + std::to_string(p.goal.size()));
   for (double v : p.start)
     if (!std::isfinite(v)) return err(E::kInvalidState, "start " + describe(p.start) + " holds a non-finite number");
   for (double v : p.goal)
@@ -372,7 +344,7 @@ PlanError validate_without_model(const MapSnapshot& map, const PlanProblem& p, c
         << g.origin_x_m + g.width_m() << " m and y " << g.origin_y_m << ".." << g.origin_y_m + g.height_m() << " m";
       return err(start ? E::kStartOutsideMap : E::kGoalOutsideMap, m.str());
     }
-    const bool free = p.model == "point2d" ? g.is_free_point(s[0], s[1])
+    const bool free = !info->uses_footprint ? g.is_free_point(s[0], s[1])
                                            : FastCollisionChecker(std::shared_ptr<const MapSnapshot>(&map, [](auto*) {}),
                                                                   p.footprint)
                                                  .is_free(s[0], s[1], s[2]);
@@ -423,7 +395,8 @@ PlanResult plan(const MapSnapshotPtr& map, const PlanProblem& problem, const Pla
   };
   if (!map) return invalid(err(E::kNoMap, "no map"));
   if (PlanError e = validate_without_model(*map, problem, options); !e.ok()) return invalid(std::move(e));
-  const std::vector<double> lcr = options.lcr.empty() ? default_lcr(problem.model) : options.lcr;
+  const std::span<const double> model_lcr = find_model(problem.model)->default_lcr;
+  const std::vector<double> lcr = options.lcr.empty() ? std::vector<double>(model_lcr.begin(), model_lcr.end()) : options.lcr;
   return with_model(map, problem, [&](const auto& model) {
     if (PlanError e = check_model_limits(model, problem); !e.ok()) return invalid(std::move(e));
     return run_search(model, map, options, on_solution, stop, lcr);

@@ -60,7 +60,7 @@ Problem random_problem(uint64_t seed, int w = 50, int h = 40, int blocked_percen
 }
 double dijkstra(const LatticeModel& m) { return testing::lattice_dijkstra(m); }
 
-BiIghaConfig<LatticeModel> config(BiPlanner planner, BiSchedule schedule) {
+BiIghaConfig<LatticeModel> config(PlannerKind planner, Schedule schedule) {
   BiIghaConfig<LatticeModel> cfg;
   cfg.planner = planner;
   cfg.schedule = schedule;
@@ -70,7 +70,7 @@ BiIghaConfig<LatticeModel> config(BiPlanner planner, BiSchedule schedule) {
 
 struct Outcome {
   std::vector<double> costs;
-  std::vector<BiSource> sources;
+  std::vector<SolutionSource> sources;
   BiPath<LatticeModel> best;
   uint64_t ef = 0, eb = 0;
 };
@@ -124,8 +124,8 @@ TEST(BiIgha, EveryPlannerReachesTheLatticeOptimum) {
     const Problem pr = random_problem(seed);
     const LatticeModel m(pr.w, pr.h, pr.blocked, pr.start, pr.goal);
     const double optimum = dijkstra(m);
-    for (BiPlanner planner : {BiPlanner::kForward, BiPlanner::kBackward, BiPlanner::kBidirectional}) {
-      for (BiSchedule schedule : {BiSchedule::kLockstep, BiSchedule::kThreads}) {
+    for (PlannerKind planner : {PlannerKind::kForward, PlannerKind::kBackward, PlannerKind::kBidirectional}) {
+      for (Schedule schedule : {Schedule::kLockstep, Schedule::kThreads}) {
         const Outcome o = solve(m, config(planner, schedule));
         if (!std::isfinite(optimum)) {
           EXPECT_TRUE(o.costs.empty());
@@ -146,7 +146,7 @@ TEST(BiIgha, LockstepIsDeterministic) {
   for (uint64_t seed = 40; seed < 50; ++seed) {
     const Problem pr = random_problem(seed, 80, 80, 22);
     const LatticeModel m(pr.w, pr.h, pr.blocked, pr.start, pr.goal);
-    auto cfg = config(BiPlanner::kBidirectional, BiSchedule::kLockstep);
+    auto cfg = config(PlannerKind::kBidirectional, Schedule::kLockstep);
     cfg.lcr = {1.5, 1.5};  // real bridges between neighbours
     cfg.search.hysteresis = 5;
     const Outcome a = solve(m, cfg), b = solve(m, cfg);
@@ -162,10 +162,10 @@ TEST(BiIgha, ExactNearMeetsJoinOnlyWhatTheModelCanDrive) {
   for (uint64_t seed = 60; seed < 80; ++seed) {
     const Problem pr = random_problem(seed, 80, 80, 20);
     const LatticeModel m(pr.w, pr.h, pr.blocked, pr.start, pr.goal);
-    auto cfg = config(BiPlanner::kBidirectional, BiSchedule::kLockstep);
+    auto cfg = config(PlannerKind::kBidirectional, Schedule::kLockstep);
     cfg.lcr = {1.5, 1.5};  // neighbours are candidates, but only coinciding states can be joined
     const Outcome o = solve(m, cfg);
-    for (BiSource s : o.sources) near_meets += s == BiSource::kNearMeet;
+    for (SolutionSource s : o.sources) near_meets += s == SolutionSource::kNearMeet;
     if (o.costs.empty()) continue;
     expect_valid_path(m, o.best);
     EXPECT_NEAR(o.costs.back(), dijkstra(m), 1e-9) << "seed " << seed;
@@ -178,7 +178,7 @@ TEST(BiIgha, PaperModeBridgesNeighboursAndSaysSo) {
   for (uint64_t seed = 60; seed < 80; ++seed) {
     const Problem pr = random_problem(seed, 80, 80, 20);
     const LatticeModel m(pr.w, pr.h, pr.blocked, pr.start, pr.goal);
-    auto cfg = config(BiPlanner::kBidirectional, BiSchedule::kLockstep);
+    auto cfg = config(PlannerKind::kBidirectional, Schedule::kLockstep);
     cfg.lcr = {1.5, 1.5};
     cfg.near_meet = NearMeetMode::kPaper;
     const Outcome o = solve(m, cfg);
@@ -203,18 +203,18 @@ TEST(BiIgha, PaperModeBridgesNeighboursAndSaysSo) {
 TEST(BiIgha, TotalBudgetAndStopAreHonoured) {
   const Problem pr = random_problem(5, 200, 200, 20);
   const LatticeModel m(pr.w, pr.h, pr.blocked, pr.start, pr.goal);
-  auto cfg = config(BiPlanner::kBidirectional, BiSchedule::kLockstep);
+  auto cfg = config(PlannerKind::kBidirectional, Schedule::kLockstep);
   cfg.max_expansions_total = 101;
   const Outcome o = solve(m, cfg);
   EXPECT_LE(o.ef + o.eb, 102u);
   EXPECT_GE(o.ef + o.eb, 101u);
-  auto per = config(BiPlanner::kBidirectional, BiSchedule::kThreads);
+  auto per = config(PlannerKind::kBidirectional, Schedule::kThreads);
   per.max_expansions_per_direction = 30;
   const Outcome q = solve(m, per);
   EXPECT_EQ(q.ef, 30u);
   EXPECT_EQ(q.eb, 30u);
   std::atomic<bool> stop{false};
-  auto st = config(BiPlanner::kBidirectional, BiSchedule::kThreads);
+  auto st = config(PlannerKind::kBidirectional, Schedule::kThreads);
   st.search.stop = &stop;
   BiIgha<LatticeModel> bi(m, st);
   std::thread stopper([&] {
@@ -239,7 +239,7 @@ TEST(BiIgha, ThreadsJoinRealConnectionsAcrossThreads) {
   for (NearMeetMode mode : {NearMeetMode::kExact, NearMeetMode::kPaper}) {
     for (int round = 0; round < 3; ++round) {
       BiIghaConfig<KinematicCar> cfg;
-      cfg.schedule = BiSchedule::kThreads;
+      cfg.schedule = Schedule::kThreads;
       cfg.near_meet = mode;
       cfg.lcr = {1.0, 1.0, kPi / 2};
       cfg.max_expansions_per_direction = 1500;
@@ -258,7 +258,7 @@ TEST(BiIgha, ThreadsJoinRealConnectionsAcrossThreads) {
       for (const auto& p : paths) {
         const PathValidation v = validate_path(car, city, p, o);
         EXPECT_TRUE(v.ok) << v.message;
-        joined += p.source != BiSource::kForwardGoal;
+        joined += p.source != SolutionSource::kForwardGoal;
       }
       EXPECT_GT(bi.joins().attempts, 0u);
     }

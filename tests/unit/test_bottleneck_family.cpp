@@ -117,10 +117,10 @@ GraphModel bottleneck_family(int k, int m) {
   return g;
 }
 
-uint64_t expansions_to_first_solution(const GraphModel& g, BiPlanner planner) {
+uint64_t expansions_to_first_solution(const GraphModel& g, PlannerKind planner) {
   BiIghaConfig<GraphModel> cfg;
   cfg.planner = planner;
-  cfg.schedule = BiSchedule::kLockstep;
+  cfg.schedule = Schedule::kLockstep;
   cfg.lcr = {0.01, 0.01};
   uint64_t first = 0;
   bool found = false;
@@ -139,8 +139,8 @@ TEST(BottleneckFamily, ForwardGrowsWithDeadEndsBidirectionalDoesNot) {
     std::vector<uint64_t> forward, bi;
     for (int m : {100, 1000, 10000}) {
       const GraphModel g = bottleneck_family(k, m);
-      forward.push_back(expansions_to_first_solution(g, BiPlanner::kForward));
-      bi.push_back(expansions_to_first_solution(g, BiPlanner::kBidirectional));
+      forward.push_back(expansions_to_first_solution(g, PlannerKind::kForward));
+      bi.push_back(expansions_to_first_solution(g, PlannerKind::kBidirectional));
       std::cout << "P_" << k << " M=" << m << ": forward " << forward.back() << " expansions, bi " << bi.back()
                 << "\n";
       // Forward must walk every dead end of every bottleneck.

@@ -15,12 +15,10 @@
 #include "bigha/core/search/join_types.hpp"
 #include "bigha/core/search/levels.hpp"
 #include "bigha/core/search/planned_path.hpp"
+#include "bigha/core/search/search_kinds.hpp"
 
 namespace bigha {
 
-enum class PlannerKind : uint8_t { kForward, kBackward, kBidirectional };
-enum class Schedule : uint8_t { kLockstep, kThreads };
-enum class SolutionSource : uint8_t { kForwardGoal, kBackwardGoal, kNearMeet };
 // How a search variant re-uses vertices across resolution levels.
 enum class SearchVariant : uint8_t {
   kIgha,           // IGHA*: freeze and re-activate across levels (the default)
@@ -28,13 +26,13 @@ enum class SearchVariant : uint8_t {
   kRestartPerLevel // HA*M: Hybrid A* restarted from scratch at every level
 };
 
-std::string_view to_string(PlannerKind k);
-std::string_view to_string(Schedule s);
-std::string_view to_string(SolutionSource s);
-std::optional<PlannerKind> parse_planner_kind(std::string_view s);
-std::optional<Schedule> parse_schedule(std::string_view s);
+// PlannerKind, Schedule and SolutionSource (with their names) are the search's own: search_kinds.hpp.
+// Names of the variants: "igha", "hastar", "hastar-m".
+std::string_view to_string(SearchVariant v);
+std::optional<SearchVariant> parse_search_variant(std::string_view s);
 
-// Models known by name: "point2d", "kinematic_car", "kinodynamic_car", "hovercraft".
+// The models known by name, in the registry's order (models/registry.hpp; model_info.hpp has their
+// facts without the model headers).
 std::vector<std::string> model_names();
 // Dimension of a model's state, or 0 for an unknown name.
 int model_state_dim(std::string_view model);

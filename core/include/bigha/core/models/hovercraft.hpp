@@ -76,6 +76,13 @@ class Hovercraft {
   static constexpr std::size_t kDim = 6;
   static constexpr std::string_view kName = "hovercraft";
   static constexpr std::array<bool, 6> kPeriodic = {false, false, true, false, false, false};
+  // Registry facts (models/registry.hpp): state names and units, cost unit, the default
+  // near-meet radius per dimension (the paper's base LCR, state units), footprint use.
+  static constexpr std::array<std::string_view, 6> kStateNames = {"x", "y", "theta", "vx", "vy", "omega"};
+  static constexpr std::array<std::string_view, 6> kStateUnits = {"m", "m", "rad", "m/s", "m/s", "rad/s"};
+  static constexpr std::string_view kCostUnit = "s";
+  static constexpr std::array<double, 6> kDefaultLcr = {1.0, 1.0, kPi / 2, 2.5, 2.5, kPi / 2};
+  static constexpr bool kUsesFootprint = true;
   static constexpr bool kJoinByReplayFirst = true;  // see the header comment
 
   // One step of a connection: body-frame thrust (m/s^2) and yaw torque (rad/s^2) held for dt_s.
@@ -192,6 +199,10 @@ class Hovercraft {
   const State& goal() const { return goal_; }
   std::array<double, 6> level0_cell() const { return params_.level0_cell; }
 
+  // The largest |value| of each dimension past x and y (those are bounded by the map; 0 here).
+  State abs_limits() const {
+    return {0.0, 0.0, kPi, params_.max_speed_mps, params_.max_speed_mps, params_.max_yaw_rate_radps};
+  }
   const HovercraftParams& params() const { return params_; }
   double thrust(int control) const { return controls_[control].thrust; }
   double torque(int control) const { return controls_[control].torque; }

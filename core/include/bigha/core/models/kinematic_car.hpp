@@ -81,6 +81,13 @@ class KinematicCar {
   static constexpr std::size_t kDim = 3;
   static constexpr std::string_view kName = "kinematic_car";
   static constexpr std::array<bool, 3> kPeriodic = {false, false, true};
+  // Registry facts (models/registry.hpp): state names and units, cost unit, the default
+  // near-meet radius per dimension (the paper's base LCR, state units), footprint use.
+  static constexpr std::array<std::string_view, 3> kStateNames = {"x", "y", "theta"};
+  static constexpr std::array<std::string_view, 3> kStateUnits = {"m", "m", "rad"};
+  static constexpr std::string_view kCostUnit = "m";
+  static constexpr std::array<double, 3> kDefaultLcr = {1.0, 1.0, kPi / 2};
+  static constexpr bool kUsesFootprint = true;
 
   // One step of a connection: an arc of curvature `curvature` (1/m) and signed length ds_m (> 0
   // forwards), driven at speed_mps (> 0), so it lasts |ds_m| / speed_mps.
@@ -199,6 +206,8 @@ class KinematicCar {
   const State& goal() const { return goal_; }
   std::array<double, 3> level0_cell() const { return params_.level0_cell; }
 
+  // The largest |value| of each dimension past x and y (those are bounded by the map; 0 here).
+  State abs_limits() const { return {0.0, 0.0, kPi}; }
   const KinematicCarParams& params() const { return params_; }
   double turning_radius_m() const { return radius_m_; }
   // D of the heuristic (kBox) or the RS threshold (kReedsSheppBall), metres; D of the start region.

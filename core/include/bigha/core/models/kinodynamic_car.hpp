@@ -89,6 +89,16 @@ class KinodynamicCar {
   static constexpr std::size_t kDim = 4;
   static constexpr std::string_view kName = "kinodynamic_car";
   static constexpr std::array<bool, 4> kPeriodic = {false, false, true, false};
+  // Registry facts (models/registry.hpp): state names and units, cost unit, the default
+  // near-meet radius per dimension (the paper's base LCR, state units), footprint use.
+  static constexpr std::array<std::string_view, 4> kStateNames = {"x", "y", "theta", "v"};
+  static constexpr std::array<std::string_view, 4> kStateUnits = {"m", "m", "rad", "m/s"};
+  static constexpr std::string_view kCostUnit = "s";
+  static constexpr std::array<double, 4> kDefaultLcr = {1.0, 1.0, kPi / 2, 2.5};
+  static constexpr bool kUsesFootprint = true;
+  // Sampled test problems (bench/problem_sampler.hpp) drive forward at 2..5 m/s (state index 3).
+  static constexpr std::size_t kSampledSpeedIndex = 3;
+  static constexpr std::array<double, 2> kSampledSpeedMps = {2.0, 5.0};
 
   // One step of a connection: curvature (1/m) and acceleration (m/s^2) held for dt_s seconds.
   struct Steer {
@@ -226,6 +236,8 @@ class KinodynamicCar {
   const State& goal() const { return goal_; }
   std::array<double, 4> level0_cell() const { return params_.level0_cell; }
 
+  // The largest |value| of each dimension past x and y (those are bounded by the map; 0 here).
+  State abs_limits() const { return {0.0, 0.0, kPi, params_.max_speed_mps}; }
   const KinodynamicCarParams& params() const { return params_; }
   double curvature(int control) const { return controls_[control].curvature; }
   double acceleration(int control) const { return controls_[control].accel; }

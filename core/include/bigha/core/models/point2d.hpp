@@ -56,6 +56,13 @@ class Point2D {
   static constexpr std::size_t kDim = 2;
   static constexpr std::string_view kName = "point2d";
   static constexpr std::array<bool, 2> kPeriodic = {false, false};
+  // Registry facts (models/registry.hpp): state names and units, cost unit, the default
+  // near-meet radius per dimension (the paper's base LCR, state units), footprint use.
+  static constexpr std::array<std::string_view, 2> kStateNames = {"x", "y"};
+  static constexpr std::array<std::string_view, 2> kStateUnits = {"m", "m"};
+  static constexpr std::string_view kCostUnit = "m";
+  static constexpr std::array<double, 2> kDefaultLcr = {1.0, 1.0};
+  static constexpr bool kUsesFootprint = false;
 
   using Steer = std::array<double, 2>;  // a straight move (dx, dy), metres
 
@@ -137,6 +144,8 @@ class Point2D {
   const State& start() const { return start_; }
   const State& goal() const { return goal_; }
   std::array<double, 2> level0_cell() const { return params_.level0_cell; }
+  // The largest |value| of each dimension past x and y (those are bounded by the map; 0 here).
+  State abs_limits() const { return {0.0, 0.0}; }
   const Point2DParams& params() const { return params_; }
   double goal_radius_m() const { return radius_m_; }
   double start_radius_m() const { return start_radius_m_; }

@@ -34,11 +34,10 @@
 #include "bigha/core/search/incumbent.hpp"
 #include "bigha/core/search/join_types.hpp"
 #include "bigha/core/search/near_meet_index.hpp"
+#include "bigha/core/search/search_kinds.hpp"
 
 namespace bigha {
 
-enum class BiPlanner : uint8_t { kForward, kBackward, kBidirectional };
-enum class BiSchedule : uint8_t { kLockstep, kThreads };
 template <SearchModel M>
 struct BiSolutionEvent {
   uint32_t sequence;
@@ -53,8 +52,8 @@ struct BiSolutionEvent {
 template <SearchModel M>
 struct BiIghaConfig {
   static constexpr int N = M::kDim;
-  BiPlanner planner = BiPlanner::kBidirectional;
-  BiSchedule schedule = BiSchedule::kLockstep;
+  PlannerKind planner = PlannerKind::kBidirectional;
+  Schedule schedule = Schedule::kLockstep;
   IghaConfig search;                         // levels, hysteresis, variant, deadline, stop (both directions)
   uint64_t max_expansions_per_direction = 0; // 0 = unlimited
   uint64_t max_expansions_total = 0;         // both directions together; 0 = unlimited
@@ -98,18 +97,18 @@ class BiIgha {
     IghaConfig fc = cfg_.search, bc = cfg_.search;
     fc.max_expansions = bc.max_expansions = cfg_.max_expansions_per_direction;
     // Each direction owns its share, so that the cap needs no counter shared between the threads.
-    const uint64_t directions = cfg_.planner == BiPlanner::kBidirectional ? 2 : 1;
+    const uint64_t directions = cfg_.planner == PlannerKind::kBidirectional ? 2 : 1;
     fc.max_vertices = bc.max_vertices = cfg_.max_vertices_total == 0 ? 0 : std::max<uint64_t>(cfg_.max_vertices_total / directions, 1);
-    if (cfg_.planner != BiPlanner::kBackward)
+    if (cfg_.planner != PlannerKind::kBackward)
       forward_ = std::make_unique<Igha<M>>(model_, Direction::kForward, fc, &incumbent_cost());
-    if (cfg_.planner != BiPlanner::kForward) {
+    if (cfg_.planner != PlannerKind::kForward) {
       for (int i = 0; i < N; ++i) {
         if (!(cfg_.lcr[i] > 0)) throw std::invalid_argument("LCR values must be positive");
       }
       backward_ = std::make_unique<Igha<M>>(model_, Direction::kBackward, bc, &incumbent_cost());
       backward_->set_target_test(&BiIgha::is_backward_target, this);
     }
-    if (cfg_.planner == BiPlanner::kBidirectional) {
+    if (cfg_.planner == PlannerKind::kBidirectional) {
       index_[0] = std::make_unique<NearMeetIndex<N>>(cfg_.lcr, M::kPeriodic);
       index_[1] = std::make_unique<NearMeetIndex<N>>(cfg_.lcr, M::kPeriodic);
       forward_->set_generated_hook(&BiIgha::on_generated_forward, this);
@@ -129,7 +128,7 @@ class BiIgha {
   bool run() {
     t0_ = std::chrono::steady_clock::now();
     add_roots();
-    if (cfg_.schedule == BiSchedule::kLockstep || !forward_ || !backward_) {
+    if (cfg_.schedule == Schedule::kLockstep || !forward_ || !backward_) {
       while (running(forward_.get()) || running(backward_.get())) {
         if (running(forward_.get())) forward_->step();
         if (running(backward_.get())) backward_->step();
@@ -295,7 +294,7 @@ class BiIgha {
     const State u = b.last();
     p.meet_forward = u;
     p.meet_backward = v;
-    p.source = fid == kStart ? BiSource::kBackwardGoal : BiSource::kNearMeet;
+    p.source = fid == kStart ? SolutionSource::kBackwardGoal : SolutionSource::kNearMeet;
     if (u == v) return replay_backward(bid, b, p) ? std::optional<Path>(std::move(p)) : std::nullopt;
     if (cfg_.near_meet == NearMeetMode::kPaper) {
       if (!bridge_free(u, v) || !b.append_bridge(v)) return std::nullopt;
@@ -387,7 +386,7 @@ class BiIgha {
     Path p;
     PathBuilder<M> b(model_, p);
     if (!replay_forward(id, b, p) || !model_.in_target(b.last(), Direction::kForward)) return false;
-    p.source = BiSource::kForwardGoal;
+    p.source = SolutionSource::kForwardGoal;
     p.meet_forward = p.meet_backward = b.last();
     return offer(std::move(p));
   }

@@ -12,19 +12,14 @@
 #include "bigha/core/models/connection.hpp"
 #include "bigha/core/models/model.hpp"
 #include "bigha/core/search/planned_path.hpp"
+#include "bigha/core/search/search_kinds.hpp"
 
 namespace bigha {
-
-enum class BiSource : uint8_t {
-  kForwardGoal,   // the Forward search reached the goal region
-  kBackwardGoal,  // a Backward branch joined to the start
-  kNearMeet       // a Forward and a Backward branch joined where they met
-};
 
 template <SearchModel M>
 struct BiPath : PlannedPath<typename M::State> {
   using State = typename M::State;
-  BiSource source = BiSource::kForwardGoal;
+  SolutionSource source = SolutionSource::kForwardGoal;
   State meet_forward{}, meet_backward{};  // the two branches' ends at the join (the same for kForwardGoal)
   PathDepth depth;
 };

@@ -1,0 +1,29 @@
+#pragma once
+// What the code around the search needs to know of a model by name, without its header: filled from
+// the models' own constants by the registry (registry.hpp), looked up here by name.
+#include <array>
+#include <cstddef>
+#include <span>
+#include <string_view>
+
+namespace bigha {
+
+struct ModelInfo {
+  std::string_view name;                         // the model's kName, e.g. "kinematic_car"
+  std::size_t dim = 0;                           // state dimension
+  std::span<const std::string_view> state_names; // per dimension, e.g. x, y, theta (JSON keys)
+  std::span<const std::string_view> state_units; // per dimension: m, rad, m/s, rad/s
+  std::string_view cost_unit;                    // "m" (path length) or "s" (time)
+  std::span<const double> default_lcr;           // near-meet radius per dimension, state units
+  bool uses_footprint = true;                    // false: a point robot (start/goal checked as points)
+  // Sampled test problems draw this dimension in [lo, hi] (a forward speed); dim = none.
+  std::size_t sampled_speed_index = 0;
+  std::array<double, 2> sampled_speed_mps{};
+};
+
+// The production models in registry order.
+std::span<const ModelInfo> builtin_models();
+// The model named `name`, or nullptr.
+const ModelInfo* find_model(std::string_view name);
+
+}  // namespace bigha
