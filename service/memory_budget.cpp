@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "bigha/core/models/model_info.hpp"
 #include "bigha/wire/bigha.h"
 #include "bigha/wire/topics.hpp"
 #include "bigha/wire/wire_schemas.hpp"
@@ -53,14 +54,9 @@ uint64_t snapshot_bytes(const MapSnapshot& s) {
 uint64_t map_sample_bytes(uint64_t cells) { return 256 + cells * 6 + (64 << 10); }
 
 uint64_t bytes_per_vertex(std::string_view model) {
-  // Peak RSS growth over stored vertices of one bidirectional plan run to a 1,000,000-expansion
-  // budget (thread schedule), measured on this project's maps: kinematic_car 129 B (Berlin, 876k
-  // vertices), kinodynamic_car 164 B and hovercraft 203 B (generated terrain, 508k and 4.0M
-  // vertices); forward-only runs cost less (80, 97, 176 B). Point2D's searches stay small.
-  // Rounded up by a quarter for allocator slack.
-  if (model == "kinodynamic_car") return 208;
-  if (model == "hovercraft") return 256;
-  return 160;  // point2d, kinematic_car
+  // Measured per model (model_info.hpp); an unknown name (refused later by validation) as the cars.
+  const ModelInfo* m = find_model(model);
+  return m ? m->plan_bytes_per_vertex : find_model("kinematic_car")->plan_bytes_per_vertex;
 }
 
 uint64_t vertex_cap(const MemoryBudget& b, std::string_view model) { return std::max<uint64_t>(b.plan_bytes / bytes_per_vertex(model), 1000); }

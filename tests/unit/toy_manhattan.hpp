@@ -33,6 +33,7 @@ class ToyManhattan {
   static constexpr std::string_view kCostUnit = "m";
   static constexpr std::array<double, 2> kDefaultLcr = {1.0, 1.0};
   static constexpr bool kUsesFootprint = false;
+  static constexpr std::size_t kPlanBytesPerVertex = 160;
 
   // Goal region: L1 distance to the goal at most tolerance.along_track_m; start region likewise with
   // start_tolerance.along_track_m (0: the start itself).

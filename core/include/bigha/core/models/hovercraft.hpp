@@ -83,6 +83,7 @@ class Hovercraft {
   static constexpr std::string_view kCostUnit = "s";
   static constexpr std::array<double, 6> kDefaultLcr = {1.0, 1.0, kPi / 2, 2.5, 2.5, kPi / 2};
   static constexpr bool kUsesFootprint = true;
+  static constexpr std::size_t kPlanBytesPerVertex = 256;  // memory per stored vertex (model_info.hpp)
   static constexpr bool kJoinByReplayFirst = true;  // see the header comment
 
   // One step of a connection: body-frame thrust (m/s^2) and yaw torque (rad/s^2) held for dt_s.

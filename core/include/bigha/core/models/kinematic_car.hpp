@@ -88,6 +88,7 @@ class KinematicCar {
   static constexpr std::string_view kCostUnit = "m";
   static constexpr std::array<double, 3> kDefaultLcr = {1.0, 1.0, kPi / 2};
   static constexpr bool kUsesFootprint = true;
+  static constexpr std::size_t kPlanBytesPerVertex = 160;  // memory per stored vertex (model_info.hpp)
 
   // One step of a connection: an arc of curvature `curvature` (1/m) and signed length ds_m (> 0
   // forwards), driven at speed_mps (> 0), so it lasts |ds_m| / speed_mps.

@@ -96,6 +96,7 @@ class KinodynamicCar {
   static constexpr std::string_view kCostUnit = "s";
   static constexpr std::array<double, 4> kDefaultLcr = {1.0, 1.0, kPi / 2, 2.5};
   static constexpr bool kUsesFootprint = true;
+  static constexpr std::size_t kPlanBytesPerVertex = 208;  // memory per stored vertex (model_info.hpp)
   // Sampled test problems (bench/problem_sampler.hpp) drive forward at 2..5 m/s (state index 3).
   static constexpr std::size_t kSampledSpeedIndex = 3;
   static constexpr std::array<double, 2> kSampledSpeedMps = {2.0, 5.0};

@@ -16,6 +16,13 @@ struct ModelInfo {
   std::string_view cost_unit;                    // "m" (path length) or "s" (time)
   std::span<const double> default_lcr;           // near-meet radius per dimension, state units
   bool uses_footprint = true;                    // false: a point robot (start/goal checked as points)
+  // Memory one stored vertex costs a plan (the daemon's vertex cap, service/memory_budget.cpp): peak
+  // RSS growth over stored vertices of one bidirectional plan run to a 1,000,000-expansion budget
+  // (thread schedule) on this project's maps: kinematic_car 129 B (Berlin, 876k vertices),
+  // kinodynamic_car 164 B and hovercraft 203 B (generated terrain, 508k and 4.0M vertices); forward-only
+  // runs cost less (80, 97, 176 B); point2d's searches stay small. Rounded up by a quarter for
+  // allocator slack: 160, 208, 256 B (point2d as kinematic_car).
+  std::size_t plan_bytes_per_vertex = 0;
   // Sampled test problems draw this dimension in [lo, hi] (a forward speed); dim = none.
   std::size_t sampled_speed_index = 0;
   std::array<double, 2> sampled_speed_mps{};

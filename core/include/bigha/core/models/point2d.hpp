@@ -63,6 +63,7 @@ class Point2D {
   static constexpr std::string_view kCostUnit = "m";
   static constexpr std::array<double, 2> kDefaultLcr = {1.0, 1.0};
   static constexpr bool kUsesFootprint = false;
+  static constexpr std::size_t kPlanBytesPerVertex = 160;  // memory per stored vertex (model_info.hpp)
 
   using Steer = std::array<double, 2>;  // a straight move (dx, dy), metres
 

@@ -54,6 +54,7 @@ concept RegisteredModel = SearchModel<M> && requires {
   requires std::same_as<std::remove_cv_t<decltype(M::kDefaultLcr)>, std::array<double, M::kDim>>;
   { M::kCostUnit } -> std::convertible_to<std::string_view>;
   { M::kUsesFootprint } -> std::convertible_to<bool>;
+  { M::kPlanBytesPerVertex } -> std::convertible_to<std::size_t>;
   { std::declval<const M&>().abs_limits() } -> std::same_as<typename M::State>;
   // Every model is built from the same problem description (planner.cpp, sst_dispatch.cpp).
   requires std::constructible_from<M, MapSnapshotPtr, Footprint, typename M::State, typename M::State, GoalTolerance>;
@@ -62,6 +63,7 @@ concept RegisteredModel = SearchModel<M> && requires {
 template <RegisteredModel M>
 constexpr ModelInfo model_info() {
   ModelInfo i{M::kName, M::kDim, M::kStateNames, M::kStateUnits, M::kCostUnit, M::kDefaultLcr, M::kUsesFootprint};
+  i.plan_bytes_per_vertex = M::kPlanBytesPerVertex;
   i.sampled_speed_index = M::kDim;
   if constexpr (requires { M::kSampledSpeedIndex; }) {
     i.sampled_speed_index = M::kSampledSpeedIndex;
