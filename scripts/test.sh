@@ -46,8 +46,7 @@ echo "== 1. Release build and full test suite"
 configure build/release -DCMAKE_BUILD_TYPE=Release
 cmake --build build/release -j "$JOBS"
 clean_shm
-# The closed-loop smoke mission is opt-in (bench/closed_loop/CMakeLists.txt): ctest -L closed_loop.
-ctest --test-dir build/release -j "$JOBS" --output-on-failure --timeout 300 -LE closed_loop_mission
+ctest --test-dir build/release -j "$JOBS" --output-on-failure --timeout 300
 clean_shm
 stage_done "release"
 fi

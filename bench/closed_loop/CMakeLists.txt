@@ -22,9 +22,10 @@ target_compile_definitions(bigha_test_closed_loop PRIVATE BIGHA_MISSIONS_DIR="${
 bigha_warnings(bigha_test_closed_loop)
 gtest_discover_tests(bigha_test_closed_loop DISCOVERY_TIMEOUT 60 PROPERTIES LABELS closed_loop)
 
-# The loop end to end: its own bighad on DDS domain 194, the real race-2 map; the missions must succeed.
-# Not in scripts/test.sh (label closed_loop_mission): on a loaded machine IGHA*'s one mission once
-# stalled where it succeeds otherwise. Run by hand: ctest -L closed_loop.
+# The loop end to end: its own bighad on DDS domain 194, the real race-2 map; the missions must succeed
+# and no plan may be refused for capacity. In scripts/test.sh again: the loaded-machine stall that kept it
+# out was the daemon's per-client rate limit refusing the faster-than-real-time loop's plans (main.cpp,
+# daemon_config), not the planner.
 if(NOT EXISTS "${BIGHA_DATA_DIR}/maps/offroad/race-2.npy")
   message(STATUS "bigha: ${BIGHA_DATA_DIR}/maps/offroad/race-2.npy not found, no closed_loop.smoke test")
   return()

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <sstream>
+#include <thread>
 
 #include "bigha/core/models/pose_box.hpp"
 #include "window.hpp"
@@ -121,13 +122,21 @@ MissionResult drive_mission(Client& client, WindowPublisher& windows, const Worl
         req.request_id = attempt == 0 ? id : id + "-retry" + std::to_string(attempt);
         previous_request = req.request_id;
         handle = client.plan(req);
-        const RequestStatus st = handle.wait().final_status.status;
-        if (st != RequestStatus::kCanceled && st != RequestStatus::kTimedOut) break;
+        const StatusUpdate& end = handle.wait().final_status;
+        const RequestStatus st = end.status;
+        // Refused for the daemon's capacity (its queue, its rate limit): nothing about the planner
+        // either. Sent again after a pause that lets the rate limit's bucket refill.
+        const bool capacity = st == RequestStatus::kRejected && end.code == ErrorCode::kOverCapacity;
+        if (!capacity && st != RequestStatus::kCanceled && st != RequestStatus::kTimedOut) break;
         if (attempt == kMaxPlanRetries) {
           throw ClientError("request " + id + " ended " + std::string(to_string(st)) + " " + std::to_string(attempt + 1) +
                             " times: " + handle.wait().final_status.message);
         }
         ++r.plan_retries;
+        if (capacity) {
+          ++r.capacity_retries;
+          std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        }
         req.replaces = previous_request;
       }
       const PlanOutcome& out = handle.wait();

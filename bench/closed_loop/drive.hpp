@@ -91,7 +91,9 @@ struct MissionResult {
   int plans = 0;                // requests sent (one per tick with a goal)
   int plans_without_solution = 0;
   int plans_rejected = 0;       // of those: refused by the daemon (e.g. start state invalid in the window)
-  int plan_retries = 0;         // plans sent again after the daemon or the client lost the other (not counted as plans)
+  int plan_retries = 0;         // plans sent again after the daemon or the client lost the other, or the daemon
+                                // refused one for capacity (not counted as plans)
+  int capacity_retries = 0;     // of those: refused for capacity (OVER_CAPACITY); 0 with the tool's own daemon
   int ticks_without_goal = 0;   // no goal the car can stand on in the window: no request
   int projected_goals = 0;
   uint64_t expansions = 0;      // both directions, all plans

@@ -166,8 +166,13 @@ std::string own_daemon_name() { return "closed-loop-" + std::to_string(getpid())
 std::string daemon_config() {
   return "name: \"" + own_daemon_name() + "\" pool: \"default\" slots: 1 queue_bound: 4\n"
          "limits { max_map_cells: 4194304 max_maps: 4 max_path_states: 100000 max_expansions: 1000000 "
-         "max_deadline_ms: 60000 max_id_length: 128 }\n"
-         "defaults { max_expansions_per_direction: 50000 deadline_ms: 10000 }\n"
+         "max_deadline_ms: 60000 max_id_length: 128 "
+         // The simulation runs faster than real time: its 25 Hz of simulated time is up to a few hundred
+         // requests per wall-clock second when plans are quick. The per-client rate limit (50/s, burst 25,
+         // for clients on a wall clock) refused up to 63% of a configuration's plans before, so how many
+         // plans a configuration got depended on how fast the machine was; here it never binds, and a
+         // refusal for capacity is re-sent (drive.cpp) and counted, never taken as the planner's failure.
+         "max_requests_per_s_per_client: 1000000 max_request_burst_per_client: 1000000 }\n"
          // A client counts a daemon silent for three periods as gone: 2 s keeps a daemon on a loaded
          // machine alive; map versions are reported at once whatever the period.
          "status_period_s: 2.0 log_level: \"warn\"\n";
@@ -316,6 +321,16 @@ int run(const Args& a) {
     if (a.require_success && !all_ok) {
       std::fprintf(stderr, "closed-loop: a mission failed (--require-success)\n");
       exit_code = kExitMissionFailed;
+    }
+    // With its own daemon (daemon_config) nothing should be refused for capacity; a refusal means the
+    // results depend on the machine's speed again (the plan was re-sent, but its tick waited in wall time).
+    int capacity_retries = 0;
+    for (const auto& per_config : results)
+      for (const MissionResult& r : per_config) capacity_retries += r.capacity_retries;
+    if (capacity_retries > 0) {
+      std::fprintf(stderr, "closed-loop: the daemon refused %d plans for capacity (OVER_CAPACITY; re-sent)%s\n",
+                   capacity_retries, a.daemon_running ? "" : ": its own daemon's limits should never bind");
+      if (a.require_success && !a.daemon_running) exit_code = kExitMissionFailed;
     }
   } catch (const std::exception& e) {
     // The daemon did not answer (ClientError), or answered with something unusable.

@@ -112,6 +112,7 @@ std::string mission_json(const MissionResult& r, const Mission& m, uint64_t seed
       .add("lcr", o.lcr)
       .add("hysteresis", o.hysteresis)
       .add("plan_retries", r.plan_retries)
+      .add("capacity_retries", r.capacity_retries)
       .add("ticks_without_goal", r.ticks_without_goal)
       .add("projected_goals", r.projected_goals)
       .add("expansions", r.expansions)
