@@ -29,6 +29,15 @@ bool KinodynamicCar::steer_feasible(const State& a, const Steer& u, const State&
     const double heading = a[2] + half;
     if (!checker_.is_free(a[0] + chord * std::cos(heading), a[1] + chord * std::sin(heading), a[2] + 2 * half)) return false;
   }
+  // The sweep follows the net arc; where the speed changes sign the car first rolls past it, to the
+  // pose where v = 0 (as in propagate).
+  if (a[3] * b[3] < 0) {
+    const double rest_s = 0.5 * a[3] * (u.dt_s * a[3] / (a[3] - b[3]));  // arc length to v = 0
+    const double half = 0.5 * u.curvature * rest_s;
+    const double chord = rest_s * sinc_small(half);
+    const double heading = a[2] + half;
+    if (!checker_.is_free(a[0] + chord * std::cos(heading), a[1] + chord * std::sin(heading), a[2] + 2 * half)) return false;
+  }
   return true;
 }
 

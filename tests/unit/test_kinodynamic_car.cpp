@@ -24,6 +24,43 @@ TEST(KinodynamicCar, EdgesThroughAThinWallAreInfeasible) {
   EXPECT_TRUE(std::isfinite(m.propagate({51.5, 30, 0.0, 6.0}, straight_coast, Direction::kForward, out)));
 }
 
+// Braking through v = 0 inside a step, the car rolls past both of the step's states (v is linear in
+// time) before it backs away: the pose where it stops is checked too, for edges and connection steps.
+TEST(KinodynamicCar, ThePoseWhereTheSpeedChangesSignIsChecked) {
+  KinodynamicCar m(wall_map(), Footprint{0.4, 0.3}, {48.0, 30, 0, 0}, {80, 30, 0, 0}, tolerance());
+  // The first x (heading east) at which the footprint touches the wall, to 1e-7 m.
+  double free_x = 48.0, hit_x = 50.0;
+  ASSERT_TRUE(m.checker().is_free(free_x, 30, 0));
+  ASSERT_FALSE(m.checker().is_free(hit_x, 30, 0));
+  while (hit_x - free_x > 1e-7) {
+    const double mid = 0.5 * (free_x + hit_x);
+    (m.checker().is_free(mid, 30, 0) ? free_x : hit_x) = mid;
+  }
+  // From 0.2 m/s at -5 m/s^2 the car stops after 0.04 s and 4.0 mm, then backs 0.25 mm by the end of
+  // the step: starting 3.9 mm short of the wall, it touches the wall only where it stops.
+  const int straight_brake = 2 * 3 + 0;  // steer 0, accel -5
+  ASSERT_EQ(m.curvature(straight_brake), 0.0);
+  ASSERT_EQ(m.acceleration(straight_brake), -5.0);
+  const KinodynamicCar::State touching{hit_x - 0.0039, 30, 0, 0.2}, short_of_it{hit_x - 0.0045, 30, 0, 0.2};
+  std::vector<KinodynamicCar::State> samples;
+  m.edge_samples(touching, straight_brake, Direction::kForward, samples);
+  ASSERT_EQ(samples.size(), 10u);
+  EXPECT_TRUE(m.checker().is_free(touching[0], touching[1], touching[2]));
+  for (const auto& st : samples) EXPECT_TRUE(m.checker().is_free(st[0], st[1], st[2])) << st[0];  // every state clear
+  KinodynamicCar::State out{};
+  EXPECT_EQ(m.propagate(touching, straight_brake, Direction::kForward, out), kInf);
+  EXPECT_TRUE(std::isfinite(m.propagate(short_of_it, straight_brake, Direction::kForward, out)));
+  // The same edge integrated backward in time from its end: the same motion, the same answer.
+  KinodynamicCar::State end{};
+  ASSERT_TRUE(std::isfinite(m.propagate(short_of_it, straight_brake, Direction::kForward, end)));
+  EXPECT_TRUE(std::isfinite(m.propagate(end, straight_brake, Direction::kBackward, out)));
+  EXPECT_EQ(m.propagate(samples.back(), straight_brake, Direction::kBackward, out), kInf);
+  // One connection step of the same motion.
+  const KinodynamicCar::Steer brake{0.0, -5.0, 0.05};
+  EXPECT_FALSE(m.steer_feasible(touching, brake, m.steer_step(touching, brake, Direction::kForward)));
+  EXPECT_TRUE(m.steer_feasible(short_of_it, brake, m.steer_step(short_of_it, brake, Direction::kForward)));
+}
+
 // A ramp rising along +x from x = 40 with the given slope, flat before.
 MapSnapshotPtr ramp_map(double slope_deg) {
   const double t = std::tan(slope_deg * kDeg);

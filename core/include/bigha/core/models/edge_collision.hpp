@@ -32,6 +32,14 @@ class EdgeCollision {
     return checker_.is_free_with_clearance(x, y, c, s, clearance);
   }
 
+  // A pose between states index - 1 and index (e.g. where the speed changes sign inside a step,
+  // which is no farther along the motion than state index): free when state index is covered, else
+  // the fast check; it covers nothing.
+  bool free_inside(int index, double x, double y, double c, double s) const {
+    if (index <= covered_) return true;
+    return checker_.is_free_with_clearance(x, y, c, s, checker_.map().clearance.clearance_m(x, y));
+  }
+
   // Uses the clearance at state `index` (known valid, e.g. the edge's start vertex) to cover the
   // states after it, without checking it.
   void start_from(int index, double x, double y) { certify(index, checker_.map().clearance.clearance_m(x, y)); }

@@ -127,9 +127,13 @@ class KinodynamicCar {
     EdgeCollision collision(checker_, circumscribed_m_, step_reach);
     collision.start_from_clearance(0, start.clearance);
     double vmin = s[3], vmax = s[3];
+    // v is linear along the edge, so at most one step changes its sign: step `turn` (-1: none).
+    const double zero_at = dv != 0 ? -s[3] / dv : -1.0;  // in steps
+    const int turn = zero_at > 0 && zero_at < params_.steps_per_edge ? static_cast<int>(zero_at) : -1;
     // Steps in chunks: integrate and check speed and footprint, then the terrain (the costliest
     // check, skipped when the edge collides; its states' look-ups overlap better back to back). All
-    // checks are pure, so the edge passes exactly when every state passes every check, as before.
+    // checks are pure, so the edge passes exactly when every state passes every check (and the pose
+    // where v = 0, if any, the footprint check), as it would in order.
     struct Sample {
       double x, y, c, s, v;
     };
@@ -138,6 +142,9 @@ class KinodynamicCar {
     for (int i = 0; i < params_.steps_per_edge;) {
       int n = 0;
       for (; n < kChunk && i < params_.steps_per_edge; ++n, ++i) {
+        // Where the speed changes sign inside a step, the car rolls past both of the step's states
+        // before it turns back: that pose is checked too (it lies between states i and i + 1).
+        if (i == turn && !rest_free(in, u.curvature, dv, sign, collision, i + 1)) return kInf;
         in.step(u.curvature, dv, sign, params_.dt_s);
         if (!speed_ok(in.v) || !collision.free(i + 1, in.x, in.y, in.c, in.s)) return kInf;
         vmin = std::min(vmin, in.v);
@@ -383,6 +390,15 @@ class KinodynamicCar {
     }
     State state() const { return {x, y, wrap_near(th), v}; }
   };
+
+  // For a step(k, dv, sign, dt) that changes the speed's sign: is the pose inside it where v = 0 free?
+  // v is linear in time, so the car rolls on, stops and comes back: that pose lies farther along the
+  // arc than both of the step's states. `index` is the step's end state (EdgeCollision::free_inside).
+  bool rest_free(Integrator in, double k, double dv, double sign, const EdgeCollision& collision, int index) const {
+    if (!(in.v * (in.v + dv) < 0)) return true;  // it stops exactly at a state (checked as such)
+    in.step(k, -in.v, sign, params_.dt_s * in.v / -dv);
+    return collision.free_inside(index, in.x, in.y, in.c, in.s);
+  }
 
   // Time to cover `excess` at rate 1 / inv_rate; 0 when nothing is left (also for an infinite inverse
   // rate, i.e. a quantity the controls cannot change).
