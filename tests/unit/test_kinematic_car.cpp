@@ -22,6 +22,58 @@ TEST(KinematicCar, TurningRadius) {
   EXPECT_NEAR(make_kinematic().turning_radius_m(), 2.6 / std::tan(25 * kDeg), 1e-12);
 }
 
+// Between two states of a turning edge the footprint's corners leave both states' footprints
+// (the car turns about a centre beside it): an obstacle there, clear of every state, must make the
+// edge infeasible. The obstacle is put where the front corners are halfway through the first step.
+TEST(KinematicCar, EdgesAreSweptBetweenTheirStates) {
+  const Footprint fp{2.6, 1.6};
+  const KinematicCar::State s0{4.0, 4.0, 0.0};
+  // Inside the rectangle of pose p, with margin (m; negative: outside by that much)?
+  auto inside_by = [&](const std::array<double, 3>& p, double x, double y) {
+    const double dx = x - p[0], dy = y - p[1];
+    const double u = dx * std::cos(p[2]) + dy * std::sin(p[2]), v = -dx * std::sin(p[2]) + dy * std::cos(p[2]);
+    return std::min(0.5 * fp.length_m - std::abs(u), 0.5 * fp.width_m - std::abs(v));
+  };
+  const double res = 0.005;
+  const auto free_map = make_map(8, 8, res, {});
+  const KinematicCar probe(free_map, fp, s0, {7, 7, 0}, tolerance());
+  int tested = 0;
+  for (int control = 0; control < probe.num_controls(); ++control) {
+    std::vector<KinematicCar::State> samples;
+    probe.edge_samples(s0, control, Direction::kForward, samples);
+    const KinematicCar::State s1 = samples[0];
+    const double dtheta = angle_diff(s1[2], s0[2]);
+    if (std::abs(dtheta) < 0.01) continue;  // straight: the footprints cover the motion
+    // The pose halfway through the step: the same arc, half as long (constant curvature).
+    const double ds = std::hypot(s1[0] - s0[0], s1[1] - s0[1]) / std::cos(0.5 * dtheta) * (s1[0] > s0[0] ? 1 : -1);
+    const double half = 0.25 * dtheta, chord = 0.5 * ds * std::sin(half) / half;
+    const std::array<double, 3> mid{s0[0] + chord * std::cos(s0[2] + half), s0[1] + chord * std::sin(s0[2] + half),
+                                    s0[2] + 0.5 * dtheta};
+    // The mid pose's corner farthest outside both states' rectangles, 4 mm inside its own.
+    double best_out = 0, bx = 0, by = 0;
+    for (double su : {-1.0, 1.0}) {
+      for (double sv : {-1.0, 1.0}) {
+        const double u = su * (0.5 * fp.length_m - 0.004), v = sv * (0.5 * fp.width_m - 0.004);
+        const double x = mid[0] + u * std::cos(mid[2]) - v * std::sin(mid[2]);
+        const double y = mid[1] + u * std::sin(mid[2]) + v * std::cos(mid[2]);
+        const double out = -std::max(inside_by({s0[0], s0[1], s0[2]}, x, y), inside_by({s1[0], s1[1], s1[2]}, x, y));
+        if (out > best_out) best_out = out, bx = x, by = y;
+      }
+    }
+    if (best_out <= 4 * res) continue;  // milder steering: the corners stay within 2 cm of the footprints
+    ++tested;
+    // One cell of obstacle there (the cell whose centre is nearest: it holds the point).
+    const auto map = make_map(8, 8, res, {{bx - 0.5 * res, by - 0.5 * res, bx + 0.5 * res, by + 0.5 * res}});
+    const KinematicCar m(map, fp, s0, {7, 7, 0}, tolerance());
+    ASSERT_FALSE(m.checker().is_free(mid[0], mid[1], mid[2])) << control;
+    ASSERT_TRUE(m.checker().is_free(s0[0], s0[1], s0[2])) << control;
+    for (const auto& st : samples) ASSERT_TRUE(m.checker().is_free(st[0], st[1], st[2])) << control;
+    KinematicCar::State out{};
+    EXPECT_EQ(m.propagate(s0, control, Direction::kForward, out), kInf) << "control " << control;
+  }
+  EXPECT_GE(tested, 4);  // full steering left and right, forwards and backwards
+}
+
 TEST(KinematicCar, HeadingsStayWrappedAlongLongRuns) {
   auto m = make_kinematic(make_map(400, 400, 0.5, {}));
   KinematicCar::State s = {200, 200, 3.1}, out{};

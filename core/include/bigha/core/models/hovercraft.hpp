@@ -110,9 +110,26 @@ class Hovercraft {
     const double step_reach = params_.dt_s * (speed * undamp_half_ + 0.5 * params_.dt_s * params_.thrust_mps2);
     EdgeCollision collision(checker_, circumscribed_m_, step_reach);
     collision.start_from_clearance(0, start.clearance);
+    const double resolution_m = checker_.map().grid.resolution_m;
     for (int i = 1; i <= params_.steps_per_edge; ++i) {
+      const double x0 = in.x, y0 = in.y, th0 = in.th, c0 = in.c, s0 = in.s;
       in.step();
-      if (!limits_ok(in.vx, in.vy, in.w) || !collision.free(i, in.x, in.y, in.c, in.s)) return kInf;
+      if (!limits_ok(in.vx, in.vy, in.w)) return kInf;
+      // Inside a step the craft moves in a straight line and turns at a constant rate (one drift
+      // with the half-step velocity, one rotation).
+      const double dx = in.x - x0, dy = in.y - y0, dth = in.th - th0;
+      auto pose_at = [&](double f, double& x, double& y, double& c, double& sn) {
+        x = x0 + f * dx, y = y0 + f * dy;
+        double rs, rc;
+        sincos_small(f * dth, rs, rc);
+        c = c0, sn = s0;
+        rotate(c, sn, rc, rs);
+      };
+      // A drift along either axis of the footprint stays inside the two states' footprints; a
+      // diagonal one sweeps corners out of them by up to the smaller component, the turn by reach x dth.
+      const double du = std::abs(dx * c0 + dy * s0), dv = std::abs(dy * c0 - dx * s0);
+      const int sweep = sweep_subdivisions(std::min(du, dv), dth, circumscribed_m_, resolution_m);
+      if (!collision.step_free(i, in.x, in.y, in.c, in.s, sweep, pose_at)) return kInf;
     }
     out = in.state();
     return edge_time_s_;

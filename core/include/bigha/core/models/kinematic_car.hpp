@@ -109,7 +109,22 @@ class KinematicCar {
     const StartPose start = start_pose(serial_, checker_, s[0], s[1], s[2]);
     EdgeCollision collision(checker_, circumscribed_m_, a.step_length_m);
     collision.start_from_clearance(0, start.clearance);
-    auto free = [&](int i, double x, double y, double c, double sn, double /*theta*/) { return collision.free(i, x, y, c, sn); };
+    // Sub-poses per step (EdgeCollision::step_free): the car moves along its heading, which the two
+    // states' footprints cover (a step is shorter than the footprint); only the turn moves the
+    // corners out of them.
+    const int sweep = sweep_subdivisions(0.0, a.dtheta, circumscribed_m_, checker_.map().grid.resolution_m);
+    const double step_ds = (dir == Direction::kForward ? 1.0 : -1.0) * std::copysign(a.step_length_m, a.chord);
+    double px = s[0], py = s[1], pc = start.c, ps = start.s;  // the pose before the step
+    auto free = [&](int i, double x, double y, double c, double sn, double /*theta*/) {
+      auto pose_at = [&](double f, double& qx, double& qy, double& qc, double& qs) {  // the same arc, shorter
+        const Arc part = make_arc(a.curvature, f * step_ds);
+        qx = px, qy = py, qc = pc, qs = ps;
+        arc_step(qx, qy, qc, qs, part.chord, part.half_cos, part.half_sin);
+      };
+      if (!collision.step_free(i, x, y, c, sn, sweep, pose_at)) return false;
+      px = x, py = y, pc = c, ps = sn;
+      return true;
+    };
     if (!drive(s, start.c, start.s, a, dir, free, out)) return kInf;
     EdgeMemo& e = edge_memo();
     e.serial = serial_;

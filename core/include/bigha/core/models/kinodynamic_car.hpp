@@ -125,6 +125,10 @@ class KinodynamicCar {
     // v is linear in time, so no step is longer than dt times the larger end speed.
     const double step_reach = params_.dt_s * std::max(std::abs(s[3]), std::abs(s[3] + params_.steps_per_edge * dv));
     EdgeCollision collision(checker_, circumscribed_m_, step_reach);
+    // Sub-poses per step (EdgeCollision::step_free): a car moves along its heading, which the two
+    // states' footprints cover; only the turn moves the corners out of them.
+    const int sweep = sweep_subdivisions(0.0, std::abs(u.curvature) * step_reach, circumscribed_m_,
+                                         checker_.map().grid.resolution_m);
     collision.start_from_clearance(0, start.clearance);
     double vmin = s[3], vmax = s[3];
     // v is linear along the edge, so at most one step changes its sign: step `turn` (-1: none).
@@ -145,8 +149,16 @@ class KinodynamicCar {
         // Where the speed changes sign inside a step, the car rolls past both of the step's states
         // before it turns back: that pose is checked too (it lies between states i and i + 1).
         if (i == turn && !rest_free(in, u.curvature, dv, sign, collision, i + 1)) return kInf;
+        const Integrator before = in;
         in.step(u.curvature, dv, sign, params_.dt_s);
-        if (!speed_ok(in.v) || !collision.free(i + 1, in.x, in.y, in.c, in.s)) return kInf;
+        if (!speed_ok(in.v)) return kInf;
+        // The motion inside the step at fraction f of its time: the same exact arc, shorter.
+        auto pose_at = [&](double f, double& x, double& y, double& c, double& sn) {
+          Integrator part = before;
+          part.step(u.curvature, f * dv, sign, f * params_.dt_s);
+          x = part.x, y = part.y, c = part.c, sn = part.s;
+        };
+        if (!collision.step_free(i + 1, in.x, in.y, in.c, in.s, sweep, pose_at)) return kInf;
         vmin = std::min(vmin, in.v);
         vmax = std::max(vmax, in.v);
         chunk[n] = {in.x, in.y, in.c, in.s, in.v};
