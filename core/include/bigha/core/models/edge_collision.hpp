@@ -20,8 +20,20 @@ namespace bigha {
 
 class EdgeCollision {
  public:
+  // The farthest a point of the footprint moves sideways between two poses checked inside a turning
+  // step, metres. Half a cell was not enough: on race-2 (0.1 m/cell) a step at 3.4 m/s and full
+  // steering moves the corners 4.6 cm, and poses at 75-90% of it collide while both states are free.
+  static constexpr double kSweepTolM = 0.01;
+
   EdgeCollision(const FastCollisionChecker& checker, double circumscribed_m, double step_reach_m)
       : checker_(checker), circumscribed_m_(circumscribed_m), step_reach_m_(step_reach_m) {}
+
+  // Sub-poses (n for step_free) for a step whose footprint points move `sideways_m` off the path the
+  // two states' footprints cover (a car: its turn times R; the hovercraft: plus its drift across).
+  static int sweep_steps(double sideways_m) {
+    const double n = std::ceil(std::abs(sideways_m) / kSweepTolM);
+    return n < 1 ? 1 : (n > 1000 ? 1000 : static_cast<int>(n));
+  }
 
   // One step swept: state `index` (its fast check) and the motion from state index - 1 to it, for an edge
   // whose earlier states passed. Checking states alone misses what a turning footprint's corners
@@ -30,8 +42,8 @@ class EdgeCollision {
   // inside when the clearance margins (clearance - R) of its two states add up to more than
   // step_reach: each pose is then inside one of the two states' certified discs. Otherwise
   // pose_at(f, x, y, c, s) gives the pose at fraction f of the step, and the poses at f = q / n,
-  // q = 1 .. n - 1, get the fast check. The model picks n (sweep_subdivisions) so that no point of
-  // the footprint strays more than half a cell outside the footprints checked.
+  // q = 1 .. n - 1, get the fast check (n = sweep_steps(...): no point of the footprint moves more
+  // than kSweepTolM sideways between two checked poses).
   template <class PoseAt>
   bool step_free(int index, double x, double y, double c, double s, int n, PoseAt&& pose_at) {
     const double prev_margin = last_margin_;

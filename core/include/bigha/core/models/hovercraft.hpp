@@ -110,7 +110,6 @@ class Hovercraft {
     const double step_reach = params_.dt_s * (speed * undamp_half_ + 0.5 * params_.dt_s * params_.thrust_mps2);
     EdgeCollision collision(checker_, circumscribed_m_, step_reach);
     collision.start_from_clearance(0, start.clearance);
-    const double resolution_m = checker_.map().grid.resolution_m;
     for (int i = 1; i <= params_.steps_per_edge; ++i) {
       const double x0 = in.x, y0 = in.y, th0 = in.th, c0 = in.c, s0 = in.s;
       in.step();
@@ -126,9 +125,11 @@ class Hovercraft {
         rotate(c, sn, rc, rs);
       };
       // A drift along either axis of the footprint stays inside the two states' footprints; a
-      // diagonal one sweeps corners out of them by up to the smaller component, the turn by reach x dth.
+      // diagonal one (du, dv) takes two corners out of them by up to du dv / (du + dv), and the turn
+      // moves every point by up to R |dth|.
       const double du = std::abs(dx * c0 + dy * s0), dv = std::abs(dy * c0 - dx * s0);
-      const int sweep = sweep_subdivisions(std::min(du, dv), dth, circumscribed_m_, resolution_m);
+      const double drift_out = du + dv > 0 ? du * dv / (du + dv) : 0.0;
+      const int sweep = EdgeCollision::sweep_steps(drift_out + circumscribed_m_ * std::abs(dth));
       if (!collision.step_free(i, in.x, in.y, in.c, in.s, sweep, pose_at)) return kInf;
     }
     out = in.state();

@@ -112,7 +112,7 @@ class KinematicCar {
     // Sub-poses per step (EdgeCollision::step_free): the car moves along its heading, which the two
     // states' footprints cover (a step is shorter than the footprint); only the turn moves the
     // corners out of them.
-    const int sweep = sweep_subdivisions(0.0, a.dtheta, circumscribed_m_, checker_.map().grid.resolution_m);
+    const int sweep = EdgeCollision::sweep_steps(circumscribed_m_ * a.dtheta);
     const double step_ds = (dir == Direction::kForward ? 1.0 : -1.0) * std::copysign(a.step_length_m, a.chord);
     double px = s[0], py = s[1], pc = start.c, ps = start.s;  // the pose before the step
     auto free = [&](int i, double x, double y, double c, double sn, double /*theta*/) {

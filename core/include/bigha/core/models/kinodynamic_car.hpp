@@ -127,8 +127,7 @@ class KinodynamicCar {
     EdgeCollision collision(checker_, circumscribed_m_, step_reach);
     // Sub-poses per step (EdgeCollision::step_free): a car moves along its heading, which the two
     // states' footprints cover; only the turn moves the corners out of them.
-    const int sweep = sweep_subdivisions(0.0, std::abs(u.curvature) * step_reach, circumscribed_m_,
-                                         checker_.map().grid.resolution_m);
+    const int sweep = EdgeCollision::sweep_steps(circumscribed_m_ * u.curvature * step_reach);
     collision.start_from_clearance(0, start.clearance);
     double vmin = s[3], vmax = s[3];
     // v is linear along the edge, so at most one step changes its sign: step `turn` (-1: none).
