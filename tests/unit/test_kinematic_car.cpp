@@ -45,7 +45,9 @@ TEST(KinematicCar, EdgesAreSweptBetweenTheirStates) {
     const double dtheta = angle_diff(s1[2], s0[2]);
     if (std::abs(dtheta) < 0.01) continue;  // straight: the footprints cover the motion
     // The pose halfway through the step: the same arc, half as long (constant curvature).
-    const double ds = std::hypot(s1[0] - s0[0], s1[1] - s0[1]) / std::cos(0.5 * dtheta) * (s1[0] > s0[0] ? 1 : -1);
+    // Arc length from the chord: chord = ds sin(dtheta / 2) / (dtheta / 2).
+    const double ds = std::hypot(s1[0] - s0[0], s1[1] - s0[1]) * (0.5 * dtheta) / std::sin(0.5 * dtheta) *
+                      (s1[0] > s0[0] ? 1 : -1);
     const double half = 0.25 * dtheta, chord = 0.5 * ds * std::sin(half) / half;
     const std::array<double, 3> mid{s0[0] + chord * std::cos(s0[2] + half), s0[1] + chord * std::sin(s0[2] + half),
                                     s0[2] + 0.5 * dtheta};
