@@ -22,6 +22,10 @@
 #include <fastdds/dds/publisher/qos/PublisherQos.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <fastdds/dds/core/policy/ParameterTypes.hpp>
+#include <fastdds/rtps/attributes/PropertyPolicy.h>
+#include <pwd.h>
+#include <unistd.h>
 
 #include "security_files.hpp"
 
@@ -31,6 +35,34 @@ namespace dds = eprosima::fastdds::dds;
 namespace fs = std::filesystem;
 
 namespace {
+
+// Fast DDS 2.9.1 (Debian's, built with FASTDDS_STATISTICS) fills a participant QoS's empty
+// "fastdds.physical_data.user" property while it enables the participant, with
+// eprosima::SystemInfo::get_username(), which calls getpwuid(): libc's static buffer, not
+// thread-safe. Two threads creating participants at once (a test's clients, an application with
+// several Clients) race inside the library (ThreadSanitizer saw it in bigha-soak). We fill the
+// property first, with the re-entrant getpwuid_r, so that the library never calls getpwuid, and
+// create participants one at a time (creation is rare; it also keeps the factory's own lazy set-up
+// single-threaded).
+std::mutex& creation_mutex() {
+  static std::mutex m;
+  return m;
+}
+
+void fill_physical_user(dds::DomainParticipantQos& qos) {
+  std::string* user = eprosima::fastrtps::rtps::PropertyPolicyHelper::find_property(
+      qos.properties(), dds::parameter_policy_physical_data_user);
+  if (user == nullptr || !user->empty()) return;  // a build without statistics has no such property
+  struct passwd pwd {};
+  struct passwd* found = nullptr;
+  std::vector<char> buffer(16384);
+  if (getpwuid_r(geteuid(), &pwd, buffer.data(), buffer.size(), &found) == 0 && found != nullptr &&
+      found->pw_name != nullptr && found->pw_name[0] != '\0') {
+    *user = found->pw_name;
+  } else {
+    *user = "uid " + std::to_string(geteuid());
+  }
+}
 
 // What checked_security_dir() does not check (a subject without a grant, a grant that expired, a
 // malformed governance), Fast DDS reports only in its log. A consumer registered once, next to
@@ -184,9 +216,13 @@ ParticipantPtr create_participant(const ParticipantConfig& config) {
     add_security_properties(qos, security_dir);
     SecurityErrorCapture::instance().arm();
   }
-  dds::DomainParticipant* participant = factory->create_participant(
-      config.domain_id, qos, config.listener,
-      config.listener ? dds::StatusMask::none() : dds::StatusMask::all());
+  fill_physical_user(qos);
+  dds::DomainParticipant* participant = nullptr;
+  {
+    std::lock_guard creating(creation_mutex());
+    participant = factory->create_participant(config.domain_id, qos, config.listener,
+                                              config.listener ? dds::StatusMask::none() : dds::StatusMask::all());
+  }
   if (secure) {
     const std::vector<std::string> reasons = SecurityErrorCapture::instance().disarm(participant == nullptr);
     if (participant == nullptr) {

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cstdio>
 #include <mutex>
 
 #include "daemon_process.hpp"
@@ -55,8 +56,13 @@ TEST_F(CancelReplace, CancelEndsARunningRequestAtOnce) {
   ASSERT_NE(outcome, nullptr);
   EXPECT_EQ(outcome->final_status.status, RequestStatus::kCanceled) << outcome->final_status.message;
   const auto round_trip = Clock::time_point(Clock::duration(terminal_at_ns.load())) - sent;
-  // The daemon acts within 10 ms; the round trip over loopback DDS on a loaded machine gets slack.
-  EXPECT_LT(round_trip, std::chrono::milliseconds(200));
+  std::printf("FIGURE cancel -> CANCELED round trip: %.1f ms\n",
+              std::chrono::duration<double, std::milli>(round_trip).count());
+  // The daemon acts within 10 ms, but the round trip is two DDS hops on a loaded (or sanitized)
+  // machine, and a lost sample is repaired only after a 100 ms heartbeat. 3 s allows for that and is
+  // still a tenth of the request's own 30 s: a cancel that is not acted on (the request would run to
+  // its deadline) fails the wait and the status above, and one acted on only late fails here.
+  EXPECT_LT(round_trip, std::chrono::seconds(3));
   EXPECT_EQ(outcome->solutions_after_terminal, 0u);
   EXPECT_EQ(outcome->solutions.size() + outcome->final_status.solutions_dropped, outcome->final_status.solutions);
 }

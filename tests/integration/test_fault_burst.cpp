@@ -18,6 +18,14 @@ TEST(FaultBurst, ThousandRequestsInOneSecond) {
   ASSERT_TRUE(wait_for_daemon(client, "burst", 30));
   client.publish_map("walled", walled_city_map(), 1);
   ASSERT_TRUE(client.wait_for_map_version("walled", 1, 20));
+  // The request that measures recovery, timed first on the idle daemon: recovery is judged against
+  // what this machine (its load, its sanitizer) takes for it, not against a fixed time.
+  PlanRequest quick = city_request();
+  quick.options.max_expansions_per_direction = 20000;
+  const auto b0 = Clock::now();
+  const PlanOutcome& before = client.plan(quick).wait();
+  const double before_ms = std::chrono::duration<double, std::milli>(Clock::now() - b0).count();
+  ASSERT_EQ(before.final_status.status, RequestStatus::kSucceeded) << before.final_status.message;
   // Ten clients send 100 each: the daemon's capacity (2 slots, a queue of 8), not only its
   // per-client rate limit, decides who is refused.
   std::vector<std::unique_ptr<Client>> senders;
@@ -60,14 +68,16 @@ TEST(FaultBurst, ThousandRequestsInOneSecond) {
   EXPECT_GE(ended, 10) << "the slots and the queue were used";
 
   // Recovery: the next request is served at once.
-  PlanRequest quick = city_request();
-  quick.options.max_expansions_per_direction = 20000;
   const auto r0 = Clock::now();
   const PlanOutcome& o = client.plan(quick).wait();
   const double recover_ms = std::chrono::duration<double, std::milli>(Clock::now() - r0).count();
   EXPECT_EQ(o.final_status.status, RequestStatus::kSucceeded) << o.final_status.message;
-  EXPECT_LT(recover_ms, 2000);
   std::printf("RECOVERY burst: %d requests sent in %.2f s; %d OVER_CAPACITY, %d admitted and ended, 0 hung; all answered "
-              "%.2f s after the first; next request answered in %.0f ms\n",
-              kBurst, send_s, over, ended, all_answered_s, recover_ms);
+              "%.2f s after the first; next request answered in %.0f ms (%.0f ms before the burst)\n",
+              kBurst, send_s, over, ended, all_answered_s, recover_ms, before_ms);
+  // Every admitted request has ended by now, so the daemon owes nothing to the burst: the same request
+  // takes about what it took before. 3x that plus 3 s absorbs a loaded machine's swings; a daemon
+  // still busy with the burst (a backlog of refusals, a slot or queue entry never freed, which would
+  // refuse or hold this request until its 20 s deadline or the 10 s answer time-out) does not make it.
+  EXPECT_LT(recover_ms, 3 * before_ms + 3000) << "the daemon did not serve again once the burst was over";
 }

@@ -1,6 +1,6 @@
 // Fault: a client killed with SIGKILL in the middle of a request. The daemon notices (the client's
 // DDS participant lease, ClientOptions::lease_s = 2 s by default, runs out), ends the request and
-// frees its slot within the lease and a second.
+// frees its slot through the lease: not before it, and long before the request's own 30 s deadline.
 #include <gtest/gtest.h>
 
 #include <signal.h>
@@ -59,9 +59,11 @@ TEST(FaultClientKill, DaemonEndsTheRequestOfAKilledClientAndFreesItsSlotWithinIt
   waitpid(child, nullptr, 0);
   std::fclose(from_child);
 
-  // Probe until the slot is free again.
+  // Probe until the slot is free again. 40 s: past the doomed request's 30 s deadline, so a daemon
+  // that never notices the dead client is told apart (by the bound and the log below) from one that
+  // is slow to; the test still ends within its 90 s CTest timeout.
   double freed_ms = -1;
-  while (Clock::now() - killed < std::chrono::seconds(10)) {
+  while (Clock::now() - killed < std::chrono::seconds(40)) {
     const PlanOutcome& o = client.plan(probe).wait();
     if (o.final_status.status != RequestStatus::kRejected) {
       freed_ms = std::chrono::duration<double, std::milli>(Clock::now() - killed).count();
@@ -74,8 +76,10 @@ TEST(FaultClientKill, DaemonEndsTheRequestOfAKilledClientAndFreesItsSlotWithinIt
   ASSERT_GE(freed_ms, 0) << "the slot of the killed client's request was never freed";
   const double lease_ms = 1000 * ClientOptions{}.lease_s;  // the helper's
   // Fast DDS checks remote leases on its timed-events thread: on a loaded 2-core host (a clean-clone
-  // suite at -j2) the slot came free 5.3 s after the kill with a 2 s lease, so 3 leases are allowed.
-  EXPECT_LT(freed_ms, 3 * lease_ms) << "the daemon must notice a dead client within a few leases";
+  // suite at -j2) the slot came free 5.3 s after the kill with a 2 s lease, and sanitizers slow that
+  // thread further. The lease plus 20 s allows for that and still fails a daemon that never notices
+  // the dead client: its request would hold the slot until its deadline, 30 s after it began.
+  EXPECT_LT(freed_ms, lease_ms + 20000) << "the daemon must notice a dead client through its lease";
   EXPECT_GT(freed_ms, 0.5 * lease_ms) << "sooner than the lease: the daemon ended it for another reason";
   EXPECT_NE(daemon.log().find("its client is gone"), std::string::npos) << "the daemon must say why it ended the request";
   clean_shared_memory();

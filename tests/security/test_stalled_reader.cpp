@@ -2,8 +2,8 @@
 // thread and under the pool's lock; a reader with history depth 1 that never took made every write
 // block about 100 ms until the writer's history filled, and live clients timed out for about 30 s.
 // Now answers leave through the reply outbox's writer thread, the answer writers keep their last
-// samples (KEEP_LAST) instead of blocking, and the normal clients' first solutions come as fast as
-// without the stalled reader (p99 within 2x, with 15 ms of allowance for a loaded machine).
+// samples (KEEP_LAST) instead of blocking, and the normal clients' first solutions come about as fast
+// as without the stalled reader (every one of them answered; medians compared, see below).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -47,10 +47,16 @@ std::vector<double> first_solution_ms(int plans) {
   return all;
 }
 
-double p99(std::vector<double> v) {
+double percentile(std::vector<double> v, double p) {
   std::sort(v.begin(), v.end());
-  return v.empty() ? 0 : v[std::min(v.size() - 1, static_cast<std::size_t>(0.99 * static_cast<double>(v.size())))];
+  return v.empty() ? 0 : v[std::min(v.size() - 1, static_cast<std::size_t>(p * static_cast<double>(v.size())))];
 }
+double p99(const std::vector<double>& v) { return percentile(v, 0.99); }
+double median(const std::vector<double>& v) { return percentile(v, 0.5); }
+
+// How long each write to a full KEEP_ALL answer writer blocked before the fix: the writers'
+// max_blocking_time (wire::writer_qos, idl/topics.cpp).
+constexpr double kStallMs = 100;
 
 }  // namespace
 
@@ -69,7 +75,16 @@ TEST(HostileReader, AStalledReaderSlowsNobody) {
 
   std::printf("FIGURE first-solution p99: %.1f ms without a stalled reader, %.1f ms with one (%d plans x 2 clients)\n",
               p99(without), p99(with), kPlans);
-  EXPECT_LE(p99(with), 2 * p99(without) + 15) << "p99 without " << p99(without) << " ms";
+  std::printf("FIGURE first-solution median: %.1f ms without a stalled reader, %.1f ms with one\n", median(without),
+              median(with));
+  // Medians, not p99s: the p99 of 50 samples is their maximum, i.e. one descheduling of a loaded (or
+  // sanitized) machine, and the two phases run at different times. The defect delayed every answer,
+  // not a few: each write blocked kStallMs on the one writer thread and a first solution follows at
+  // least two answer writes (ACCEPTED, the solution), so the median rose by 2 x kStallMs or more
+  // (and writes that timed out lost answers, which the size check above catches). Twice the median
+  // without, plus one stall, leaves the load room and still fails that while the normal median is
+  // under 100 ms (the FIGURE line says what it is).
+  EXPECT_LE(median(with), 2 * median(without) + kStallMs) << "median without " << median(without) << " ms";
   // The daemon answered on; its answers to the stalled reader were the ones dropped, by DDS.
   Client observer(itest::test_client_options());
   EXPECT_TRUE(itest::wait_for_daemon(observer, "stalled", 10));

@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <chrono>
+#include <cstdio>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -43,9 +45,11 @@ class RecordingWriters : public ReplyWriters {
     return written_;
   }
   // What was written once `n` answers were (drain() returns when the last left the queue, a moment
-  // before it is written), or at a 2 s timeout.
+  // before it is written), or at a 20 s timeout: several times the longest wait the tests set up (a
+  // 2 s settle), so that only an outbox that never writes reaches it, however loaded the machine.
   std::vector<Written> written(std::size_t n) const {
-    for (int i = 0; i < 400 && written().size() < n; ++i) std::this_thread::sleep_for(5ms);
+    const auto until = Clock::now() + 20s;
+    while (written().size() < n && Clock::now() < until) std::this_thread::sleep_for(5ms);
     return written();
   }
 
@@ -68,10 +72,17 @@ wire::PlanStatus status(wire::StatusKind kind) {
   return s;
 }
 
+double ms(Clock::duration d) { return std::chrono::duration<double, std::milli>(d).count(); }
+
 TEST(ReplyOutbox, TheFirstAnswersToAParticipantSettleLaterOnesDoNot) {
   RecordingWriters writers;
   ReplyOutbox::Options options;
-  options.first_contact_settle = 150ms;
+  // A settle long against any stall of a loaded (or sanitized) machine: "settled" is a lower bound
+  // that oversleeping cannot break, and "did not settle" is then "written before the settle was
+  // over", which an outbox that settles again cannot be. The match timeout stays above it, or the
+  // statuses would leave at the timeout instead.
+  options.first_contact_settle = 2s;
+  options.match_timeout = 20s;
   ReplyOutbox outbox(writers, options, [](const ReplyRoute&) {});
   const auto sent = Clock::now();
   outbox.status(route("a", 1), status(wire::ACCEPTED));
@@ -80,7 +91,7 @@ TEST(ReplyOutbox, TheFirstAnswersToAParticipantSettleLaterOnesDoNot) {
   std::vector<RecordingWriters::Written> w = writers.written(3);
   ASSERT_EQ(w.size(), 3u);
   EXPECT_EQ(w[0].status, wire::ACCEPTED);
-  EXPECT_GE(w[0].at - sent, 150ms) << "a new participant's first answer waits for the settle";
+  EXPECT_GE(w[0].at - sent, options.first_contact_settle) << "a new participant's first answer waits for the settle";
   EXPECT_TRUE(w[1].solution);
   EXPECT_EQ(w[2].status, wire::SUCCEEDED);
 
@@ -89,7 +100,7 @@ TEST(ReplyOutbox, TheFirstAnswersToAParticipantSettleLaterOnesDoNot) {
   outbox.status(route("b", 1), status(wire::ACCEPTED));
   w = writers.written(4);
   ASSERT_EQ(w.size(), 4u);
-  EXPECT_LT(w[3].at - again, 100ms) << "a participant already answered does not settle again";
+  EXPECT_LT(w[3].at - again, options.first_contact_settle) << "a participant already answered does not settle again";
 
   // Once it is gone, its next first contact settles again.
   outbox.forget(route("c", 1).participant);
@@ -97,7 +108,10 @@ TEST(ReplyOutbox, TheFirstAnswersToAParticipantSettleLaterOnesDoNot) {
   outbox.status(route("c", 1), status(wire::ACCEPTED));
   w = writers.written(5);
   ASSERT_EQ(w.size(), 5u);
-  EXPECT_GE(w[4].at - after_gone, 150ms);
+  EXPECT_GE(w[4].at - after_gone, options.first_contact_settle);
+  std::printf("FIGURE outbox: first contact written %.1f ms after it was queued, the next request %.1f ms, after "
+              "forget %.1f ms (settle %.0f ms)\n",
+              ms(w[0].at - sent), ms(w[3].at - again), ms(w[4].at - after_gone), ms(options.first_contact_settle));
 }
 
 TEST(ReplyOutbox, UnmatchedAnswersWaitThenTheDaemonIsTold) {
@@ -111,12 +125,19 @@ TEST(ReplyOutbox, UnmatchedAnswersWaitThenTheDaemonIsTold) {
   const auto sent = Clock::now();
   outbox.status(route("x", 2), status(wire::ACCEPTED));
   outbox.solution(route("x", 2), wire::PlanSolution{});
-  std::this_thread::sleep_for(150ms);
-  EXPECT_TRUE(writers.written().empty()) << "nothing is written before a reader of the requester matched";
-  ASSERT_TRUE(outbox.drain(2s));
+  // 10 s: only an outbox that never gives up on the match reaches it, not a slow one.
+  ASSERT_TRUE(outbox.drain(10s));
   const std::vector<RecordingWriters::Written> w = writers.written(1);
+  // "Nothing before the timeout" from the writes' own time stamps, not from a look after a sleep
+  // (a sleep that overran the timeout would see the status and fail a correct outbox).
+  for (const auto& x : w) {
+    EXPECT_GE(x.at - sent, options.match_timeout) << "nothing is written before a reader of the requester matched";
+  }
   ASSERT_EQ(w.size(), 1u) << "the status goes out at the timeout, the solution that cannot arrive is dropped";
-  EXPECT_GE(w[0].at - sent, 300ms);
+  EXPECT_EQ(w[0].status, wire::ACCEPTED);
+  EXPECT_FALSE(w[0].solution);
+  std::printf("FIGURE outbox: unmatched status written %.1f ms after it was queued (match timeout %.0f ms)\n",
+              ms(w[0].at - sent), ms(options.match_timeout));
   EXPECT_EQ(unmatched.load(), 1);
   EXPECT_EQ(outbox.solutions_dropped(), 1u);
 }

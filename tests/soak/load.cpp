@@ -1,5 +1,6 @@
 #include "load.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <deque>
@@ -97,7 +98,10 @@ void client_loop(Shared& sh, int index) {
     }
   };
   while (Clock::now() < sh.end) {
-    next += std::chrono::microseconds(static_cast<int64_t>(1e6 / (10 + 15 * unit(rng))));  // 10-25 Hz
+    // 10-25 Hz, and never faster: a client that fell behind (a stalled thread on a loaded or
+    // sanitized host) paces on from now instead of catching up with a burst, which would exceed the
+    // daemon's per-client rate limit for real and turn a lifecycle check into a timing lottery.
+    next = std::max(next, Clock::now()) + std::chrono::microseconds(static_cast<int64_t>(1e6 / (10 + 15 * unit(rng))));
     reap(std::chrono::milliseconds(0));
     const double roll = unit(rng);
     if (roll < 0.05 && !previous.empty()) {
@@ -154,6 +158,7 @@ void publisher_loop(Shared& sh, VersionStore& versions, std::atomic<bool>& stop,
   ClientOptions o;
   o.domain_id = sh.domain;
   o.client_id = "soak-map-publisher";
+  o.discovery_timeout_s = 20;  // as the clients: its first map waits for the daemon (sanitized: slow to start)
   Client publisher(o);
   int pos = 0;
   uint64_t v = 0;

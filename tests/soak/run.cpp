@@ -83,11 +83,17 @@ int run(const Options& o) {
   const double daemon_expansions = monitor.stop_counting();
   stop_publisher = true;
   publisher.join();
-  // Let the last statuses and solutions reach the monitor.
-  for (int i = 0; i < 100 && tracker.pending() > 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  // Let the last statuses and solutions reach the monitor: as long as it takes, within a bound that a
+  // sanitized daemon on a loaded host meets (a request without an answer after a minute is lost).
+  {
+    const auto until = Clock::now() + std::chrono::seconds(60);
+    while (tracker.pending() > 0 && Clock::now() < until) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   if (!crashed && !daemon.alive()) crashed = true;
-  const int exit_code = crashed ? -1 : daemon.terminate(std::chrono::seconds(10));
+  // SIGTERM, then SIGKILL after 30 s (a sanitized daemon flushing its reports on a loaded host needs more
+  // than an idle one's fraction of a second; a daemon that hangs on shutdown still fails).
+  const int exit_code = crashed ? -1 : daemon.terminate(std::chrono::seconds(30));
   monitor.stop();
   checker.stop();
   if (exit_code != 0) crashed = true;

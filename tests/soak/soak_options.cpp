@@ -15,8 +15,11 @@ std::string daemon_config(const Options& o) {
   std::ostringstream c;
   c << "name: \"soak\" pool: \"default\" slots: " << o.slots << " queue_bound: " << o.queue_bound << "\n"
     << "limits { max_map_cells: 4194304 max_maps: 8 max_path_states: 20000 max_expansions: 1000000 "
-       "max_deadline_ms: 10000 max_id_length: 128 }\n"
-    << "defaults { max_expansions_per_direction: 20000 deadline_ms: 500 }\n"
+       "max_deadline_ms: 10000 max_id_length: 128 "
+       // The soak checks lifecycles and validation codes, not the rate limiter (tests/service and
+       // integration.fairness do): limits far above the soak's 25 Hz per client, so that samples a
+       // stalled daemon thread receives in a bunch are not refused for a rate the client never sent.
+       "max_requests_per_s_per_client: 1000 max_request_burst_per_client: 1000 }\n"
     << "status_period_s: 0.5 log_level: \"info\"\n";
   return c.str();
 }

@@ -3,6 +3,10 @@
 // threads schedule joining real connections across threads (CI runs this binary under TSan).
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <functional>
 #include <queue>
 #include <thread>
 
@@ -60,8 +64,9 @@ Problem random_problem(uint64_t seed, int w = 50, int h = 40, int blocked_percen
 }
 double dijkstra(const LatticeModel& m) { return testing::lattice_dijkstra(m); }
 
-BiIghaConfig<LatticeModel> config(PlannerKind planner, Schedule schedule) {
-  BiIghaConfig<LatticeModel> cfg;
+template <class M = LatticeModel>
+BiIghaConfig<M> config(PlannerKind planner, Schedule schedule) {
+  BiIghaConfig<M> cfg;
   cfg.planner = planner;
   cfg.schedule = schedule;
   cfg.lcr = {0.5, 0.5};  // only coinciding lattice points meet: the motion graph is unchanged
@@ -200,6 +205,33 @@ TEST(BiIgha, PaperModeBridgesNeighboursAndSaysSo) {
   EXPECT_GT(bridged, 3);
 }
 
+// A lattice model that sets the caller's stop itself, inside an expansion of whichever search thread
+// first sees `after` expansions made: where the stop lands is set by work, not by a sleep that a
+// loaded machine (or TSan) may stretch past the search's end.
+class StoppingLattice : public LatticeModel {
+ public:
+  StoppingLattice(const Problem& pr, uint64_t after)
+      : LatticeModel(pr.w, pr.h, pr.blocked, pr.start, pr.goal), after_(after) {}
+  double propagate(const State& s, int control, Direction d, State& out) const {
+    if (expansions && !issued_.load() && expansions() >= after_ && !issued_.exchange(true)) {
+      stop.store(true);
+      at_stop = expansions();  // read after the store: what is counted beyond it came after the stop
+      stopped_at = std::chrono::steady_clock::now();
+    }
+    return LatticeModel::propagate(s, control, d, out);
+  }
+  std::function<uint64_t()> expansions;  // both directions' counts; set once the search exists
+  mutable std::atomic<bool> stop{false};
+  // Written only by the thread that set the stop, read after run() (which joined it).
+  mutable uint64_t at_stop = 0;
+  mutable std::chrono::steady_clock::time_point stopped_at;
+
+ private:
+  const uint64_t after_;
+  mutable std::atomic<bool> issued_{false};
+};
+static_assert(SearchModel<StoppingLattice>);
+
 TEST(BiIgha, TotalBudgetAndStopAreHonoured) {
   const Problem pr = random_problem(5, 200, 200, 20);
   const LatticeModel m(pr.w, pr.h, pr.blocked, pr.start, pr.goal);
@@ -213,19 +245,33 @@ TEST(BiIgha, TotalBudgetAndStopAreHonoured) {
   const Outcome q = solve(m, per);
   EXPECT_EQ(q.ef, 30u);
   EXPECT_EQ(q.eb, 30u);
-  std::atomic<bool> stop{false};
-  auto st = config(PlannerKind::kBidirectional, Schedule::kThreads);
-  st.search.termination.caller_stop = &stop;
-  BiIgha<LatticeModel> bi(m, st);
-  std::thread stopper([&] {
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
-    stop = true;
-  });
-  const auto t0 = std::chrono::steady_clock::now();
+
+  // The stop, in the threads schedule, counted in work: a stop 2 ms in (a sleep) may land after
+  // the search has ended on a slow machine, and a time bound passes a search that ignores the stop
+  // but happens to end soon. Here both directions search their half of a walled lattice to the end
+  // (about 20,000 expansions each) unless stopped, and the stop is set from inside an expansion.
+  Problem halves{200, 200, std::vector<bool>(200 * 200, false), State{0.5, 0.5}, State{199.5, 199.5}};
+  for (int r = 0; r < 200; ++r) halves.blocked[static_cast<std::size_t>(r) * 200 + 100] = true;
+  constexpr uint64_t kStopAfter = 2000;
+  StoppingLattice sm(halves, kStopAfter);
+  auto st = config<StoppingLattice>(PlannerKind::kBidirectional, Schedule::kThreads);
+  st.search.termination.caller_stop = &sm.stop;
+  BiIgha<StoppingLattice> bi(sm, st);
+  sm.expansions = [&bi] { return bi.expansions_forward() + bi.expansions_backward(); };
   bi.run();
-  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  stopper.join();
-  EXPECT_LT(ms, 200.0);
+  const auto returned = std::chrono::steady_clock::now();
+  ASSERT_TRUE(sm.stop.load()) << "the search ended before " << kStopAfter << " expansions";
+  EXPECT_EQ(bi.forward()->end_reason(), IghaEnd::kStopped);
+  const uint64_t after = bi.expansions_forward() + bi.expansions_backward() - sm.at_stop;
+  const double ms = std::chrono::duration<double, std::milli>(returned - sm.stopped_at).count();
+  std::printf("FIGURE stop (threads): %llu expansions and %.3f ms after it\n", static_cast<unsigned long long>(after),
+              ms);
+  // Termination is asked before every expansion: the thread that set the stop makes no more, the
+  // other at most the one it had begun, plus the few it may start before the store reaches its core.
+  // A search that ignores the stop makes over 15,000 more here (each side to its end).
+  EXPECT_LE(after, 64u);
+  // Only a stop that waits for something slow (a lock, a join) fails this: microseconds idle.
+  EXPECT_LT(ms, 2000.0);
 }
 
 // Each direction's thread joins through the other's vertex pool and Backward branch (replayed from

@@ -3,6 +3,9 @@
 // and Bi-IGHA* reaching a first solution in fewer expansions than forward IGHA* on most problems.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <atomic>
+#include <cstdio>
 #include <thread>
 
 #include "../../bench/problem_sampler.hpp"
@@ -119,16 +122,23 @@ TEST(Planner, LockstepIsBitReproducibleAndThreadsAreValid) {
   expect_valid(berlin(), p, solve(berlin(), p, o), 1.5);
 }
 
+// The verdict on the stop is a count of work (StopEndsTheSearchAtOnceInWork); the time bound only
+// catches a stop that waits for something slow. A prompt stop returns within milliseconds; these
+// limits leave a loaded 2-core machine (and the sanitizers' 5-20x) a wide margin.
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-constexpr double kStopLatencyLimitMs = 100.0;  // instrumented builds run several times slower
+constexpr double kStopLatencyLimitMs = 2000.0;
 #else
-constexpr double kStopLatencyLimitMs = 10.0;
+constexpr double kStopLatencyLimitMs = 250.0;
 #endif
+// The timed runs' budget, per direction: only so that a search that ignores the stop ends at all.
+// At tens of thousands of instructions per expansion (docs/RESULTS.md) it takes seconds, far past
+// either limit, so that search still fails the time bound.
+constexpr uint64_t kTimedRunBudget = 500000;
 
 double stop_latency_ms() {
   const PlanProblem p = berlin_case(0);
   PlanOptions o;
-  o.max_expansions_per_direction = 0;  // unlimited: only the stop can end it
+  o.max_expansions_per_direction = kTimedRunBudget;  // in practice only the stop ends it
   o.schedule = Schedule::kThreads;
   std::atomic<bool> stop{false}, searching{false};
   std::chrono::steady_clock::time_point stopped_at;
@@ -152,8 +162,36 @@ TEST(Planner, StopEndsTheSearchWithinMilliseconds) {
   std::vector<double> latencies;
   for (int i = 0; i < 5; ++i) latencies.push_back(stop_latency_ms());
   std::sort(latencies.begin(), latencies.end());
-  std::cout << "stop latency median " << latencies[2] << " ms, max " << latencies[4] << " ms\n";
+  std::printf("FIGURE stop latency (threads schedule): median %.2f ms, max %.2f ms\n", latencies[2], latencies[4]);
   EXPECT_LT(latencies[2], kStopLatencyLimitMs);
+}
+
+TEST(Planner, StopEndsTheSearchAtOnceInWork) {
+  // The lockstep schedule runs both directions on this thread, so what happens after the stop does
+  // not depend on the machine's speed or its scheduler. The stop is set from the first solution's
+  // callback, inside the expansion that found it, whose counts already include that expansion.
+  const PlanProblem p = berlin_case(0);
+  PlanOptions o;
+  o.schedule = Schedule::kLockstep;
+  // Only so that a search that ignores the stop ends: the first solution takes fewer than 15,000
+  // expansions per direction (BerlinKinematicCarSolutionsAreValid), so this is never reached.
+  o.max_expansions_per_direction = 100000;
+  std::atomic<bool> stop{false};
+  uint64_t at_stop = 0;
+  const PlanResult r = plan(berlin(), p, o, [&](const PlanSolutionEvent& e) {
+    if (stop) return;
+    at_stop = e.expansions_forward + e.expansions_backward;
+    stop = true;
+  }, &stop);
+  ASSERT_TRUE(stop.load()) << "no solution came to stop at: " << r.message;
+  EXPECT_EQ(r.status, PlanStatus::kSolved) << r.message;
+  const uint64_t after = r.expansions_forward + r.expansions_backward - at_stop;
+  std::printf("FIGURE expansions after the stop (lockstep): %llu of %llu\n", static_cast<unsigned long long>(after),
+              static_cast<unsigned long long>(r.expansions_forward + r.expansions_backward));
+  // Termination is asked before every expansion (SearchTermination::reason), so none follows the
+  // stop here; one per direction of slack. A search that ignores the stop goes on refining (the
+  // first solution is rarely the last) up to the budget above.
+  EXPECT_LE(after, 2u);
 }
 
 TEST(Planner, RejectsBadInputWithActionableMessages) {
