@@ -18,8 +18,9 @@ include(CTest)
 option(BIGHA_BUILD_BENCH "Build the benchmarks (with BUILD_TESTING)" ON)
 option(BIGHA_BUILD_INTEGRATION_TESTS "Build the integration tests (real daemons over DDS)" ON)
 # libFuzzer targets (fuzz/, scripts/fuzz.sh): needs clang and libclang-rt-14-dev. Instruments every
-# project library with ASan + UBSan + fuzzer coverage and builds only core, the wire types, the service
-# library and fuzz/ (no tests, client or benchmarks).
+# target with ASan + UBSan + fuzzer coverage (without linking libFuzzer, which only the fuzz targets
+# do), so one build tree serves both the sanitizer tests and the fuzzers (scripts/test.sh, stages 2
+# and 4); `--target bigha_fuzz_all` builds only what the fuzzers need.
 option(BIGHA_FUZZ "Build the libFuzzer targets in fuzz/ (clang only)" OFF)
 set(BIGHA_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH
     "Folder holding the real maps (maps/street, maps/offroad, ...); never copied into the repository")
@@ -67,13 +68,10 @@ if(BIGHA_BUILD_SERVICE)
   find_package(spdlog REQUIRED)
   add_subdirectory(idl)
   add_subdirectory(service)
-  if(NOT BIGHA_FUZZ)
-    include(client/lib.cmake)
-  endif()
+  include(client/lib.cmake)
 endif()
 if(BIGHA_FUZZ)
   add_subdirectory(fuzz)
-  return()
 endif()
 add_subdirectory(client)
 if(BUILD_TESTING)

@@ -6,12 +6,14 @@
 # (-rss_limit_mb=2048) or broke a contract; the crashing inputs are kept in build/fuzz/artifacts/
 # (reproduce: build/fuzz/fuzz/<target> <file>).
 #   scripts/fuzz.sh [seconds_per_target]      BIGHA_FUZZ_TARGETS="fuzz_png fuzz_npy" to run a subset
+# BIGHA_FUZZ_BUILD=DIR uses a build tree already configured with -DBIGHA_FUZZ=ON instead (scripts/test.sh
+# passes its ASan + UBSan stage's tree, which it configures that way, so the sources compile once).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$(pwd)
 SECONDS_PER_TARGET=${1:-60}
 JOBS=${BIGHA_JOBS:-2}
-BUILD=$ROOT/build/fuzz
+BUILD=${BIGHA_FUZZ_BUILD:-$ROOT/build/fuzz}
 
 # clang 14 and its runtime (libFuzzer lives in libclang-rt-14-dev); scripts/setup.sh lists them too.
 if ! command -v clang++ >/dev/null || ! dpkg-query -W -f='${Status}' libclang-rt-14-dev 2>/dev/null | grep -q "install ok installed"; then
@@ -22,12 +24,17 @@ if ! command -v clang++ >/dev/null || ! dpkg-query -W -f='${Status}' libclang-rt
   $SUDO apt-get install -y --no-install-recommends clang libclang-rt-14-dev
 fi
 
-echo "== fuzz build (clang, ASan + UBSan + libFuzzer) in build/fuzz"
-# RelWithDebInfo without -DNDEBUG: assertions stay on.
-cmake -G Ninja -S . -B "$BUILD" -DCMAKE_CXX_COMPILER=clang++ -DBIGHA_FUZZ=ON -DBIGHA_BUILD_BENCH=OFF \
-  -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -g" > "$BUILD.configure.log" 2>&1 \
-  || { cat "$BUILD.configure.log"; exit 1; }
-rm -f "$BUILD.configure.log"
+echo "== fuzz build (clang, ASan + UBSan + libFuzzer) in ${BUILD#$ROOT/}"
+if [ -n "${BIGHA_FUZZ_BUILD:-}" ]; then
+  grep -q '^BIGHA_FUZZ:BOOL=ON' "$BUILD/CMakeCache.txt" 2>/dev/null \
+    || { echo "fuzz: BIGHA_FUZZ_BUILD=$BUILD is not a build tree configured with -DBIGHA_FUZZ=ON"; exit 1; }
+else
+  # RelWithDebInfo without -DNDEBUG: assertions stay on.
+  cmake -G Ninja -S . -B "$BUILD" -DCMAKE_CXX_COMPILER=clang++ -DBIGHA_FUZZ=ON -DBIGHA_BUILD_BENCH=OFF \
+    -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -g" > "$BUILD.configure.log" 2>&1 \
+    || { cat "$BUILD.configure.log"; exit 1; }
+  rm -f "$BUILD.configure.log"
+fi
 cmake --build "$BUILD" -j "$JOBS" --target bigha_fuzz_all
 
 TARGETS=${BIGHA_FUZZ_TARGETS:-"fuzz_movingai fuzz_png fuzz_npy fuzz_ros_map fuzz_config fuzz_request fuzz_map_update fuzz_wire_guard"}

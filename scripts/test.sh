@@ -2,9 +2,10 @@
 # Sets up the machine, builds bigha and runs every test stage; exits non-zero on the first failure:
 #   1. Release: the whole CTest suite (core and service units, CLI, integration and fault tests over
 #      loopback DDS, the 30 s soak, the experiment runner's smoke study).
-#   2. ASan + UBSan: core and service unit tests, then the service soak (bighad and its clients
-#      instrumented) for BIGHA_SAN_SOAK_S seconds.
-#   3. ThreadSanitizer: the concurrent search tests, the service unit tests and the service soak.
+#   2. ASan + UBSan (clang): core and service unit tests, then the service soak (bighad and its clients
+#      instrumented) for BIGHA_SAN_SOAK_S seconds. The same build tree has the libFuzzer targets, so
+#      stage 4 compiles nothing more.
+#   3. ThreadSanitizer (clang): the concurrent search tests, the service unit tests and the service soak.
 #   4. libFuzzer: every fuzz target for BIGHA_FUZZ_S seconds (default 60) over its seed corpus.
 # Environment: BIGHA_JOBS (2) build jobs; BIGHA_SAN_SOAK_S (20); BIGHA_SAN_CLIENTS (4);
 # BIGHA_FUZZ_S (60; 0 skips stage 4); BIGHA_FUZZ_JOBS (2) targets fuzzed at once;
@@ -36,38 +37,61 @@ soak() {  # build dir, DDS domain
     --warmup "$((SAN_SOAK_S / 2))" --max-rss-growth 1000
   clean_shm
 }
-SAN_FLAGS=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DBIGHA_BUILD_BENCH=OFF -DBIGHA_BUILD_INTEGRATION_TESTS=OFF)
+# Unity builds (CMake batches each library's sources into a few translation units): the headers are
+# parsed once per batch, about a fifth less compile time here; test executables are one source each.
+UNITY=(-DCMAKE_UNITY_BUILD=ON)
+SAN_FLAGS=("${UNITY[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBIGHA_BUILD_BENCH=OFF -DBIGHA_BUILD_INTEGRATION_TESTS=OFF)
+# Stages 2 and 4 share one clang tree: ASan + UBSan everywhere, fuzzer coverage compiled in (libFuzzer
+# itself is linked only into fuzz/), assertions on (-O2 -g without -DNDEBUG, as the fuzzers always had).
+ASAN_FLAGS=("${SAN_FLAGS[@]}" -DCMAKE_CXX_COMPILER=clang++ -DBIGHA_SANITIZE=ON -DBIGHA_FUZZ=ON
+            "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -g")
 stage_times=()
 t_stage=$(date +%s)
-stage_done() { local now; now=$(date +%s); stage_times+=("$1 $((now - t_stage)) s"); t_stage=$now; }
+t_start=$t_stage
+stage_done() {  # stage name, [build seconds]
+  local now; now=$(date +%s)
+  stage_times+=("$1 $((now - t_stage)) s${2:+ (build $2 s)}"); t_stage=$now
+}
+# Each stage's time, also when one fails (the failing stage is the last, unfinished, entry).
+report_times() {
+  local rc=$? now; now=$(date +%s)
+  [ $rc -eq 0 ] || stage_times+=("(failed after $((now - t_stage)) s)")
+  echo "== stage times: ${stage_times[*]:-none}; total $((now - t_start)) s"
+}
+trap report_times EXIT
+timed_build() {  # cmake --build arguments (the build dir first); sets BUILD_S to its seconds
+  local t0; t0=$(date +%s)
+  cmake --build "$@"
+  BUILD_S=$(( $(date +%s) - t0 ))
+}
 
 if want 1; then
 echo "== 1. Release build and full test suite"
-configure build/release -DCMAKE_BUILD_TYPE=Release
-cmake --build build/release -j "$JOBS"
+configure build/release "${UNITY[@]}" -DCMAKE_BUILD_TYPE=Release
+timed_build build/release -j "$JOBS"
 clean_shm
 ctest --test-dir build/release -j "$JOBS" --output-on-failure --timeout 300
 clean_shm
-stage_done "release"
+stage_done "release" "$BUILD_S"
 fi
 
 if want 2; then
 echo "== 2. ASan + UBSan: core and service unit tests, service soak (${SAN_SOAK_S} s)"
-configure build/asan "${SAN_FLAGS[@]}" -DBIGHA_SANITIZE=ON
-cmake --build build/asan -j "$JOBS"
+configure build/asan "${ASAN_FLAGS[@]}"
+timed_build build/asan -j "$JOBS"
 # fontconfig (cairo's text) keeps its caches until exit: tests/lsan.supp matches only its allocations.
 export ASAN_OPTIONS=detect_leaks=1:new_delete_type_mismatch=0 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 export LSAN_OPTIONS=suppressions=$ROOT/tests/lsan.supp:print_suppressions=0
 ctest --test-dir build/asan -j "$JOBS" -L "core|service" --output-on-failure --timeout 600
 soak build/asan 192
 unset ASAN_OPTIONS UBSAN_OPTIONS LSAN_OPTIONS
-stage_done "asan+ubsan"
+stage_done "asan+ubsan" "$BUILD_S"
 fi
 
 if want 3; then
 echo "== 3. ThreadSanitizer: concurrent search, service units, service soak (${SAN_SOAK_S} s)"
-configure build/tsan "${SAN_FLAGS[@]}" -DBIGHA_TSAN=ON
-cmake --build build/tsan -j "$JOBS" --target bigha_test_bi_igha bigha_service_tests bighad bigha-soak
+configure build/tsan "${SAN_FLAGS[@]}" -DCMAKE_CXX_COMPILER=clang++ -DBIGHA_TSAN=ON
+timed_build build/tsan -j "$JOBS" --target bigha_test_bi_igha bigha_service_tests bighad bigha-soak
 TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1" "$ROOT/build/tsan/tests/bigha_test_bi_igha"
 for t in "$ROOT"/build/tsan/tests/service/bigha_service_test_*; do
   [[ -f $t && -x $t ]] || continue  # not CTest's *_include.cmake files
@@ -75,12 +99,13 @@ for t in "$ROOT"/build/tsan/tests/service/bigha_service_test_*; do
 done
 TSAN_OPTIONS="suppressions=$ROOT/tests/soak/tsan.supp halt_on_error=0 second_deadlock_stack=1 report_signal_unsafe=0" \
   soak build/tsan 191
-stage_done "tsan"
+stage_done "tsan" "$BUILD_S"
 fi
 
 if want 4 && [ "$FUZZ_S" -gt 0 ]; then
   echo "== 4. libFuzzer: every target for ${FUZZ_S} s"
-  BIGHA_FUZZ_JOBS=${BIGHA_FUZZ_JOBS:-2} ./scripts/fuzz.sh "$FUZZ_S"
+  configure build/asan "${ASAN_FLAGS[@]}"  # a no-op after stage 2
+  BIGHA_FUZZ_BUILD=$ROOT/build/asan BIGHA_FUZZ_JOBS=${BIGHA_FUZZ_JOBS:-2} ./scripts/fuzz.sh "$FUZZ_S"
   stage_done "fuzz"
 fi
 echo "== all test stages passed: ${stage_times[*]}"

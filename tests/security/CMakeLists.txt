@@ -8,6 +8,9 @@ target_include_directories(bigha_hostile_peer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
 target_link_libraries(bigha_hostile_peer PUBLIC bigha_itest_support bigha_idl bigha_client GTest::gtest)
 bigha_warnings(bigha_hostile_peer)
 target_compile_options(bigha_hostile_peer PRIVATE -Wno-restrict)  # GCC bug 105329, as below
+# Not merged in unity builds: its listeners live in an anonymous namespace and HostilePeer::Impl holds
+# them, which GCC refuses (-Wsubobject-linkage) once the file is included into a unity source.
+set_target_properties(bigha_hostile_peer PROPERTIES UNITY_BUILD OFF)
 
 # The test PKI that tests/integration's fixture bigha_security_ca makes.
 set(BIGHA_SECURITY_TEST_DIR ${PROJECT_BINARY_DIR}/tests/integration/security)

@@ -52,11 +52,19 @@ void flood_while_victim_plans(Client& victim) {
   std::this_thread::sleep_for(std::chrono::seconds(3));  // the flood's answers time out of the outbox
 }
 
+// The victim waits for its answers as long as the flood may take to pass on a loaded (or sanitized)
+// host: the defects this file found left it unanswered for ever, not late, and that still fails.
+ClientOptions victim_options() {
+  ClientOptions o = itest::test_client_options();
+  o.answer_timeout_s = 60;
+  return o;
+}
+
 }  // namespace
 
 TEST(HostileFlood, DistinctIdsKeepTheDaemonWithinItsBudget) {
   itest::DaemonProcess daemon(daemon_config("flood", 2, 8, "max_memory_mb: " + std::to_string(kBudgetMb)));
-  Client victim(itest::test_client_options());
+  Client victim(victim_options());
   ASSERT_TRUE(itest::wait_for_daemon(victim, "flood", 30));
   expect_served_once(victim.plan(quick_request()).wait());
   RssSampler rss(daemon.pid());
@@ -85,7 +93,7 @@ TEST(HostileFlood, DistinctIdsKeepTheDaemonWithinItsBudget) {
 //   (idl/topics.cpp, reader_side).
 TEST(HostileFlood, TheVictimIsServedRightAfterTheFlood) {
   itest::DaemonProcess daemon(daemon_config("flood", 2, 8, "max_memory_mb: " + std::to_string(kBudgetMb)));
-  Client victim(itest::test_client_options());
+  Client victim(victim_options());
   ASSERT_TRUE(itest::wait_for_daemon(victim, "flood", 30));
   flood_while_victim_plans(victim);
   (void)fresh_status(victim, "flood");
