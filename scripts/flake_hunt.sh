@@ -33,6 +33,7 @@ if [ "$LOAD" = loaded ]; then
 fi
 
 clean_shm() { fastdds shm clean >/dev/null 2>&1 || true; }
+source "$ROOT/scripts/soak_env.sh"  # ASAN_ENV, TSAN_SOAK_ENV, san_soak (as scripts/test.sh runs them)
 one_run() {  # output file; runs one repetition, returns its exit status
   local out=$1
   case $MODE in
@@ -41,15 +42,10 @@ one_run() {  # output file; runs one repetition, returns its exit status
       ctest --test-dir build/release -j 2 --timeout 300 --repeat until-fail:"$N" --output-on-failure > "$out" 2>&1 ;;
     asan-soak)
       clean_shm
-      ASAN_OPTIONS=detect_leaks=1:new_delete_type_mismatch=0 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-        LSAN_OPTIONS=suppressions=$ROOT/tests/lsan.supp:print_suppressions=0 BIGHA_DOMAIN_ID=192 \
-        build/asan/tests/soak/bigha-soak --duration "$SAN_SOAK_S" --clients "$SAN_CLIENTS" \
-        --warmup "$((SAN_SOAK_S / 2))" --max-rss-growth 1000 > "$out" 2>&1 ;;
+      (export "${ASAN_ENV[@]}"; san_soak build/asan 192 "$SAN_SOAK_S" "$SAN_CLIENTS") > "$out" 2>&1 ;;
     tsan-soak)
       clean_shm
-      TSAN_OPTIONS="suppressions=$ROOT/tests/soak/tsan.supp halt_on_error=0 second_deadlock_stack=1 report_signal_unsafe=0" \
-        BIGHA_DOMAIN_ID=191 build/tsan/tests/soak/bigha-soak --duration "$SAN_SOAK_S" --clients "$SAN_CLIENTS" \
-        --warmup "$((SAN_SOAK_S / 2))" --max-rss-growth 1000 > "$out" 2>&1 ;;
+      (export "${TSAN_SOAK_ENV[@]}"; san_soak build/tsan 191 "$SAN_SOAK_S" "$SAN_CLIENTS") > "$out" 2>&1 ;;
     *) echo "flake_hunt: unknown mode '$MODE'" >&2; exit 2 ;;
   esac
 }

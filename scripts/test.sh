@@ -29,12 +29,10 @@ configure() {  # build dir, cmake flags...
   cmake -G Ninja -S . -B "$dir" "$@" > "$dir.configure.log" 2>&1 || { cat "$dir.configure.log"; exit 1; }
   rm -f "$dir.configure.log"
 }
-# The service soak against one sanitizer build's bighad (the soak client is instrumented too). A
-# sanitizer report fails it: the soak scans the daemon's log and checks its exit status.
+source "$ROOT/scripts/soak_env.sh"  # ASAN_ENV, TSAN_SOAK_ENV, san_soak
 soak() {  # build dir, DDS domain
   clean_shm
-  BIGHA_DOMAIN_ID=$2 "$ROOT/$1/tests/soak/bigha-soak" --duration "$SAN_SOAK_S" --clients "$SAN_CLIENTS" \
-    --warmup "$((SAN_SOAK_S / 2))" --max-rss-growth 1000
+  san_soak "$1" "$2" "$SAN_SOAK_S" "$SAN_CLIENTS"
   clean_shm
 }
 # Unity builds (CMake batches each library's sources into a few translation units): the headers are
@@ -79,9 +77,7 @@ if want 2; then
 echo "== 2. ASan + UBSan: core and service unit tests, service soak (${SAN_SOAK_S} s)"
 configure build/asan "${ASAN_FLAGS[@]}"
 timed_build build/asan -j "$JOBS"
-# fontconfig (cairo's text) keeps its caches until exit: tests/lsan.supp matches only its allocations.
-export ASAN_OPTIONS=detect_leaks=1:new_delete_type_mismatch=0 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-export LSAN_OPTIONS=suppressions=$ROOT/tests/lsan.supp:print_suppressions=0
+export "${ASAN_ENV[@]}"
 ctest --test-dir build/asan -j "$JOBS" -L "core|service" --output-on-failure --timeout 600
 soak build/asan 192
 unset ASAN_OPTIONS UBSAN_OPTIONS LSAN_OPTIONS
@@ -97,8 +93,7 @@ for t in "$ROOT"/build/tsan/tests/service/bigha_service_test_*; do
   [[ -f $t && -x $t ]] || continue  # not CTest's *_include.cmake files
   TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1" "$t"
 done
-TSAN_OPTIONS="suppressions=$ROOT/tests/soak/tsan.supp halt_on_error=0 second_deadlock_stack=1 report_signal_unsafe=0" \
-  soak build/tsan 191
+(export "${TSAN_SOAK_ENV[@]}"; soak build/tsan 191)
 stage_done "tsan" "$BUILD_S"
 fi
 
