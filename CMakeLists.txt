@@ -42,6 +42,18 @@ if(BIGHA_TSAN)
   add_link_options(-fsanitize=thread)
 endif()
 
+# Link with lld where the toolchain has it (scripts/setup.sh installs it): about a quarter of the time
+# GNU ld takes for a test executable (0.18 against 0.70 s; 0.37 against 1.09 s with ASan), and the
+# suite links about 80 of them. -DBIGHA_LLD=OFF keeps the system linker.
+option(BIGHA_LLD "Link with lld when the compiler accepts -fuse-ld=lld" ON)
+if(BIGHA_LLD)
+  include(CheckLinkerFlag)
+  check_linker_flag(CXX -fuse-ld=lld BIGHA_HAVE_LLD)
+  if(BIGHA_HAVE_LLD)
+    add_link_options(-fuse-ld=lld)
+  endif()
+endif()
+
 # Warnings are errors in project code only (third-party headers come in as SYSTEM).
 function(bigha_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Werror)

@@ -14,7 +14,7 @@ PACKAGES=(
   nlohmann-json3-dev libcli11-dev python3-jsonschema
   libompl-dev libboost-filesystem-dev libboost-system-dev libboost-serialization-dev
   python3-matplotlib python3-numpy
-  clang libclang-rt-14-dev
+  clang libclang-rt-14-dev lld
   cyclonedds-dev cyclonedds-tools iproute2
 )
 missing=()

@@ -37,12 +37,18 @@ soak() {  # build dir, DDS domain
 }
 # Unity builds (CMake batches each library's sources into a few translation units): the headers are
 # parsed once per batch, about a fifth less compile time here; test executables are one source each.
+# The test executables reuse precompiled headers (tests/pch.cmake) and link with lld (CMakeLists.txt).
 UNITY=(-DCMAKE_UNITY_BUILD=ON)
 SAN_FLAGS=("${UNITY[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBIGHA_BUILD_BENCH=OFF -DBIGHA_BUILD_INTEGRATION_TESTS=OFF)
+# The sanitizer trees carry line tables only (-gline-tables-only): every frame of a sanitizer report
+# still has its function, file and line, inlined frames included, and the trees compile about a tenth
+# faster than with full -g (variables for a debugger are what is left out).
 # Stages 2 and 4 share one clang tree: ASan + UBSan everywhere, fuzzer coverage compiled in (libFuzzer
-# itself is linked only into fuzz/), assertions on (-O2 -g without -DNDEBUG, as the fuzzers always had).
+# itself is linked only into fuzz/), assertions on (-O2 without -DNDEBUG, as the fuzzers always had).
 ASAN_FLAGS=("${SAN_FLAGS[@]}" -DCMAKE_CXX_COMPILER=clang++ -DBIGHA_SANITIZE=ON -DBIGHA_FUZZ=ON
-            "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -g")
+            "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -gline-tables-only")
+TSAN_FLAGS=("${SAN_FLAGS[@]}" -DCMAKE_CXX_COMPILER=clang++ -DBIGHA_TSAN=ON
+            "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -gline-tables-only -DNDEBUG")
 stage_times=()
 t_stage=$(date +%s)
 t_start=$t_stage
@@ -86,7 +92,7 @@ fi
 
 if want 3; then
 echo "== 3. ThreadSanitizer: concurrent search, service units, service soak (${SAN_SOAK_S} s)"
-configure build/tsan "${SAN_FLAGS[@]}" -DCMAKE_CXX_COMPILER=clang++ -DBIGHA_TSAN=ON
+configure build/tsan "${TSAN_FLAGS[@]}"
 timed_build build/tsan -j "$JOBS" --target bigha_test_bi_igha bigha_service_tests bighad bigha-soak
 TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1" "$ROOT/build/tsan/tests/bigha_test_bi_igha"
 for t in "$ROOT"/build/tsan/tests/service/bigha_service_test_*; do

@@ -1,12 +1,26 @@
 include(GoogleTest)
 # One test binary per file in unit/: tests/unit/test_<name>.cpp -> bigha_test_<name>.
+include(pch.cmake)
 file(GLOB BIGHA_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_*.cpp)
+function(bigha_unit_test_usage target)  # what a unit test and its PCH donor link and define
+  target_link_libraries(${target} PRIVATE bigha_core bigha_cli_support GTest::gtest_main GTest::gmock fcl)
+  target_compile_definitions(${target} PRIVATE BIGHA_DATA_DIR="${BIGHA_DATA_DIR}")
+endfunction()
+bigha_test_pch_donor(bigha_test_pch_unit <gmock/gmock.h> <Eigen/Core> <Eigen/Geometry>
+  [["bigha/core/planner.hpp"]]
+  [["bigha/core/map_io.hpp"]]
+  [["bigha/core/map_snapshot.hpp"]]
+  [["bigha/core/map_generator.hpp"]]
+  [["bigha/core/collision.hpp"]]
+  [["bigha/core/search/bi_igha.hpp"]]
+  [["bigha/core/models/kinematic_car.hpp"]])
+bigha_unit_test_usage(bigha_test_pch_unit)
 foreach(src ${BIGHA_UNIT_TESTS})
   get_filename_component(name ${src} NAME_WE)
   string(REPLACE "test_" "" short ${name})
   add_executable(bigha_test_${short} ${src})
-  target_link_libraries(bigha_test_${short} PRIVATE bigha_core bigha_cli_support GTest::gtest_main GTest::gmock fcl)
-  target_compile_definitions(bigha_test_${short} PRIVATE BIGHA_DATA_DIR="${BIGHA_DATA_DIR}")
+  bigha_unit_test_usage(bigha_test_${short})
+  bigha_test_pch_reuse(bigha_test_${short} bigha_test_pch_unit)
   bigha_warnings(bigha_test_${short})
   gtest_discover_tests(bigha_test_${short} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS core)
 endforeach()

@@ -14,6 +14,13 @@ target_compile_definitions(bigha_itest_support PRIVATE BIGHA_BIGHAD_PATH="$<TARG
 add_dependencies(bigha_itest_support bighad)
 bigha_warnings(bigha_itest_support)
 
+# The integration and fault tests' precompiled headers (tests/pch.cmake); the tests' own definitions
+# (BIGHA_DATA_DIR, BIGHA_FAULT_CLIENT_HELPER) appear in none of these headers, so one PCH serves both.
+bigha_test_pch_donor(bigha_test_pch_integration [["daemon_process.hpp"]] [["fault_support.hpp"]]
+  [["bigha/client/client.hpp"]] [["bigha/core/map_generator.hpp"]])
+target_link_libraries(bigha_test_pch_integration PRIVATE bigha_itest_support bigha_fault_support bigha_client
+                      bigha_core bigha_cli_support GTest::gtest)
+
 set(BIGHA_ITEST_NEXT_DOMAIN 101)
 function(bigha_integration_test name)
   if(BIGHA_ITEST_NEXT_DOMAIN GREATER 106 AND BIGHA_ITEST_NEXT_DOMAIN LESS 110)
@@ -22,6 +29,7 @@ function(bigha_integration_test name)
   add_executable(bigha_itest_${name} test_${name}.cpp)
   target_link_libraries(bigha_itest_${name} PRIVATE bigha_itest_support bigha_client bigha_core bigha_cli_support GTest::gtest)
   target_compile_definitions(bigha_itest_${name} PRIVATE BIGHA_DATA_DIR="${BIGHA_DATA_DIR}")
+  bigha_test_pch_reuse(bigha_itest_${name} bigha_test_pch_integration)
   bigha_warnings(bigha_itest_${name})
   add_test(NAME integration.${name} COMMAND bigha_itest_${name})
   set_tests_properties(integration.${name} PROPERTIES
@@ -54,6 +62,7 @@ set_tests_properties(integration.security_ca PROPERTIES
   FIXTURES_SETUP bigha_security_ca LABELS "integration;security" TIMEOUT 60)
 add_executable(bigha_itest_security test_security.cpp)
 target_link_libraries(bigha_itest_security PRIVATE bigha_itest_support bigha_client bigha_idl bigha_core GTest::gtest)
+bigha_test_pch_reuse(bigha_itest_security bigha_test_pch_integration)
 bigha_warnings(bigha_itest_security)
 add_test(NAME integration.security COMMAND bigha_itest_security)
 set_tests_properties(integration.security PROPERTIES
@@ -73,6 +82,7 @@ function(bigha_fault_test name domain)
   target_compile_definitions(bigha_itest_${name} PRIVATE
     BIGHA_FAULT_CLIENT_HELPER="$<TARGET_FILE:bigha_fault_client_helper>")
   add_dependencies(bigha_itest_${name} bigha_fault_client_helper)
+  bigha_test_pch_reuse(bigha_itest_${name} bigha_test_pch_integration)
   bigha_warnings(bigha_itest_${name})
   add_test(NAME integration.${name} COMMAND bigha_itest_${name})
   set_tests_properties(integration.${name} PROPERTIES

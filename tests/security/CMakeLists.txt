@@ -15,9 +15,18 @@ set_target_properties(bigha_hostile_peer PROPERTIES UNITY_BUILD OFF)
 # The test PKI that tests/integration's fixture bigha_security_ca makes.
 set(BIGHA_SECURITY_TEST_DIR ${PROJECT_BINARY_DIR}/tests/integration/security)
 
+# The hostile-peer tests' precompiled headers (tests/pch.cmake): Fast DDS's entities and the wire types.
+bigha_test_pch_donor(bigha_test_pch_security [["hostile_peer.hpp"]] [["security_support.hpp"]]
+  [["bigha/wire/topics.hpp"]] [["bigha/wire/bigha.h"]] [["bigha/core/map_generator.hpp"]]
+  <fastdds/dds/domain/DomainParticipant.hpp> <fastdds/dds/publisher/Publisher.hpp>
+  <fastdds/dds/publisher/DataWriter.hpp> <fastdds/dds/topic/Topic.hpp> <fastdds/dds/topic/TypeSupport.hpp>)
+target_link_libraries(bigha_test_pch_security PRIVATE bigha_hostile_peer bigha_fault_support)
+target_compile_options(bigha_test_pch_security PRIVATE -Wno-restrict)
+
 function(bigha_security_test name domain)
   add_executable(bigha_security_${name} test_${name}.cpp)
   target_link_libraries(bigha_security_${name} PRIVATE bigha_hostile_peer bigha_fault_support)
+  bigha_test_pch_reuse(bigha_security_${name} bigha_test_pch_security)
   bigha_warnings(bigha_security_${name})
   # GCC 12 at -O3 reports -Wrestrict on short std::string assignments that cannot overlap (GCC bug 105329).
   target_compile_options(bigha_security_${name} PRIVATE -Wno-restrict)

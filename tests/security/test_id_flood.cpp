@@ -39,7 +39,12 @@ void flood_while_victim_plans(Client& victim) {
         if (i % 2) r.model = std::string(600, 'x');  // refused by its bound
         attacker.send(wire::kPlanRequestTopic, r.encode());
         CdrBuilder cancel;
-        cancel.string("c" + std::to_string(i) + std::string(60, 'c'));  // 64 characters: a valid, unknown id
+        // An unknown id: 'c', the index and 60 'c's. Appended, not `"c" + std::string`: GCC 12 at -O3
+        // reports a false -Wstringop-overflow on that operator+ (GCC bug 105651).
+        std::string cancel_id = std::to_string(i);
+        cancel_id.insert(cancel_id.begin(), 'c');
+        cancel_id.append(60, 'c');
+        cancel.string(cancel_id);
         attacker.send(wire::kPlanCancelTopic, cancel.bytes());
         if (i % 10 == 0) attacker.send(wire::kDaemonStatusTopic, raw_daemon_status("name-" + std::to_string(p) + "-" + std::to_string(i)));
       }
