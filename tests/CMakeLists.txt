@@ -1,6 +1,6 @@
 include(GoogleTest)
-# One test binary per file in unit/: tests/unit/test_<name>.cpp -> bigha_test_<name>.
 include(pch.cmake)
+# One test binary per file in unit/: tests/unit/test_<name>.cpp -> bigha_test_<name>.
 file(GLOB BIGHA_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_*.cpp)
 function(bigha_unit_test_usage target)  # what a unit test and its PCH donor link and define
   target_link_libraries(${target} PRIVATE bigha_core bigha_cli_support GTest::gtest_main GTest::gmock fcl)

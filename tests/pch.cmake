@@ -3,8 +3,8 @@
 # (1 to 3 s of the 3 to 13 s each takes). Each family (unit, service, integration, security) has a
 # donor library that compiles the family's headers once; every executable of the family reuses its
 # PCH (REUSE_FROM). A donor links what its family links and gets its definitions, because a PCH is
-# only valid with the compile options it was built with. The headers are still included by every
-# test: the PCH only makes that cheap, so a test never depends on what the PCH happens to hold.
+# only valid with the compile options it was built with. Every test still includes what it uses: the
+# PCH only makes that cheap (a missing include in a test goes unnoticed while the PCH holds it).
 set(BIGHA_TEST_PCH_STD
   <algorithm> <atomic> <chrono> <cmath> <condition_variable> <cstdint> <cstdio> <cstdlib> <cstring>
   <deque> <filesystem> <fstream> <functional> <limits> <map> <memory> <mutex> <queue> <random> <set>
