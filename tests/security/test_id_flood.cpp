@@ -39,8 +39,9 @@ void flood_while_victim_plans(Client& victim) {
         if (i % 2) r.model = std::string(600, 'x');  // refused by its bound
         attacker.send(wire::kPlanRequestTopic, r.encode());
         CdrBuilder cancel;
-        // An unknown id: 'c', the index and 60 'c's. Appended, not `"c" + std::string`: GCC 12 at -O3
-        // reports a false -Wstringop-overflow on that operator+ (GCC bug 105651).
+        // Unknown ids of 62-65 characters: 'c', the index, 60 'c's; from i = 1000 on they exceed
+        // BIGHA_MAX_ID_LENGTH (64) and the guard refuses them, counted in samples_refused. (Built in
+        // place: GCC 12 at -O3 reports a false -Wstringop-overflow on `"c" + std::string`, bug 105651.)
         std::string cancel_id = std::to_string(i);
         cancel_id.insert(cancel_id.begin(), 'c');
         cancel_id.append(60, 'c');
