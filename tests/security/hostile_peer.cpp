@@ -329,18 +329,24 @@ SeenRequest decode_request(const std::vector<uint8_t>& payload, const HostilePee
 
 RequestSpy::RequestSpy(HostilePeer& peer) {
   peer.read(wire::kPlanRequestTopic, [this](const std::vector<uint8_t>& payload, const HostilePeer::Info& info) {
-    std::lock_guard lock(mutex_);
-    seen_.push_back(decode_request(payload, info));
+    {
+      std::lock_guard lock(mutex_);
+      seen_.push_back(decode_request(payload, info));
+    }
+    arrived_.notify_all();
   });
   if (!peer.wait_reading(wire::kPlanRequestTopic, 1, std::chrono::seconds(10))) {
     throw std::runtime_error("the spy's reader matched no request writer");
   }
 }
 
-SeenRequest RequestSpy::last() const {
-  std::lock_guard lock(mutex_);
-  if (seen_.empty()) throw std::runtime_error("the spy saw no request");
-  return seen_.back();
+SeenRequest RequestSpy::await(const std::string& request_id, std::chrono::milliseconds timeout) const {
+  std::unique_lock lock(mutex_);
+  const auto it = [&] { return std::find_if(seen_.begin(), seen_.end(), [&](const SeenRequest& r) { return r.request_id == request_id; }); };
+  if (!arrived_.wait_for(lock, timeout, [&] { return it() != seen_.end(); })) {
+    throw std::runtime_error("the spy did not read request '" + request_id + "'");
+  }
+  return *it();
 }
 
 RssSampler::RssSampler(int pid) : pid_(pid), baseline_(rss_mib(pid)), peak_(baseline_), thread_([this] {

@@ -4,6 +4,7 @@
 // can. Nothing here goes through bigha's client library or its guarded types.
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -107,11 +108,12 @@ SeenRequest decode_request(const std::vector<uint8_t>& payload, const HostilePee
 class RequestSpy {
  public:
   explicit RequestSpy(HostilePeer& peer);
-  // The last request seen; fails the test (and returns an empty one) when none came.
-  SeenRequest last() const;
+  // The request `request_id` once the spy has read it, waiting up to `timeout`; throws when it has not.
+  SeenRequest await(const std::string& request_id, std::chrono::milliseconds timeout) const;
 
  private:
   mutable std::mutex mutex_;
+  mutable std::condition_variable arrived_;
   std::vector<SeenRequest> seen_;
 };
 

@@ -67,4 +67,19 @@ PlanRequest quick_request() {
   return r;
 }
 
+void reach_spy(Client& victim, const RequestSpy& spy) {
+  for (int attempt = 0; attempt < 20; ++attempt) {
+    PlanHandle probe = victim.plan(quick_request());
+    bool read = true;
+    try {
+      spy.await(probe.request_id(), std::chrono::seconds(1));
+    } catch (const std::runtime_error&) {
+      read = false;
+    }
+    probe.wait();
+    if (read) return;
+  }
+  throw std::runtime_error("the spy read none of 20 probe requests of the victim");
+}
+
 }  // namespace bigha::security_test

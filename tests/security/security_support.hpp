@@ -5,6 +5,7 @@
 
 #include "bigha/client/client.hpp"
 #include "daemon_process.hpp"
+#include "hostile_peer.hpp"
 
 namespace bigha::security_test {
 
@@ -26,5 +27,10 @@ void expect_served_once(const PlanOutcome& outcome);
 
 // A quick city request (a few thousand expansions).
 PlanRequest quick_request();
+
+// A reliable volatile writer delivers only to the readers it has matched, and the spy's reader having
+// matched the victim's writer says nothing of the converse: this plans quick requests (each waited
+// for) until the spy has read one, so that the victim's next request reaches it. Throws after 20 tries.
+void reach_spy(Client& victim, const RequestSpy& spy);
 
 }  // namespace bigha::security_test

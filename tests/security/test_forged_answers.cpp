@@ -44,13 +44,14 @@ TEST(HostileAnswers, ForgedSolutionsAndStatusesAreIgnored) {
   RequestSpy spy(attacker);
   ASSERT_TRUE(attacker.wait_matched(wire::kPlanSolutionTopic, 1, std::chrono::seconds(10)));
   ASSERT_TRUE(attacker.wait_matched(wire::kPlanStatusTopic, 1, std::chrono::seconds(10)));
+  reach_spy(victim, spy);
 
   PlanRequest slow = quick_request();
   slow.options.max_expansions_per_direction = 60000;
   std::atomic<bool> accepted{false};
   PlanHandle handle = victim.plan(slow, {}, [&](const StatusUpdate& u) { accepted = accepted || u.status == RequestStatus::kAccepted; });
   for (int i = 0; i < 500 && !accepted; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  const SeenRequest target = spy.last();
+  const SeenRequest target = spy.await(handle.request_id(), std::chrono::seconds(10));
   // Precisely forged: the request id and the requester exactly as the daemon would write them.
   const std::string requester = wire::participant_identity(target.participant);
   for (int i = 0; i < 5; ++i) {

@@ -24,6 +24,7 @@ TEST(HostileCancel, AnotherPeerCannotCancelOrReplaceARequest) {
   RequestSpy spy(attacker);
   ASSERT_TRUE(attacker.wait_matched(wire::kPlanCancelTopic, 1, std::chrono::seconds(10)));
   ASSERT_TRUE(attacker.wait_matched(wire::kPlanRequestTopic, 1, std::chrono::seconds(10)));
+  reach_spy(victim, spy);
 
   // A request long enough to be attacked while it runs.
   PlanRequest slow = quick_request();
@@ -31,8 +32,7 @@ TEST(HostileCancel, AnotherPeerCannotCancelOrReplaceARequest) {
   std::atomic<bool> executing{false};
   PlanHandle handle = victim.plan(slow, {}, [&](const StatusUpdate& u) { executing = executing || u.status == RequestStatus::kExecuting; });
   for (int i = 0; i < 500 && !executing; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  const std::string victim_id = spy.last().request_id;
-  ASSERT_EQ(victim_id, handle.request_id());
+  const std::string victim_id = spy.await(handle.request_id(), std::chrono::seconds(10)).request_id;
 
   CdrBuilder cancel;
   cancel.string(victim_id);
