@@ -8,10 +8,12 @@ void MatchedPeers::update(const eprosima::fastrtps::rtps::InstanceHandle_t& remo
   {
     std::lock_guard lock(mutex_);
     if (change > 0 && endpoints_.insert(guid).second) {
-      ++per_participant_[guid.guidPrefix];
+      auto [it, fresh] = per_participant_.try_emplace(guid.guidPrefix);
+      if (fresh) it->second.since = Clock::now();
+      ++it->second.endpoints;
     } else if (change < 0 && endpoints_.erase(guid) > 0) {
       auto it = per_participant_.find(guid.guidPrefix);
-      if (it != per_participant_.end() && --it->second <= 0) per_participant_.erase(it);
+      if (it != per_participant_.end() && --it->second.endpoints <= 0) per_participant_.erase(it);
     }
     callback = on_change_;
   }
@@ -22,6 +24,13 @@ void MatchedPeers::update(const eprosima::fastrtps::rtps::InstanceHandle_t& remo
 bool MatchedPeers::has(const GuidPrefix& participant) const {
   std::lock_guard lock(mutex_);
   return per_participant_.count(participant) > 0;
+}
+
+std::optional<MatchedPeers::Clock::time_point> MatchedPeers::matched_since(const GuidPrefix& participant) const {
+  std::lock_guard lock(mutex_);
+  auto it = per_participant_.find(participant);
+  if (it == per_participant_.end()) return std::nullopt;
+  return it->second.since;
 }
 
 bool MatchedPeers::wait_for(const GuidPrefix& participant, Clock::time_point until) const {

@@ -71,7 +71,7 @@ struct Daemon::Impl : SessionSink, ReplyWriters {
   std::atomic<DaemonEndpoints*> live{nullptr};
 
   std::mutex rate_log_mutex;
-  std::map<std::string, uint64_t> rate_limited;  // refused by the rate limit since the last summary, per identity
+  std::map<std::string, uint64_t> rate_limited;  // refused by the rate limit since the last summary, per account
 
   std::mutex status_mutex;
   std::condition_variable status_cv;
@@ -98,7 +98,16 @@ struct Daemon::Impl : SessionSink, ReplyWriters {
     outbox_options.solutions_per_s = pace.rate_per_s;
     outbox_options.solution_burst = pace.burst;
     outbox_options.writer_per_identity = secure;
-    outbox = std::make_unique<ReplyOutbox>(*this, outbox_options, [this](const ReplyRoute& r) { on_unmatched(r); });
+    outbox = std::make_unique<ReplyOutbox>(
+        *this, outbox_options, [this](const ReplyRoute& r) { on_unmatched(r); },
+        [this, per_account = outbox_options.max_outboxes_per_account, all = outbox_options.max_outboxes](
+            const std::string& identity, uint64_t n) {
+          const std::string why = std::to_string(n) + " answer(s) to your requests not sent: the daemon holds answers of " +
+                                  std::to_string(per_account) + " requests per process (" + std::to_string(all) +
+                                  " in all) while their readers have not taken them; read your answers";
+          refusals.refused(wire::kPlanStatusTopic, why, identity);
+          spdlog::warn("{}: {}", identity, why);
+        });
     pool = std::make_unique<SessionPool>(options.config.slots(), options.config.queue_bound(), *this, PlanFunction{},
                                          options.config.limits().max_queued_per_client(),
                                          options.config.limits().max_running_per_client());
@@ -175,16 +184,17 @@ struct Daemon::Impl : SessionSink, ReplyWriters {
     if (!route) return;
     const auto received = Clock::now();
     // First, before any other work: a flooding identity costs one table lookup per request.
-    if (!rate_limiter.admit(route->identity, received)) {
+    if (!rate_limiter.admit(route->account, received)) {
       std::ostringstream why;
-      why << "'" << route->identity << "' sends more than limits.max_requests_per_s_per_client = "
+      why << "'" << route->account << "' sends more than limits.max_requests_per_s_per_client = "
           << rate_limiter.rate_per_s() << " requests/s (burst " << rate_limiter.burst()
-          << "); slow down, or supersede requests with `replaces`";
+          << "; counted per process in plain mode, per subject in secure mode); slow down, or supersede "
+             "requests with `replaces`";
       // Logged as a summary by the status thread: a flood must not flood the log too.
       pool->reject(*route, wire::OVER_CAPACITY, why.str(), /*log=*/false);
       std::lock_guard lock(rate_log_mutex);
       // Bounded: identities beyond the first 64 of a period are counted together.
-      ++rate_limited[rate_limited.size() < 64 || rate_limited.count(route->identity) ? route->identity : "<others>"];
+      ++rate_limited[rate_limited.size() < 64 || rate_limited.count(route->account) ? route->account : "<others>"];
       return;
     }
     auto checked = validate_request(r, maps, options.config);
@@ -238,7 +248,6 @@ struct Daemon::Impl : SessionSink, ReplyWriters {
   void on_participant_gone(const wire::GuidPrefix& participant, const std::string& why, const std::vector<std::string>& lost) {
     const std::string identity = wire::participant_identity(participant);
     const std::size_t n = pool->cancel_from(participant, "the client that sent it is gone (" + why + "); ended by the daemon");
-    outbox->forget(participant);
     if (n > 0) {
       spdlog::warn("{}: its client is gone ({}): {} request(s) canceled", identity, why, n);
     } else {
@@ -270,13 +279,13 @@ struct Daemon::Impl : SessionSink, ReplyWriters {
   }
 
   // ReplyWriters: the outbox's thread writes through the endpoints (absent only while starting).
-  bool status_matched(const ReplyRoute& r) override {
+  std::optional<Clock::time_point> status_matched(const ReplyRoute& r) override {
     DaemonEndpoints* e = live.load();
-    return e && e->status_matched(r);
+    return e ? e->status_matched(r) : std::nullopt;
   }
-  bool solution_matched(const ReplyRoute& r) override {
+  std::optional<Clock::time_point> solution_matched(const ReplyRoute& r) override {
     DaemonEndpoints* e = live.load();
-    return e && e->solution_matched(r);
+    return e ? e->solution_matched(r) : std::nullopt;
   }
   bool write_status(const ReplyRoute& r, wire::PlanStatus& s) override {
     DaemonEndpoints* e = live.load();

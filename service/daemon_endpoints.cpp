@@ -260,14 +260,16 @@ std::size_t DaemonEndpoints::reply_identities() const {
   return secure() ? impl_->pairs.size() : 1;
 }
 
-bool DaemonEndpoints::status_matched(const ReplyRoute& route) {
+std::optional<ReplyWriters::Clock::time_point> DaemonEndpoints::status_matched(const ReplyRoute& route) {
   ReplyPair* p = pair_for(route);
-  return p && p->status_listener->peers.has(route.participant);
+  if (p == nullptr) return std::nullopt;
+  return p->status_listener->peers.matched_since(route.participant);
 }
 
-bool DaemonEndpoints::solution_matched(const ReplyRoute& route) {
+std::optional<ReplyWriters::Clock::time_point> DaemonEndpoints::solution_matched(const ReplyRoute& route) {
   ReplyPair* p = pair_for(route);
-  return p && p->solution_listener->peers.has(route.participant);
+  if (p == nullptr) return std::nullopt;
+  return p->solution_listener->peers.matched_since(route.participant);
 }
 
 bool DaemonEndpoints::write_status(const ReplyRoute& route, wire::PlanStatus& sample) {

@@ -66,8 +66,8 @@ class DaemonEndpoints : public ReplyWriters {
   bool secure() const { return !config_.security_dir.empty(); }
 
   // ReplyWriters (the outbox's thread).
-  bool status_matched(const ReplyRoute& route) override;
-  bool solution_matched(const ReplyRoute& route) override;
+  std::optional<Clock::time_point> status_matched(const ReplyRoute& route) override;
+  std::optional<Clock::time_point> solution_matched(const ReplyRoute& route) override;
   bool write_status(const ReplyRoute& route, wire::PlanStatus& sample) override;
   bool write_solution(const ReplyRoute& route, wire::PlanSolution& sample) override;
   // Secure mode: makes the answer writers of an identity whose readers appeared, so that they have

@@ -58,6 +58,7 @@ std::optional<ReplyRoute> PeerRegistry::route_of(const eprosima::fastrtps::rtps:
   r.requester = wire::participant_identity(writer.guidPrefix);
   if (!secure_) {
     r.identity = r.requester;
+    r.account = wire::process_account(writer.guidPrefix);
     return r;
   }
   std::lock_guard lock(mutex_);
@@ -67,6 +68,7 @@ std::optional<ReplyRoute> PeerRegistry::route_of(const eprosima::fastrtps::rtps:
     return std::nullopt;
   }
   r.identity = it->second;
+  r.account = r.identity;
   return r;
 }
 

@@ -10,8 +10,9 @@ namespace {
 bool is_terminal(wire::StatusKind s) { return s != wire::ACCEPTED && s != wire::EXECUTING; }
 }  // namespace
 
-ReplyOutbox::ReplyOutbox(ReplyWriters& writers, Options options, OnUnmatched on_unmatched)
-    : writers_(writers), options_(options), on_unmatched_(std::move(on_unmatched)), thread_([this] { loop(); }) {}
+ReplyOutbox::ReplyOutbox(ReplyWriters& writers, Options options, OnUnmatched on_unmatched, OnOverflow on_overflow)
+    : writers_(writers), options_(options), on_unmatched_(std::move(on_unmatched)), on_overflow_(std::move(on_overflow)),
+      thread_([this] { loop(); }) {}
 
 ReplyOutbox::~ReplyOutbox() { stop(); }
 
@@ -32,12 +33,14 @@ ReplyOutbox::Box* ReplyOutbox::box_locked(const ReplyRoute& route) {
   const Key key{route.identity, route.request_id};
   auto it = boxes_.find(key);
   if (it != boxes_.end()) return &it->second;
-  std::size_t& count = per_identity_[route.identity];
-  if (count >= options_.max_outboxes_per_identity) {
+  auto count = per_account_.find(route.account);
+  if (boxes_.size() >= options_.max_outboxes ||
+      (count != per_account_.end() && count->second >= options_.max_outboxes_per_account)) {
     ++answers_dropped_;
+    ++overflow_[overflow_.size() < 64 || overflow_.count(route.identity) ? route.identity : "<others>"];
     return nullptr;
   }
-  ++count;
+  ++per_account_[route.account];
   Box& box = boxes_[key];
   box.route = route;
   box.created = Clock::now();
@@ -64,9 +67,10 @@ void ReplyOutbox::solution(const ReplyRoute& route, wire::PlanSolution sample) {
     Box* box = box_locked(route);
     if (box == nullptr) return;
     if (box->pending_solutions >= options_.max_pending_solutions) {
-      // Superseded while waiting: the oldest waiting solution gives way to this better one.
+      // Superseded while waiting: the oldest waiting intermediate solution gives way to this better
+      // one. Solution 0 stays: for a vehicle the first path is the one that matters most.
       for (auto m = box->messages.begin(); m != box->messages.end(); ++m) {
-        if (std::holds_alternative<wire::PlanSolution>(*m)) {
+        if (const auto* s = std::get_if<wire::PlanSolution>(&*m); s != nullptr && s->sequence_number() != 0) {
           box->messages.erase(m);
           --box->pending_solutions;
           --queued_;
@@ -135,14 +139,9 @@ bool ReplyOutbox::take_solution_token_locked(const ReplyRoute& route, Clock::tim
   return true;
 }
 
-void ReplyOutbox::forget(const wire::GuidPrefix& participant) {
-  std::lock_guard lock(mutex_);
-  answered_.erase(participant);
-}
-
 bool ReplyOutbox::gate_open_locked(Box& b, bool is_status, Clock::time_point now, std::vector<ReplyRoute>& unmatched) {
-  const bool open = (is_status ? b.status_open : b.solution_open) &&
-                    (answered_.count(b.route.participant) > 0 || now - b.created >= options_.first_contact_settle);
+  const Clock::time_point since = is_status ? b.status_since : b.solution_since;
+  const bool open = since != Clock::time_point::max() && now - since >= options_.first_contact_settle;
   if (open || now - b.created < options_.match_timeout) return open;
   if (is_status && !b.unmatched_reported) {
     b.unmatched_reported = true;
@@ -171,21 +170,21 @@ void ReplyOutbox::loop() {
     for (auto& [key, b] : boxes_) {
       if (b.messages.empty()) continue;
       const bool is_status = std::holds_alternative<wire::PlanStatus>(b.messages.front());
-      if (!(is_status ? b.status_open : b.solution_open)) closed.emplace_back(key, is_status);
+      if ((is_status ? b.status_since : b.solution_since) == Clock::time_point::max()) closed.emplace_back(key, is_status);
     }
     if (!closed.empty()) {
       std::vector<std::pair<ReplyRoute, bool>> asks;
       for (const auto& [key, is_status] : closed) asks.emplace_back(boxes_.at(key).route, is_status);
       lock.unlock();
-      std::vector<bool> open(asks.size());
+      std::vector<std::optional<Clock::time_point>> since(asks.size());
       for (std::size_t i = 0; i < asks.size(); ++i) {
-        open[i] = asks[i].second ? writers_.status_matched(asks[i].first) : writers_.solution_matched(asks[i].first);
+        since[i] = asks[i].second ? writers_.status_matched(asks[i].first) : writers_.solution_matched(asks[i].first);
       }
       lock.lock();
       for (std::size_t i = 0; i < closed.size(); ++i) {
         auto it = boxes_.find(closed[i].first);
-        if (it == boxes_.end() || !open[i]) continue;
-        (closed[i].second ? it->second.status_open : it->second.solution_open) = true;
+        if (it == boxes_.end() || !since[i]) continue;
+        (closed[i].second ? it->second.status_since : it->second.solution_since) = *since[i];
       }
     }
     bool wrote = false, gated = false;
@@ -221,17 +220,13 @@ void ReplyOutbox::loop() {
       b.messages.pop_front();
       --queued_;
       const ReplyRoute route = b.route;
-      // Bounded by the participants live at once (forget() on leaving); a flood of short-lived
-      // participants only costs them the settle again.
-      if (answered_.size() >= 4096) answered_.clear();
-      answered_.insert(route.participant);
       auto next = std::next(it);
       if (is_status) {
         auto& status = std::get<wire::PlanStatus>(message);
         if (is_terminal(status.status())) {
           status.statistics().solutions_dropped(b.dropped);
           if (b.messages.empty()) {
-            if (--per_identity_[route.identity] == 0) per_identity_.erase(route.identity);
+            if (--per_account_[route.account] == 0) per_account_.erase(route.account);
             boxes_.erase(it);
           }
         }
@@ -252,9 +247,14 @@ void ReplyOutbox::loop() {
       wrote = true;
       it = next;
     }
-    if (!unmatched.empty()) {
+    std::map<std::string, uint64_t> overflow;
+    overflow.swap(overflow_);
+    if (!unmatched.empty() || (!overflow.empty() && on_overflow_)) {
       lock.unlock();
       for (const auto& route : unmatched) on_unmatched_(route);
+      if (on_overflow_) {
+        for (const auto& [identity, n] : overflow) on_overflow_(identity, n);
+      }
       lock.lock();
     }
     if (queued_ == 0) {

@@ -3,17 +3,23 @@
 // request, drained by one writer thread. So no DDS write ever happens on a DDS listener thread or
 // under a lock of the pool, and a peer that does not keep up slows nobody else:
 //  - statuses are never dropped; a request's answers leave in the order they were made;
-//  - a request keeps at most `max_pending_solutions` solutions waiting; a newer one replaces the
-//    oldest waiting (counted in the terminal status' solutions_dropped), never the last one;
+//  - a request keeps at most `max_pending_solutions` solutions waiting (back-pressure: its writer's
+//    pace, or a reader not matched yet); a newer one replaces the oldest waiting intermediate one
+//    (counted in the terminal status' solutions_dropped), never solution 0 and never the newest
+//    (the best so far): solution 0, the best and the terminal status always leave;
 //  - answers wait until the daemon's writers matched a reader of the requesting participant (a
 //    volatile writer delivers only to readers it matched before writing), at most `match_timeout`:
 //    then statuses are written anyway and the daemon is told (on_unmatched: it ends the request
 //    with a clear outcome), and waiting solutions are dropped;
-//  - the first answers to a participant also wait `first_contact_settle` after the request arrived:
-//    a writer matched on this side may not be known yet on the reader's, and a reader that learns
-//    of a writer after its first samples were sent loses them (Cyclone DDS 0.10 starts a new volatile
-//    reader at the writer's first heartbeat it processes). The settle lets the reader's first
-//    handshake with the writer finish; later requests of that participant do not wait;
+//  - answers to a participant also wait until `first_contact_settle` has passed since the writer
+//    matched its reader: a writer matched on this side may not be known yet on the reader's, and a
+//    reader that learns of a writer after its first samples were sent loses them (Cyclone DDS 0.10
+//    starts a new volatile reader at the writer's first heartbeat it processes). The settle lets
+//    the reader's first handshake with the writer finish. A client whose readers matched before it
+//    sent its request (bigha's client waits for that) gets solution 0 the moment it exists;
+//  - an account has at most `max_outboxes_per_account` requests with answers waiting, and the
+//    outbox `max_outboxes` in all (bounded memory: a box is about 1 kB); an answer beyond them is
+//    not queued, counted in answers_dropped and reported through on_overflow with its count;
 //  - solutions are paced per writer (a token bucket, wire::solution_pace): the keep-last answer
 //    writers then keep each solution long enough for every healthy reader to acknowledge it.
 #include <chrono>
@@ -22,8 +28,8 @@
 #include <deque>
 #include <functional>
 #include <map>
+#include <optional>
 #include <mutex>
-#include <set>
 #include <string>
 #include <thread>
 #include <variant>
@@ -38,10 +44,12 @@ namespace bigha::service {
 class ReplyWriters {
  public:
   virtual ~ReplyWriters() = default;
-  // Whether the writer of statuses (solutions) for route.identity matched a reader of route.participant.
-  // Never called with the outbox's lock held: it may make DDS entities.
-  virtual bool status_matched(const ReplyRoute& route) = 0;
-  virtual bool solution_matched(const ReplyRoute& route) = 0;
+  using Clock = std::chrono::steady_clock;
+  // Since when the writer of statuses (solutions) for route.identity has matched a reader of
+  // route.participant; nullopt while it has not. Never called with the outbox's lock held: it may
+  // make DDS entities.
+  virtual std::optional<Clock::time_point> status_matched(const ReplyRoute& route) = 0;
+  virtual std::optional<Clock::time_point> solution_matched(const ReplyRoute& route) = 0;
   // False when the sample could not be written (the outbox counts and logs it).
   virtual bool write_status(const ReplyRoute& route, wire::PlanStatus& sample) = 0;
   virtual bool write_solution(const ReplyRoute& route, wire::PlanSolution& sample) = 0;
@@ -54,16 +62,20 @@ class ReplyOutbox {
     std::chrono::milliseconds match_timeout{2000};
     std::chrono::milliseconds first_contact_settle{100};
     std::size_t max_pending_solutions = 4;
-    // Outboxes of one identity at once; beyond, its new answers are dropped (only a peer that sends
-    // far more requests than it reads answers gets there: accepted requests are a few per identity).
-    std::size_t max_outboxes_per_identity = 256;
+    // Requests with answers waiting, of one account (ReplyRoute::account) and in all. A burst of
+    // 4,096 requests (the request reader's depth) from one process fits; beyond, answers are
+    // dropped, counted and reported (only a peer that sends far more than it reads gets there).
+    std::size_t max_outboxes_per_account = 4096;
+    std::size_t max_outboxes = 16384;
     double solutions_per_s = 300;
     int solution_burst = 16;
     bool writer_per_identity = false;  // secure mode: one bucket per identity's writer, else one for all
   };
   using OnUnmatched = std::function<void(const ReplyRoute&)>;
+  // Answers to `identity`'s requests that were not queued since the last call (the outbox was full).
+  using OnOverflow = std::function<void(const std::string& identity, uint64_t answers)>;
 
-  ReplyOutbox(ReplyWriters& writers, Options options, OnUnmatched on_unmatched);
+  ReplyOutbox(ReplyWriters& writers, Options options, OnUnmatched on_unmatched, OnOverflow on_overflow = {});
   ~ReplyOutbox();
   ReplyOutbox(const ReplyOutbox&) = delete;
   ReplyOutbox& operator=(const ReplyOutbox&) = delete;
@@ -79,8 +91,6 @@ class ReplyOutbox {
   bool drain(std::chrono::milliseconds timeout);
   // Stops the writer thread; what is still queued is dropped. Idempotent.
   void stop();
-  // `participant` is gone: its next first contact settles again (and the table stays small).
-  void forget(const wire::GuidPrefix& participant);
 
   uint64_t solutions_dropped() const;
   uint64_t answers_dropped() const;  // statuses and solutions that could not be written or queued
@@ -94,7 +104,9 @@ class ReplyOutbox {
     std::size_t pending_solutions = 0;
     uint32_t dropped = 0;
     Clock::time_point created;
-    bool status_open = false, solution_open = false, unmatched_reported = false;
+    // Since when the writers matched the requester's readers (time_point::max(): not yet).
+    Clock::time_point status_since = Clock::time_point::max(), solution_since = Clock::time_point::max();
+    bool unmatched_reported = false;
   };
   using Key = std::pair<std::string, std::string>;  // (identity, request id)
 
@@ -107,13 +119,14 @@ class ReplyOutbox {
   ReplyWriters& writers_;
   const Options options_;
   const OnUnmatched on_unmatched_;
+  const OnOverflow on_overflow_;
 
   mutable std::mutex mutex_;
   std::condition_variable cv_;
   std::condition_variable drained_cv_;
   std::map<Key, Box> boxes_;
-  std::map<std::string, std::size_t> per_identity_;
-  std::set<wire::GuidPrefix> answered_;  // participants already written an answer: no settle for them
+  std::map<std::string, std::size_t> per_account_;
+  std::map<std::string, uint64_t> overflow_;  // answers not queued, by identity (64 at most, then "<others>")
   struct Bucket {
     double tokens = 0;
     Clock::time_point updated;

@@ -10,8 +10,12 @@ namespace bigha::service {
 struct ReplyRoute {
   std::string request_id;
   // Plain mode: the sending participant ("guid:..."); secure mode: its certificate subject
-  // ("subject:..."). Requests, fairness, rate limits and map ownership are keyed by it.
+  // ("subject:..."). Requests (their ids, cancels, replaces) and map ownership are keyed by it.
   std::string identity;
+  // Whose limits the request counts against: plain mode the sending process (wire::process_account,
+  // "process:..."), secure mode the subject (= identity). Rate limits, queue and slot shares and
+  // the scheduler's round robin count accounts, so more participants buy a process nothing.
+  std::string account;
   std::string requester;          // the sending participant ("guid:..."), written into every answer
   wire::GuidPrefix participant;   // the same, as DDS names it: answers wait until its readers matched
 };

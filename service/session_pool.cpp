@@ -98,7 +98,8 @@ bool SessionPool::submit(PoolJob job) {
   session->job = std::move(job);
   const ReplyRoute& route = session->job.route;
   const std::string& id = route.request_id;
-  const std::string& client = route.identity;
+  const std::string& client = route.identity;   // owns the request id
+  const std::string& account = route.account;  // whose queue share it takes
   std::shared_ptr<Session> replaced;
   std::string accepted_note;
   {
@@ -130,12 +131,12 @@ bool SessionPool::submit(PoolJob job) {
                  " requests are queued; retry later or raise slots / queue_bound in the daemon's configuration");
       return true;
     }
-    if (!replaced && queued_of_client_locked(client) >= max_queued_per_client_) {
+    if (!replaced && queued_of_account_locked(account) >= max_queued_per_client_) {
       lock.unlock();
       reject(route, wire::OVER_CAPACITY,
-             "'" + client + "' already has " + std::to_string(max_queued_per_client_) +
-                 " requests waiting for a slot (limits.max_queued_per_client); send `replaces` to supersede one, "
-                 "or wait for them");
+             "'" + account + "' already has " + std::to_string(max_queued_per_client_) +
+                 " requests waiting for a slot (limits.max_queued_per_client, counted per process in plain mode, per "
+                 "subject in secure mode); send `replaces` to supersede one, or wait for them");
       return true;
     }
     ++requests_total_;
@@ -190,8 +191,8 @@ bool SessionPool::cancel_session(const std::shared_ptr<Session>& session, const 
         break;
       }
     }
-    const std::string& client = session->job.route.identity;
-    if (!running_by_client_.count(client) && queued_of_client_locked(client) == 0) last_start_of_client_.erase(client);
+    const std::string& account = session->job.route.account;
+    if (!running_by_account_.count(account) && queued_of_account_locked(account) == 0) last_start_of_account_.erase(account);
   }
   // CANCELED first, then stop: a search that sees the stop flag ends at once, and its own terminal
   // status (ABORTED "stopped", or SUCCEEDED with what it found) must not overtake the cancel's.
@@ -268,23 +269,23 @@ PoolStats SessionPool::stats() const {
   return s;
 }
 
-uint32_t SessionPool::queued_of_client_locked(const std::string& identity) const {
+uint32_t SessionPool::queued_of_account_locked(const std::string& account) const {
   uint32_t n = 0;
-  for (const auto& q : queue_) n += q->job.route.identity == identity ? 1 : 0;
+  for (const auto& q : queue_) n += q->job.route.account == account ? 1 : 0;
   return n;
 }
 
 std::shared_ptr<SessionPool::Session> SessionPool::take_next_locked() {
-  // Fewest running jobs first, then the client served least recently (never: 0), then queue order;
-  // clients already at max_running_per_client wait.
+  // Fewest running jobs first, then the account served least recently (never: 0), then queue order;
+  // accounts already at max_running_per_client wait. Round robin across accounts, not participants.
   auto best = queue_.end();
   std::pair<uint32_t, uint64_t> best_key{UINT32_MAX, UINT64_MAX};
   for (auto q = queue_.begin(); q != queue_.end(); ++q) {
-    const std::string& client = (*q)->job.route.identity;
-    auto r = running_by_client_.find(client);
-    auto l = last_start_of_client_.find(client);
-    const std::pair<uint32_t, uint64_t> key{r == running_by_client_.end() ? 0 : r->second,
-                                            l == last_start_of_client_.end() ? 0 : l->second};
+    const std::string& account = (*q)->job.route.account;
+    auto r = running_by_account_.find(account);
+    auto l = last_start_of_account_.find(account);
+    const std::pair<uint32_t, uint64_t> key{r == running_by_account_.end() ? 0 : r->second,
+                                            l == last_start_of_account_.end() ? 0 : l->second};
     if (key.first < max_running_per_client_ && key < best_key) {
       best = q;
       best_key = key;
@@ -293,7 +294,7 @@ std::shared_ptr<SessionPool::Session> SessionPool::take_next_locked() {
   if (best == queue_.end()) return nullptr;
   std::shared_ptr<Session> session = *best;
   queue_.erase(best);
-  last_start_of_client_[session->job.route.identity] = ++starts_;
+  last_start_of_account_[session->job.route.account] = ++starts_;
   return session;
 }
 
@@ -303,21 +304,21 @@ void SessionPool::worker_loop() {
     std::shared_ptr<Session> session;
     cv_.wait(lock, [&] { return stopping_ || (!queue_.empty() && (session = take_next_locked()) != nullptr); });
     if (stopping_) return;  // checked first in the predicate: nothing was taken
-    const std::string client = session->job.route.identity;
+    const std::string account = session->job.route.account;
     ++running_;
-    ++running_by_client_[client];
+    ++running_by_account_[account];
     lock.unlock();
     run(session);
     lock.lock();
     --running_;
-    if (auto r = running_by_client_.find(client); r != running_by_client_.end() && --r->second == 0) {
-      running_by_client_.erase(r);
-      // A client with nothing running or queued needs no history: the tables stay as small as the queue.
-      if (queued_of_client_locked(client) == 0) last_start_of_client_.erase(client);
+    if (auto r = running_by_account_.find(account); r != running_by_account_.end() && --r->second == 0) {
+      running_by_account_.erase(r);
+      // An account with nothing running or queued needs no history: the tables stay as small as the queue.
+      if (queued_of_account_locked(account) == 0) last_start_of_account_.erase(account);
     }
-    // This client's waiting jobs may have become eligible for another worker.
+    // This account's waiting jobs may have become eligible for another worker.
     if (!queue_.empty()) cv_.notify_all();
-    auto it = active_.find({client, session->job.route.request_id});
+    auto it = active_.find({session->job.route.identity, session->job.route.request_id});
     if (it != active_.end() && it->second == session) active_.erase(it);
   }
 }

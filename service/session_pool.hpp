@@ -72,13 +72,15 @@ struct PoolStats {
 };
 
 // Requests belong to identities (reply_route.hpp): request ids are unique per identity, and only
-// the same identity cancels or replaces its requests. Scheduling: a free slot takes the queued job
-// whose identity runs the fewest jobs at that moment; among those, the identity whose last job
-// started longest ago (or never), then the oldest job of that identity (a replacement takes its
-// predecessor's place at the head). Identities are served in turn, so one that floods the queue
-// waits behind every other identity's next job; with `max_queued_per_client` it cannot fill the
-// queue either, and with `max_running_per_client` below the number of slots it cannot hold every
-// slot: another identity's request always finds one free.
+// the same identity cancels or replaces its requests. Limits and scheduling count accounts (a
+// process in plain mode, a subject in secure mode: ReplyRoute::account), so a process that opens
+// more participants gets no more. A free slot takes the queued job whose account runs the fewest
+// jobs at that moment; among those, the account whose last job started longest ago (or never),
+// then the oldest job of that account (a replacement takes its predecessor's place at the head).
+// Accounts are served in turn, so one that floods the queue waits behind every other account's next
+// job; with `max_queued_per_client` it cannot fill the queue either, and with
+// `max_running_per_client` below the number of slots it cannot hold every slot: another account's
+// request always finds one free.
 class SessionPool {
  public:
   SessionPool(uint32_t slots, uint32_t queue_bound, SessionSink& sink, PlanFunction plan_function = {},
@@ -88,7 +90,7 @@ class SessionPool {
   SessionPool& operator=(const SessionPool&) = delete;
 
   // Publishes ACCEPTED and runs or queues the job, or publishes REJECTED (OVER_CAPACITY when the
-  // slots and the queue are full or the identity already has max_queued_per_client jobs waiting).
+  // slots and the queue are full or the account already has max_queued_per_client jobs waiting).
   // A job whose identity already has an active request of that id is ignored (counted in
   // PoolStats::duplicates): answering it would give that request a second terminal status. A job
   // that replaces a request of the same identity cancels it (CANCELED) and takes its place ahead of
@@ -127,7 +129,7 @@ class SessionPool {
   // Under mutex_: removes and returns the job the next free slot runs (see the class comment), or
   // null when every queued job's client already runs max_running_per_client jobs.
   std::shared_ptr<Session> take_next_locked();
-  uint32_t queued_of_client_locked(const std::string& identity) const;
+  uint32_t queued_of_account_locked(const std::string& account) const;
   bool cancel_session(const std::shared_ptr<Session>& session, const std::string& message);
   using Key = std::pair<std::string, std::string>;  // (identity, request id)
 
@@ -144,8 +146,8 @@ class SessionPool {
   std::deque<std::shared_ptr<Session>> queue_;
   std::map<Key, std::shared_ptr<Session>> active_;  // queued or running
   uint32_t running_ = 0;
-  std::map<std::string, uint32_t> running_by_client_;  // identities with at least one running job
-  std::map<std::string, uint64_t> last_start_of_client_;  // identities with a running or queued job: when one last started
+  std::map<std::string, uint32_t> running_by_account_;  // accounts with at least one running job
+  std::map<std::string, uint64_t> last_start_of_account_;  // accounts with a running or queued job: when one last started
   uint64_t starts_ = 0;
   uint64_t requests_total_ = 0;
   uint64_t duplicates_ = 0;

@@ -8,8 +8,12 @@ target_include_directories(bigha_fault_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR
 target_link_libraries(bigha_fault_support PUBLIC bigha_client bigha_core)
 bigha_warnings(bigha_fault_support)
 add_library(bigha_itest_support STATIC daemon_process.cpp itest_main.cpp)
+# main() in an object of its own: a program with its own main (bigha_flood_process) links the rest.
+set_source_files_properties(itest_main.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 target_link_libraries(bigha_itest_support PUBLIC bigha_client bigha_core bigha_fault_support bigha_child_daemon GTest::gtest)
+# bigha_flood_process (tests/security) links this library: tests that start it depend on it themselves.
 target_compile_definitions(bigha_itest_support PRIVATE BIGHA_BIGHAD_PATH="$<TARGET_FILE:bighad>"
+                                                       BIGHA_FLOOD_PROCESS_PATH="$<TARGET_FILE:bigha_flood_process>"
                                                        BIGHA_DATA_DIR="${BIGHA_DATA_DIR}")
 add_dependencies(bigha_itest_support bighad)
 bigha_warnings(bigha_itest_support)
@@ -49,6 +53,7 @@ bigha_integration_test(pool)             # domain 106
 # 107-109: test_security; fairness (issue 7) gets 110.
 set(BIGHA_ITEST_NEXT_DOMAIN 110)
 bigha_integration_test(fairness)         # domain 110
+add_dependencies(bigha_itest_fairness bigha_flood_process)
 bigha_integration_test(immediate_replies)  # domain 111
 bigha_integration_test(parity)           # domain 112: offline/daemon parity (issue 14)
 bigha_integration_test(debug_trees)      # domain 113: search trees in daemon mode (issue 14)

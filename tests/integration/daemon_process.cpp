@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <sstream>
+#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -29,17 +30,25 @@ void clean_shared_memory() {
   }
 }
 
-std::string test_config(const std::string& name, int slots, int queue_bound, bool berlin, const std::string& pool) {
+std::string test_config(const std::string& name, int slots, int queue_bound, bool berlin, const std::string& pool,
+                        const std::string& limits) {
   std::ostringstream c;
   c << "name: \"" << name << "\"\npool: \"" << pool << "\"\nslots: " << slots << "\nqueue_bound: " << queue_bound << "\n"
     << "limits { max_map_cells: 4194304 max_maps: 8 max_path_states: 20000 max_expansions: 5000000 "
-       "max_deadline_ms: 60000 max_id_length: 48 }\n"
+       "max_deadline_ms: 60000 max_id_length: 48 "
+    << limits << " }\n"
     << "builtin_maps { id: \"city\" generated: \"city\" resolution_m: 0.1 seed: 7 }\n";
   if (berlin) {
     c << "builtin_maps { id: \"berlin\" path: \"" << BIGHA_DATA_DIR << "/maps/street/Berlin_0_1024.map\" resolution_m: 0.1 }\n";
   }
   c << "status_period_s: 0.5\nlog_level: \"debug\"\n";
   return c.str();
+}
+
+std::string one_process_many_clients_limits(int slots, int queue_bound) {
+  // Queued counts the jobs no worker has picked up yet, as the capacity check does (slots first).
+  return "max_requests_per_s_per_client: 100000 max_request_burst_per_client: 100000 max_queued_per_client: " +
+         std::to_string(slots + queue_bound) + " max_running_per_client: " + std::to_string(slots);
 }
 
 namespace {
@@ -65,6 +74,27 @@ DaemonProcess::~DaemonProcess() {
   terminate();
   if (::testing::Test::HasFailure()) std::fprintf(stderr, "---- bighad log ----\n%s---- end of log ----\n", log().c_str());
   child_.remove_files();
+}
+
+FloodProcess::FloodProcess(const std::vector<std::string>& args)
+    : child_(BIGHA_FLOOD_PROCESS_PATH, "", test_domain_id(), "bigha_flood", args) {}
+
+FloodProcess::~FloodProcess() {
+  child_.terminate(std::chrono::seconds(10));
+  if (::testing::Test::HasFailure()) std::fprintf(stderr, "---- flood process log ----\n%s---- end of log ----\n", log().c_str());
+  child_.remove_files();
+}
+
+std::string FloodProcess::wait_line(const std::string& prefix, std::chrono::milliseconds timeout) {
+  const auto until = std::chrono::steady_clock::now() + timeout;
+  while (true) {
+    std::istringstream lines(child_.log());
+    for (std::string line; std::getline(lines, line);) {
+      if (line.rfind(prefix, 0) == 0) return line;
+    }
+    if (std::chrono::steady_clock::now() > until || !child_.alive()) return "";
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
 }
 
 ClientOptions test_client_options(const std::string& daemon, const std::string& pool) {

@@ -19,9 +19,15 @@ int test_domain_id();
 void clean_shared_memory();
 
 // A daemon configuration (protobuf text) with the given name, slots and queue bound and the maps
-// "city" (generated, seed 7) and, if berlin is set, "berlin" (the shipped Berlin_0_1024 street map).
+// "city" (generated, seed 7) and, if berlin is set, "berlin" (the shipped Berlin_0_1024 street map);
+// `limits` is added inside limits { }.
 std::string test_config(const std::string& name, int slots, int queue_bound, bool berlin = false,
-                        const std::string& pool = "default");
+                        const std::string& pool = "default", const std::string& limits = "");
+
+// Limits for tests whose clients, all in the test's one process, stand for separate processes: the
+// per-process limits (rate, queue and slot shares) as wide as the daemon's capacity, so that the
+// capacity, not one process's share of it, decides.
+std::string one_process_many_clients_limits(int slots, int queue_bound);
 
 class DaemonProcess {
  public:
@@ -42,6 +48,29 @@ class DaemonProcess {
   void kill_hard() { child_.kill_hard(); }
   bool running() const { return child_.pid() > 0; }
   pid_t pid() const { return child_.pid(); }
+  std::string log() const { return child_.log(); }
+
+ private:
+  support::ChildDaemon child_;
+};
+
+// A flooding peer in a process of its own (tests/security/flood_process.cpp, whose header lists the
+// modes): limits count processes, so a flood that must not share the test's own limits runs there.
+// Its output is its log; it gets SIGTERM when the test ends, however it ends.
+class FloodProcess {
+ public:
+  explicit FloodProcess(const std::vector<std::string>& args);
+  ~FloodProcess();  // prints its log if the test failed
+  FloodProcess(const FloodProcess&) = delete;
+  FloodProcess& operator=(const FloodProcess&) = delete;
+
+  // The first line of its log that starts with `prefix`; "" when none came within `timeout`
+  // (or the process ended without one).
+  std::string wait_line(const std::string& prefix, std::chrono::milliseconds timeout);
+  // SIGTERM, then waits up to `timeout`; the exit code (-1 when it had to be killed).
+  int stop(std::chrono::milliseconds timeout = std::chrono::seconds(60)) { return child_.terminate(timeout); }
+  // Waits for it to end by itself; the exit code, or -1 when it still runs after `timeout`.
+  int wait_exit(std::chrono::milliseconds timeout) { return child_.wait_exit(timeout); }
   std::string log() const { return child_.log(); }
 
  private:

@@ -23,7 +23,8 @@ PlanRequest slow_request() { return unreachable_request("walled", 30000); }
 class CancelReplace : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    daemon_ = new DaemonProcess(test_config("cancel", 2, 4));
+    // Two clients of this one process stand for two processes: its limits as wide as the capacity.
+    daemon_ = new DaemonProcess(test_config("cancel", 2, 4, false, "default", one_process_many_clients_limits(2, 4)));
     client_ = new Client(test_client_options());
     ASSERT_TRUE(wait_for_daemon(*client_, "cancel", 30));
     client_->publish_map("walled", walled_city_map(), 1);

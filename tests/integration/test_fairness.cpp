@@ -1,4 +1,4 @@
-// Fairness under a flooding client (issue 7): one client sends plan requests as fast as it can while
+// Fairness under a flooding client (issues 7, 28): a client in another process sends plan requests as fast as it can while
 // another replans at 10 Hz. The per-client rate limit and queue limit refuse most of the flood at
 // the boundary (REJECTED, OVER_CAPACITY, naming the limit), the scheduler gives a free slot to the
 // client running the fewest plans, and the normal client keeps its latency: none of its requests is
@@ -69,51 +69,27 @@ TEST(Fairness, FloodingClientDoesNotStarveANormalOne) {
   const Latencies alone = replan_at_10_hz(normal, kRequests);
   ASSERT_EQ(alone.not_succeeded, 0) << alone.last_problem;
 
-  ClientOptions flood_options = test_client_options();
-  flood_options.client_id = "flood";
-  Client flooder(flood_options);
-  ASSERT_TRUE(wait_for_daemon(flooder, "fair", 30));
-  std::atomic<bool> flooding{true};
-  std::atomic<int> sent{0};
-  std::vector<PlanHandle> flood_handles;
-  std::thread flood([&] {
-    PlanRequest heavy = city_request();
-    heavy.options.max_expansions_per_direction = 30000;
-    while (flooding.load()) {  // about 1,000 requests per second, far above the 50/s limit
-      flood_handles.push_back(flooder.plan(heavy));
-      ++sent;
-      std::this_thread::sleep_for(std::chrono::milliseconds(1));
-    }
-  });
+  // The flooder is another process (limits count processes): tests/security/flood_process.cpp, `client`.
+  FloodProcess flood({"client", "fair"});
+  ASSERT_NE(flood.wait_line("FLOODING", std::chrono::seconds(60)), "") << "the flooder never found the daemon";
   std::this_thread::sleep_for(std::chrono::milliseconds(500));  // the flood is in full swing
   const Latencies flooded = replan_at_10_hz(normal, kRequests);
-  flooding.store(false);
-  flood.join();
-
-  int refused = 0, rate_named = 0, other = 0, hung = 0;
-  for (auto& h : flood_handles) {
-    const PlanOutcome* o = h.wait_for(std::chrono::seconds(30));
-    if (o == nullptr) {
-      ++hung;
-      continue;
-    }
-    const StatusUpdate& f = o->final_status;
-    if (f.status == RequestStatus::kRejected && f.code == ErrorCode::kOverCapacity) {
-      ++refused;
-      if (f.message.find("limits.max_requests_per_s_per_client") != std::string::npos) ++rate_named;
-    } else if (f.status == RequestStatus::kTimedOut) {
-      ++other;
-    }
-  }
+  ASSERT_EQ(flood.stop(std::chrono::seconds(90)), 0);
+  int sent = 0, refused = 0, rate_named = 0, other = 0, hung = 0;
+  const std::string counts = flood.wait_line("FLOOD ", std::chrono::seconds(1));
+  ASSERT_EQ(std::sscanf(counts.c_str(), "FLOOD sent=%d refused=%d rate_named=%d timed_out=%d hung=%d", &sent, &refused,
+                        &rate_named, &other, &hung),
+            5)
+      << flood.log();
   std::printf("FAIRNESS normal client, latency request -> terminal: alone p50 %.1f ms p90 %.1f ms; with a flood of "
-              "%d requests (%d REJECTED OVER_CAPACITY, %d of them by the rate limit): p50 %.1f ms p90 %.1f ms, "
-              "%d of %d not served\n",
-              alone.percentile(0.5), alone.percentile(0.9), sent.load(), refused, rate_named, flooded.percentile(0.5),
+              "%d requests from another process (%d REJECTED OVER_CAPACITY, %d of them by the rate limit): p50 %.1f ms "
+              "p90 %.1f ms, %d of %d not served\n",
+              alone.percentile(0.5), alone.percentile(0.9), sent, refused, rate_named, flooded.percentile(0.5),
               flooded.percentile(0.9), flooded.not_succeeded, kRequests);
   EXPECT_EQ(hung, 0);
   EXPECT_EQ(other, 0);
   EXPECT_EQ(flooded.not_succeeded, 0) << "the normal client was refused: " << flooded.last_problem;
-  EXPECT_GT(refused, sent.load() / 2) << "most of the flood is refused";
+  EXPECT_GT(refused, sent / 2) << "most of the flood is refused";
   EXPECT_GT(rate_named, 0) << "the rate limit names itself";
   // The flood may take the slots between the normal client's requests, so a normal request can wait
   // for one flood plan to end and shares the two cores with it and with the daemon's refusals of the

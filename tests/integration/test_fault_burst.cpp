@@ -13,7 +13,8 @@ using namespace bigha::itest;
 using Clock = std::chrono::steady_clock;
 
 TEST(FaultBurst, ThousandRequestsInOneSecond) {
-  DaemonProcess daemon(test_config("burst", 2, 8));
+  // The ten senders below share this process's limits: as wide as the daemon's capacity.
+  DaemonProcess daemon(test_config("burst", 2, 8, false, "default", one_process_many_clients_limits(2, 8)));
   Client client(test_client_options());
   ASSERT_TRUE(wait_for_daemon(client, "burst", 30));
   client.publish_map("walled", walled_city_map(), 1);
@@ -26,8 +27,7 @@ TEST(FaultBurst, ThousandRequestsInOneSecond) {
   const PlanOutcome& before = client.plan(quick).wait();
   const double before_ms = std::chrono::duration<double, std::milli>(Clock::now() - b0).count();
   ASSERT_EQ(before.final_status.status, RequestStatus::kSucceeded) << before.final_status.message;
-  // Ten clients send 100 each: the daemon's capacity (2 slots, a queue of 8), not only its
-  // per-client rate limit, decides who is refused.
+  // Ten clients send 100 each: the daemon's capacity (2 slots, a queue of 8) decides who is refused.
   std::vector<std::unique_ptr<Client>> senders;
   for (int k = 0; k < 10; ++k) {
     senders.push_back(std::make_unique<Client>(test_client_options()));

@@ -16,8 +16,9 @@ using namespace bigha::itest;
 using Clock = std::chrono::steady_clock;
 
 TEST(FaultSigterm, EveryRequestEndsWithinOneSecondBeforeExit) {
-  DaemonProcess daemon(test_config("terminated", 2, 8));
-  // Five clients with two requests each: the daemon's per-client limits keep one client to one slot.
+  // Five clients with two requests each, all in this process: its limits as wide as the daemon's
+  // capacity, so that 2 run and 8 wait.
+  DaemonProcess daemon(test_config("terminated", 2, 8, false, "default", one_process_many_clients_limits(2, 8)));
   Client client(test_client_options());
   ASSERT_TRUE(wait_for_daemon(client, "terminated", 30));
   std::vector<std::unique_ptr<Client>> senders;

@@ -1,5 +1,5 @@
 # Hostile peers (issue 12): one test per attack class, each a real bighad against raw DDS
-# participants that write whatever bytes they like, each on a DDS domain of its own (120-129; the
+# participants that write whatever bytes they like, each on a DDS domain of its own (120-130; the
 # integration tests use 101-110 and 181-185, the soak 190-192). Each asserts that the daemon keeps
 # serving, that the victim's request ends exactly once with its own outcome, and that the attacker
 # gets a refusal it can see. A few seconds each.
@@ -23,9 +23,17 @@ bigha_test_pch_donor(bigha_test_pch_security [["hostile_peer.hpp"]] [["security_
 target_link_libraries(bigha_test_pch_security PRIVATE bigha_hostile_peer bigha_fault_support)
 target_compile_options(bigha_test_pch_security PRIVATE -Wno-restrict)
 
+# A flood from a process of its own (limits count processes: wire::process_account).
+add_executable(bigha_flood_process flood_process.cpp)
+target_link_libraries(bigha_flood_process PRIVATE bigha_hostile_peer)
+bigha_test_pch_reuse(bigha_flood_process bigha_test_pch_security)
+bigha_warnings(bigha_flood_process)
+target_compile_options(bigha_flood_process PRIVATE -Wno-restrict)
+
 function(bigha_security_test name domain)
   add_executable(bigha_security_${name} test_${name}.cpp)
   target_link_libraries(bigha_security_${name} PRIVATE bigha_hostile_peer bigha_fault_support)
+  add_dependencies(bigha_security_${name} bigha_flood_process)
   bigha_test_pch_reuse(bigha_security_${name} bigha_test_pch_security)
   bigha_warnings(bigha_security_${name})
   # GCC 12 at -O3 reports -Wrestrict on short std::string assignments that cannot overlap (GCC bug 105329).
@@ -49,5 +57,6 @@ bigha_security_test(stalled_reader 126 RUN_SERIAL TRUE)  # a latency comparison:
 # flood took 40 s and the victim timed out (measured under ctest -j2), so they run alone too.
 bigha_security_test(id_flood 127 RUN_SERIAL TRUE)
 bigha_security_test(large_maps 128 RUN_SERIAL TRUE)
+bigha_security_test(many_participants 130)
 # Secure mode: the test PKI of tests/integration (scripts/make_security_ca.sh, in the build tree).
 bigha_security_test(secure_isolation 129 FIXTURES_REQUIRED bigha_security_ca)

@@ -316,6 +316,8 @@ void HostilePeer::stall(const std::string& topic) {
 
 std::string HostilePeer::identity() const { return wire::participant_identity(impl_->participant->guid().guidPrefix); }
 
+std::string HostilePeer::account() const { return wire::process_account(impl_->participant->guid().guidPrefix); }
+
 SeenRequest decode_request(const std::vector<uint8_t>& payload, const HostilePeer::Info& info) {
   SeenRequest r;
   r.participant = wire::participant_of(info.publication_handle);

@@ -91,6 +91,8 @@ class HostilePeer {
 
   // "guid:..." of this participant: how a plain-mode daemon names it.
   std::string identity() const;
+  // "process:..." of its process: whose limits a plain-mode daemon counts its requests against.
+  std::string account() const;
 
  private:
   struct Impl;

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cstdio>
+#include <memory>
 #include <thread>
 
 #include "bigha/wire/topics.hpp"
@@ -21,40 +22,18 @@ namespace {
 
 constexpr int kBudgetMb = 768;
 
-// 3 hostile peers send 2000 distinct-id requests, 2000 cancels and 200 daemon names each, while the
-// victim plans 3 times through the flood.
+// 3 hostile peers, each in a process of its own (limits count processes: the victim's are its
+// own), send 2000 distinct-id requests, 2000 cancels and 200 daemon names each, while the victim
+// plans 3 times through the flood (tests/security/flood_process.cpp, mode `ids`).
 void flood_while_victim_plans(Client& victim) {
-  std::vector<std::thread> floods;
+  std::vector<std::unique_ptr<itest::FloodProcess>> floods;
   for (int p = 0; p < 3; ++p) {
-    floods.emplace_back([&, p] {
-      HostilePeer attacker(itest::test_domain_id(), "flood-" + std::to_string(p));
-      attacker.wait_matched(wire::kPlanRequestTopic, 1, std::chrono::seconds(10));
-      attacker.wait_matched(wire::kDaemonStatusTopic, 1, std::chrono::seconds(10));
-      for (int i = 0; i < 2000; ++i) {
-        RawRequest r;
-        r.request_id = std::to_string(p) + "-" + std::to_string(i) + std::string(50, 'i');  // 64 characters at most
-        r.request_id.resize(std::min<std::size_t>(r.request_id.size(), 64));
-        r.target_daemon = "flood";
-        r.start = r.goal = {1, 1, 0};
-        if (i % 2) r.model = std::string(600, 'x');  // refused by its bound
-        attacker.send(wire::kPlanRequestTopic, r.encode());
-        CdrBuilder cancel;
-        // Unknown ids of 62-65 characters: 'c', the index, 60 'c's; from i = 1000 on they exceed
-        // BIGHA_MAX_ID_LENGTH (64) and the guard refuses them, counted in samples_refused. (Built in
-        // place: GCC 12 at -O3 reports a false -Wstringop-overflow on `"c" + std::string`, bug 105651.)
-        std::string cancel_id = std::to_string(i);
-        cancel_id.insert(cancel_id.begin(), 'c');
-        cancel_id.append(60, 'c');
-        cancel.string(cancel_id);
-        attacker.send(wire::kPlanCancelTopic, cancel.bytes());
-        if (i % 10 == 0) attacker.send(wire::kDaemonStatusTopic, raw_daemon_status("name-" + std::to_string(p) + "-" + std::to_string(i)));
-      }
-      std::this_thread::sleep_for(std::chrono::seconds(2));  // delivered before the peer leaves
-    });
+    floods.push_back(std::make_unique<itest::FloodProcess>(std::vector<std::string>{"ids", std::to_string(p), "flood"}));
   }
+  for (auto& f : floods) ASSERT_NE(f->wait_line("FLOODING", std::chrono::seconds(60)), "") << f->log();
   // The victim plans through the flood.
   for (int i = 0; i < 3; ++i) expect_served_once(victim.plan(quick_request()).wait());
-  for (auto& t : floods) t.join();
+  for (auto& f : floods) EXPECT_EQ(f->wait_exit(std::chrono::seconds(120)), 0) << f->log();
   std::this_thread::sleep_for(std::chrono::seconds(3));  // the flood's answers time out of the outbox
 }
 

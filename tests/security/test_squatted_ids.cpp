@@ -4,7 +4,7 @@
 // statuses); client ids were guessable, and fairness was keyed on them, so one writer rotating ids
 // filled both slots and the queue. Now ids are per identity, bigha's client draws them from 128
 // random bits, a duplicate of an active id is ignored (and reported to its sender), and fairness and
-// the rate limit follow the sending participant whatever ids it writes.
+// the rate limit follow the sending process (issue 28) whatever ids it writes.
 #include <gtest/gtest.h>
 
 #include <set>
@@ -35,13 +35,15 @@ TEST(HostileIds, SquattedReusedAndRotatedIdsHarmNobodyElse) {
   }
   EXPECT_EQ(ids.size(), 3u);
 
-  // Squatting: the attacker takes the id the victim will use (even one a user chose) first.
+  // Squatting: the attacker takes the id the victim will use (even one a user chose) first. (The
+  // attacker shares this process's account with the victim, so the victim's request waits for the
+  // squat's one slot of the account: a short squat, still running when its reuse arrives.)
   RawRequest squat;
   squat.request_id = "alice-0";
   squat.target_daemon = "ids";
   squat.start = itest::city_request().problem.start;
   squat.goal = itest::city_request().problem.goal;
-  squat.max_expansions_per_direction = 200000;
+  squat.max_expansions_per_direction = 20000;
   attacker.send(wire::kPlanRequestTopic, squat.encode());
   // Reuse: the same id again while it runs, from the same (attacking) identity.
   attacker.send(wire::kPlanRequestTopic, squat.encode());
@@ -49,20 +51,20 @@ TEST(HostileIds, SquattedReusedAndRotatedIdsHarmNobodyElse) {
   mine.request_id = "alice-0";
   expect_served_once(victim.plan(mine).wait());
 
-  // Rotating ids: 200 requests with fresh ids at once. The rate limit (50/s, burst 25) and the
-  // per-identity queue limit hold them, whatever the ids; the victim still gets a slot.
-  for (int i = 0; i < 200; ++i) {
-    RawRequest r = squat;
-    r.request_id = "rotate-" + std::to_string(i);
-    attacker.send(wire::kPlanRequestTopic, r.encode());
-  }
+  // Rotating ids: 200 requests with fresh ids at once from one writer of another process. The rate
+  // limit (50/s, burst 25) and the queue limit of its process hold them, whatever the ids; the
+  // victim still gets a slot.
+  itest::FloodProcess rotator({"participants", "ids", "1", "200"});
+  const std::string account = rotator.wait_line("ACCOUNT ", std::chrono::seconds(60)).substr(8);
+  ASSERT_NE(rotator.wait_line("FLOODED", std::chrono::seconds(60)), "") << rotator.log();
   expect_served_once(victim.plan(quick_request()).wait());
 
   const DaemonInfo seen = fresh_status(victim, "ids");
   EXPECT_TRUE(lists_refusal(seen, "request 'alice-0' ignored: you already have an active request of this id", attacker.identity()));
   const std::string log = daemon.log();
-  EXPECT_NE(log.find(attacker.identity() + ": "), std::string::npos);
+  EXPECT_NE(log.find(account + ": "), std::string::npos) << account;
   EXPECT_NE(log.find("REJECTED (OVER_CAPACITY) by limits.max_requests_per_s_per_client"), std::string::npos)
-      << "the rotating writer is rate limited as one identity";
+      << "the rotating writer is rate limited as one process";
+  EXPECT_EQ(rotator.stop(), 0);
   EXPECT_EQ(daemon.terminate(), 0);
 }

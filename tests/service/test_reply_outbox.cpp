@@ -7,7 +7,9 @@
 #include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <map>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -21,17 +23,25 @@ using Clock = std::chrono::steady_clock;
 
 class RecordingWriters : public ReplyWriters {
  public:
-  std::atomic<bool> matched{true};
-  bool status_matched(const ReplyRoute&) override { return matched; }
-  bool solution_matched(const ReplyRoute&) override { return matched; }
+  // Participant p's readers matched at `since` (default: an hour ago), or not at all.
+  void match(uint8_t participant, Clock::time_point since) {
+    std::lock_guard lock(mutex_);
+    since_[participant] = since;
+  }
+  void unmatch(uint8_t participant) {
+    std::lock_guard lock(mutex_);
+    since_[participant] = std::nullopt;
+  }
+  std::optional<Clock::time_point> status_matched(const ReplyRoute& r) override { return since(r); }
+  std::optional<Clock::time_point> solution_matched(const ReplyRoute& r) override { return since(r); }
   bool write_status(const ReplyRoute& route, wire::PlanStatus& s) override {
     std::lock_guard lock(mutex_);
     written_.push_back({route.request_id, s.status(), Clock::now()});
     return true;
   }
-  bool write_solution(const ReplyRoute& route, wire::PlanSolution&) override {
+  bool write_solution(const ReplyRoute& route, wire::PlanSolution& s) override {
     std::lock_guard lock(mutex_);
-    written_.push_back({route.request_id, wire::EXECUTING, Clock::now(), true});
+    written_.push_back({route.request_id, wire::EXECUTING, Clock::now(), true, s.sequence_number()});
     return true;
   }
   struct Written {
@@ -39,6 +49,7 @@ class RecordingWriters : public ReplyWriters {
     wire::StatusKind status;
     Clock::time_point at;
     bool solution = false;
+    uint32_t sequence_number = 0;
   };
   std::vector<Written> written() const {
     std::lock_guard lock(mutex_);
@@ -54,14 +65,21 @@ class RecordingWriters : public ReplyWriters {
   }
 
  private:
+  std::optional<Clock::time_point> since(const ReplyRoute& r) {
+    std::lock_guard lock(mutex_);
+    auto it = since_.find(r.participant.value[0]);
+    return it == since_.end() ? std::optional<Clock::time_point>(Clock::now() - 1h) : it->second;
+  }
   mutable std::mutex mutex_;
   std::vector<Written> written_;
+  std::map<uint8_t, std::optional<Clock::time_point>> since_;
 };
 
 ReplyRoute route(const std::string& id, uint8_t participant) {
   ReplyRoute r;
   r.request_id = id;
   r.identity = "guid:p" + std::to_string(participant);
+  r.account = r.identity;
   r.participant.value[0] = participant;
   return r;
 }
@@ -74,7 +92,13 @@ wire::PlanStatus status(wire::StatusKind kind) {
 
 double ms(Clock::duration d) { return std::chrono::duration<double, std::milli>(d).count(); }
 
-TEST(ReplyOutbox, TheFirstAnswersToAParticipantSettleLaterOnesDoNot) {
+wire::PlanSolution solution(uint32_t sequence_number) {
+  wire::PlanSolution s;
+  s.sequence_number(sequence_number);
+  return s;
+}
+
+TEST(ReplyOutbox, TheSettleRunsFromTheMatchNotFromTheRequest) {
   RecordingWriters writers;
   ReplyOutbox::Options options;
   // A settle long against any stall of a loaded (or sanitized) machine: "settled" is a lower bound
@@ -84,39 +108,98 @@ TEST(ReplyOutbox, TheFirstAnswersToAParticipantSettleLaterOnesDoNot) {
   options.first_contact_settle = 2s;
   options.match_timeout = 20s;
   ReplyOutbox outbox(writers, options, [](const ReplyRoute&) {});
-  const auto sent = Clock::now();
+  // Participant 1's readers matched just now: its answers wait for the settle, from the match.
+  const auto matched = Clock::now();
+  writers.match(1, matched);
   outbox.status(route("a", 1), status(wire::ACCEPTED));
-  outbox.solution(route("a", 1), wire::PlanSolution{});
+  outbox.solution(route("a", 1), solution(0));
   outbox.status(route("a", 1), status(wire::SUCCEEDED));
   std::vector<RecordingWriters::Written> w = writers.written(3);
   ASSERT_EQ(w.size(), 3u);
   EXPECT_EQ(w[0].status, wire::ACCEPTED);
-  EXPECT_GE(w[0].at - sent, options.first_contact_settle) << "a new participant's first answer waits for the settle";
+  EXPECT_GE(w[0].at - matched, options.first_contact_settle) << "a reader matched just now: its first answer settles";
   EXPECT_TRUE(w[1].solution);
   EXPECT_EQ(w[2].status, wire::SUCCEEDED);
 
-  // The same participant's next request: at once.
+  // The same participant's next request: at once (its match is older than the settle).
   const auto again = Clock::now();
   outbox.status(route("b", 1), status(wire::ACCEPTED));
   w = writers.written(4);
   ASSERT_EQ(w.size(), 4u);
-  EXPECT_LT(w[3].at - again, options.first_contact_settle) << "a participant already answered does not settle again";
+  EXPECT_LT(w[3].at - again, options.first_contact_settle) << "a participant matched long ago does not settle";
 
-  // Once it is gone, its next first contact settles again.
-  outbox.forget(route("c", 1).participant);
-  const auto after_gone = Clock::now();
-  outbox.status(route("c", 1), status(wire::ACCEPTED));
-  w = writers.written(5);
-  ASSERT_EQ(w.size(), 5u);
-  EXPECT_GE(w[4].at - after_gone, options.first_contact_settle);
-  std::printf("FIGURE outbox: first contact written %.1f ms after it was queued, the next request %.1f ms, after "
-              "forget %.1f ms (settle %.0f ms)\n",
-              ms(w[0].at - sent), ms(w[3].at - again), ms(w[4].at - after_gone), ms(options.first_contact_settle));
+  // A participant whose readers matched long before its first request (bigha's client waits for
+  // its readers before it sends): its very first answers leave at once, solution 0 included.
+  const auto first = Clock::now();
+  outbox.status(route("c", 2), status(wire::ACCEPTED));
+  outbox.solution(route("c", 2), solution(0));
+  w = writers.written(6);
+  ASSERT_EQ(w.size(), 6u);
+  EXPECT_LT(w[5].at - first, options.first_contact_settle) << "no fixed hold before the first answer";
+  std::printf("FIGURE outbox: a reader matched just now: first answer %.1f ms after the match; the next request "
+              "%.1f ms; a participant matched earlier: solution 0 %.1f ms after it was queued (settle %.0f ms)\n",
+              ms(w[0].at - matched), ms(w[3].at - again), ms(w[5].at - first), ms(options.first_contact_settle));
+}
+
+TEST(ReplyOutbox, UnderBackPressureSolutionZeroAndTheNewestStay) {
+  RecordingWriters writers;
+  writers.unmatch(3);  // back-pressure: the requester's readers have not matched yet
+  ReplyOutbox::Options options;
+  options.first_contact_settle = 0ms;
+  options.match_timeout = 20s;
+  ReplyOutbox outbox(writers, options, [](const ReplyRoute&) {});
+  outbox.status(route("s", 3), status(wire::ACCEPTED));
+  for (uint32_t k = 0; k < 10; ++k) outbox.solution(route("s", 3), solution(k));
+  outbox.status(route("s", 3), status(wire::SUCCEEDED));
+  writers.match(3, Clock::now() - 1h);
+  outbox.wake();
+  const std::vector<RecordingWriters::Written> w = writers.written(2 + options.max_pending_solutions);
+  std::vector<uint32_t> kept;
+  for (const auto& x : w) {
+    if (x.solution) kept.push_back(x.sequence_number);
+  }
+  const std::vector<uint32_t> expected = {0, 7, 8, 9};  // 4 waiting at most: 0, then the newest
+  EXPECT_EQ(kept, expected);
+  ASSERT_FALSE(w.empty());
+  EXPECT_EQ(w.back().status, wire::SUCCEEDED);
+  EXPECT_EQ(outbox.solutions_dropped(), 6u) << "coalesced intermediate solutions are counted";
+}
+
+TEST(ReplyOutbox, AFullOutboxCountsAndReportsWhatItCouldNotQueue) {
+  RecordingWriters writers;
+  writers.unmatch(4);
+  ReplyOutbox::Options options;
+  options.max_outboxes_per_account = 3;
+  options.match_timeout = 20s;
+  std::mutex mutex;
+  std::map<std::string, uint64_t> reported;
+  ReplyOutbox outbox(writers, options, [](const ReplyRoute&) {}, [&](const std::string& identity, uint64_t n) {
+    std::lock_guard lock(mutex);
+    reported[identity] += n;
+  });
+  for (int i = 0; i < 5; ++i) {
+    std::string id = std::to_string(i);  // built in place: GCC 12's false -Wstringop-overflow on "q" + string
+    id.insert(id.begin(), 'q');
+    outbox.status(route(id, 4), status(wire::REJECTED));
+  }
+  EXPECT_EQ(outbox.outboxes(), 3u);
+  EXPECT_EQ(outbox.answers_dropped(), 2u);
+  // Reported from the writer thread's next pass (it wakes at least every 500 ms).
+  const auto until = Clock::now() + 20s;
+  while (Clock::now() < until) {
+    {
+      std::lock_guard lock(mutex);
+      if (reported["guid:p4"] == 2) break;
+    }
+    std::this_thread::sleep_for(5ms);
+  }
+  std::lock_guard lock(mutex);
+  EXPECT_EQ(reported["guid:p4"], 2u);
 }
 
 TEST(ReplyOutbox, UnmatchedAnswersWaitThenTheDaemonIsTold) {
   RecordingWriters writers;
-  writers.matched = false;
+  writers.unmatch(2);
   ReplyOutbox::Options options;
   options.match_timeout = 300ms;
   options.first_contact_settle = 10ms;

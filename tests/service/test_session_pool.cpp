@@ -108,6 +108,7 @@ PoolJob job(const std::string& id, const std::string& client, const std::string&
   PoolJob j;
   j.route.request_id = id;
   j.route.identity = client;
+  j.route.account = client;
   j.route.requester = "guid:" + client;
   j.replaces = replaces;
   j.request.map = small_map();
@@ -181,6 +182,38 @@ TEST(SessionPool, OneClientCannotHoldEverySlot) {
   EXPECT_EQ(sink.executing_order()[1], "c0");
   gate.release(3);
   ASSERT_TRUE(sink.wait_for_executing(3, 5s)) << "f1 runs once f0 is done";
+  pool.shutdown("test over");
+}
+
+// Eight participants ("identities") of one process ("account") share one account's limits and one
+// turn of the round robin: another process's request finds the free slot and queue room at once.
+TEST(SessionPool, ParticipantsOfOneProcessShareItsLimits) {
+  RecordingSink sink;
+  Gate gate;
+  SessionPool pool(2, 16, sink, gate.function(), /*max_queued_per_client=*/4, /*max_running_per_client=*/1);
+  auto of_process = [](const std::string& id, int participant) {
+    PoolJob j = job(id, numbered("guid:p", participant));
+    j.route.account = "process:flood";
+    return j;
+  };
+  int refused = 0;
+  for (int p = 0; p < 8; ++p) {
+    for (int i = 0; i < 5; ++i) {
+      const std::string id = numbered("f", p * 5 + i);
+      pool.submit(of_process(id, p));
+      refused += rejected_over_capacity(sink, id) ? 1 : 0;
+    }
+  }
+  ASSERT_TRUE(sink.wait_for_executing(1, 5s));
+  EXPECT_EQ(refused, 40 - 1 - 4) << "one running and four queued for the whole process, whatever its participants";
+  EXPECT_FALSE(sink.wait_for_executing(2, 200ms)) << "the process may not take the second slot";
+  PoolJob calm = job("c0", "guid:calm");
+  calm.route.account = "process:calm";
+  pool.submit(std::move(calm));
+  EXPECT_FALSE(rejected_over_capacity(sink, "c0"));
+  ASSERT_TRUE(sink.wait_for_executing(2, 5s)) << "the free slot goes to the other process at once";
+  EXPECT_EQ(sink.executing_order()[1], "c0");
+  gate.release(10);
   pool.shutdown("test over");
 }
 

@@ -19,7 +19,10 @@ std::string daemon_config(const Options& o) {
        // The soak checks lifecycles and validation codes, not the rate limiter (tests/service and
        // integration.fairness do): limits far above the soak's 25 Hz per client, so that samples a
        // stalled daemon thread receives in a bunch are not refused for a rate the client never sent.
-       "max_requests_per_s_per_client: 1000 max_request_burst_per_client: 1000 }\n"
+       // Limits count processes and the soak's clients share this one: they stand for separate
+       // processes, so the process may hold every slot and the whole queue.
+       "max_requests_per_s_per_client: 1000 max_request_burst_per_client: 1000 max_queued_per_client: "
+    << o.slots + o.queue_bound << " max_running_per_client: " << o.slots << " }\n"
     << "status_period_s: 0.5 log_level: \"info\"\n";
   return c.str();
 }

@@ -10,6 +10,7 @@
 #include <functional>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <set>
 
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
@@ -25,6 +26,8 @@ class MatchedPeers {
   // A remote endpoint matched (change > 0) or left (change < 0).
   void update(const eprosima::fastrtps::rtps::InstanceHandle_t& remote, int change);
   bool has(const GuidPrefix& participant) const;
+  // Since when an endpoint of `participant` has been matched without a break; nullopt: none is.
+  std::optional<Clock::time_point> matched_since(const GuidPrefix& participant) const;
   // Waits until an endpoint of `participant` is matched; false at `until`.
   bool wait_for(const GuidPrefix& participant, Clock::time_point until) const;
   std::size_t participants() const;
@@ -35,7 +38,11 @@ class MatchedPeers {
   mutable std::mutex mutex_;
   mutable std::condition_variable cv_;
   std::set<eprosima::fastrtps::rtps::GUID_t> endpoints_;
-  std::map<GuidPrefix, int> per_participant_;
+  struct Matched {
+    int endpoints = 0;
+    Clock::time_point since;
+  };
+  std::map<GuidPrefix, Matched> per_participant_;
   std::function<void()> on_change_;
 };
 
