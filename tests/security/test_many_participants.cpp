@@ -19,10 +19,11 @@ TEST(HostileProcess, EightParticipantsOfOneProcessDoNotStarveAnotherProcess) {
   itest::FloodProcess flood({"participants", "many", "8", "40"});
   const std::string flooded = flood.wait_line("FLOODED", std::chrono::seconds(60));
   ASSERT_EQ(flooded, "FLOODED 320") << flood.log();
-  // The victim plans once the flood holds what it can: its share of slot and queue (1 + 4) accepted.
+  // The victim plans once the daemon has taken in the whole flood (requests_total counts every
+  // request it answered ACCEPTED or REJECTED): what the flood could hold, it holds.
   DaemonInfo seen;
-  for (int i = 0; i < 40 && seen.requests_total < 5; ++i) seen = fresh_status(victim, "many");
-  ASSERT_GE(seen.requests_total, 5u);
+  for (int i = 0; i < 40 && seen.requests_total < 320; ++i) seen = fresh_status(victim, "many");
+  ASSERT_GE(seen.requests_total, 320u);
   int served = 0;
   for (int i = 0; i < 5; ++i) {
     const PlanOutcome& o = victim.plan(quick_request()).wait();
@@ -31,7 +32,8 @@ TEST(HostileProcess, EightParticipantsOfOneProcessDoNotStarveAnotherProcess) {
   }
   const DaemonInfo after = fresh_status(victim, "many");
   std::printf("FIGURE 8 participants of one process x 40 requests: the other process's client planned %d of 5; "
-              "the daemon accepted %llu requests in all, %u running and %u queued after the victim's\n",
+              "the daemon took in %llu requests in all (accepted or rejected), %u running and %u queued after the "
+              "victim's\n",
               served, static_cast<unsigned long long>(after.requests_total), after.active_requests, after.queued_requests);
   EXPECT_EQ(served, 5);
   EXPECT_EQ(flood.stop(), 0);
