@@ -1,5 +1,5 @@
 # Hostile peers (issue 12): one test per attack class, each a real bighad against raw DDS
-# participants that write whatever bytes they like, each on a DDS domain of its own (120-130; the
+# participants that write whatever bytes they like, each on a DDS domain of its own (120-131; the
 # integration tests use 101-110 and 181-185, the soak 190-192). Each asserts that the daemon keeps
 # serving, that the victim's request ends exactly once with its own outcome, and that the attacker
 # gets a refusal it can see. A few seconds each.
@@ -58,5 +58,6 @@ bigha_security_test(stalled_reader 126 RUN_SERIAL TRUE)  # a latency comparison:
 bigha_security_test(id_flood 127 RUN_SERIAL TRUE)
 bigha_security_test(large_maps 128 RUN_SERIAL TRUE)
 bigha_security_test(many_participants 130)
+bigha_security_test(burst_answers 131)
 # Secure mode: the test PKI of tests/integration (scripts/make_security_ca.sh, in the build tree).
 bigha_security_test(secure_isolation 129 FIXTURES_REQUIRED bigha_security_ca)
