@@ -334,6 +334,17 @@ PlanError validate_without_model(const MapSnapshot& map, const PlanProblem& p, c
     if (!std::isfinite(v)) return err(E::kInvalidState, "start " + describe(p.start) + " holds a non-finite number");
   for (double v : p.goal)
     if (!std::isfinite(v)) return err(E::kInvalidState, "goal " + describe(p.goal) + " holds a non-finite number");
+  for (std::size_t i = 0; i < n; ++i) {
+    if (info->state_units[i] != "rad") continue;
+    for (const auto* s : {&p.start, &p.goal}) {
+      if (std::abs((*s)[i]) > kMaxStateAngleRad) {
+        std::ostringstream m;
+        m << (s == &p.start ? "start" : "goal") << " " << info->state_names[i] << " = " << (*s)[i]
+          << " rad is outside -" << kMaxStateAngleRad << ".." << kMaxStateAngleRad << " rad";
+        return err(E::kInvalidState, m.str());
+      }
+    }
+  }
   if (PlanError e = check_tolerances(p); !e.ok()) return e;
   const GridMap& g = map.grid;
   auto where = [&](bool start, const std::vector<double>& s) -> PlanError {

@@ -112,6 +112,7 @@ expect 2 "not a number" -- "$BIGHA" plan --start 1,abc,0
 expect 1 "outside the map" -- "$BIGHA" plan --map "$DATA/maps/street/Berlin_0_1024.map" --start 500,82.9,0 --goal 38.7,20.8,-0.632
 expect 1 "in collision" -- "$BIGHA" plan --map "$DATA/maps/street/Berlin_0_1024.map" --start 0.5,101.9,0 --goal 38.7,20.8,-0.632
 expect 1 "needs 3 values" -- "$BIGHA" plan --map "$DATA/maps/street/Berlin_0_1024.map" --start 94.5,82.9 --goal 38.7,20.8,-0.632
+expect 1 "start theta = 1e\+300 rad is outside -1000..1000 rad" -- "$BIGHA" plan --map "$DATA/maps/street/Berlin_0_1024.map" --start 94.5,82.9,1e300 --goal 38.7,20.8,-0.632
 expect 2 "--model: .submarine. is not one of" -- "$BIGHA" plan --model submarine
 expect 2 "not expected: --frobnicate" -- "$BIGHA" plan --frobnicate
 expect 2 "required with --map" -- "$BIGHA" plan --map "$DATA/maps/street/Berlin_0_1024.map"

@@ -121,6 +121,13 @@ TEST(RequestValidation, WhatTheDaemonCannotHonourIsRefusedByName) {
   EXPECT_EQ(e.code, wire::INVALID_TOLERANCE);
   e = refusal([](wire::PlanRequest& r) { r.start({1.0, 2.0}); });
   EXPECT_EQ(e.code, wire::INVALID_STATE);
+  e = refusal([](wire::PlanRequest& r) {
+    std::vector<double> start = r.start();
+    start[2] = 1e300;  // a heading of 1e300 rad: accepted and planned before issue 28
+    r.start(start);
+  });
+  EXPECT_EQ(e.code, wire::INVALID_STATE);
+  EXPECT_NE(e.message.find("start theta = 1e+300 rad"), std::string::npos) << e.message;
   e = refusal([](wire::PlanRequest& r) { r.start({-5.0, 2.0, 0.0}); });
   EXPECT_EQ(e.code, wire::START_OUTSIDE_MAP);
   EXPECT_NE(e.message.find(" m "), std::string::npos) << "units: " << e.message;

@@ -203,6 +203,17 @@ TEST(Planner, RejectsBadInputWithActionableMessages) {
   p.start[0] = std::nan("");
   EXPECT_NE(message(p).find("non-finite"), std::string::npos);
   EXPECT_EQ(code(p), PlanErrorCode::kInvalidState);
+  // Angles within +-1e3 rad (kMaxStateAngleRad): 1e300 rad is accepted by no one.
+  p = berlin_case(0);
+  p.start[2] = 1e300;
+  EXPECT_NE(message(p).find("start theta = 1e+300 rad is outside -1000..1000 rad"), std::string::npos) << message(p);
+  EXPECT_EQ(code(p), PlanErrorCode::kInvalidState);
+  p = berlin_case(0);
+  p.goal[2] = -1000.5;
+  EXPECT_NE(message(p).find("goal theta"), std::string::npos) << message(p);
+  p = berlin_case(0);
+  p.start[2] += 6 * kTwoPi;  // a few turns: still a heading
+  EXPECT_EQ(message(p), "");
   p = berlin_case(0);
   p.goal = {500.0, 10.0, 0.0};
   EXPECT_NE(message(p).find("outside the map"), std::string::npos);

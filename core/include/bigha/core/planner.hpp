@@ -37,6 +37,11 @@ std::vector<std::string> model_names();
 // Dimension of a model's state, or 0 for an unknown name.
 int model_state_dim(std::string_view model);
 
+// The largest angle a state may hold (any dimension in rad, e.g. theta), |value| in rad. Headings
+// are taken modulo 2 pi, but far beyond a few turns a value is a broken sender's, not a heading
+// (at 1e300 rad the remainder is rounding). Positions are bounded by the map, speeds by the model.
+inline constexpr double kMaxStateAngleRad = 1e3;
+
 struct PlanProblem {
   std::string model = "kinematic_car";
   std::vector<double> start;  // model state: point2d (x, y); cars (x, y, theta[, v]); hovercraft (x, y, theta, vx, vy, omega)
