@@ -19,4 +19,11 @@ if(TARGET bigha_client AND TARGET bighad AND TARGET bigha_child_daemon)
   target_compile_definitions(bigha-lease-flood PRIVATE BIGHA_BIGHAD_PATH="$<TARGET_FILE:bighad>")
   add_dependencies(bigha-lease-flood bighad)
   bigha_warnings(bigha-lease-flood)
+  # How soon a fresh client gets solution 0 of its first plan (issue 28).
+  add_executable(bigha-fresh-clients fresh_clients.cpp)
+  target_link_libraries(bigha-fresh-clients PRIVATE bigha_client bigha_core bigha_child_daemon)
+  target_compile_definitions(bigha-fresh-clients PRIVATE BIGHA_BIGHAD_PATH="$<TARGET_FILE:bighad>"
+                                                         BIGHA_DATA_DIR="${BIGHA_DATA_DIR}")
+  add_dependencies(bigha-fresh-clients bighad)
+  bigha_warnings(bigha-fresh-clients)
 endif()

@@ -29,8 +29,10 @@ dds::DataReader* create_reader(const EndpointOwner& owner, dds::Subscriber* subs
 }
 
 dds::DataWriter* create_writer(const EndpointOwner& owner, dds::Publisher* publisher, dds::Topic* topic, TopicKind kind,
-                               dds::DataWriterListener* listener, bool per_identity) {
-  dds::DataWriter* writer = publisher->create_datawriter(topic, writer_qos(kind, per_identity), listener,
+                               dds::DataWriterListener* listener, bool per_identity, std::string_view user_data) {
+  dds::DataWriterQos qos = writer_qos(kind, per_identity);
+  if (!user_data.empty()) qos.user_data().data_vec(std::vector<eprosima::fastrtps::rtps::octet>(user_data.begin(), user_data.end()));
+  dds::DataWriter* writer = publisher->create_datawriter(topic, qos, listener,
                                                          listener ? dds::StatusMask::publication_matched() : dds::StatusMask::none());
   if (writer == nullptr) throw EndpointRefused(endpoint_refusal(owner, true, topic->get_name()));
   return writer;

@@ -6,6 +6,10 @@ namespace dds = eprosima::fastdds::dds;
 
 std::string pool_partition(std::string_view pool) { return "bigha.pool." + std::string(pool); }
 
+bool declares_readers_first(const std::vector<uint8_t>& user_data) {
+  return std::string_view(reinterpret_cast<const char*>(user_data.data()), user_data.size()) == kReadersFirstUserData;
+}
+
 namespace {
 constexpr std::string_view kIdentityInfix = ".id.";
 constexpr std::size_t kMaxSubjectInPartition = 200;
@@ -137,6 +141,16 @@ void apply(Qos& qos, const TopicQos& t, bool is_keyed, int32_t max_instances) {
 // samples are unacknowledged, so a short period costs nothing in steady state.
 const eprosima::fastrtps::Duration_t kHeartbeatPeriod(0, 100000000);
 
+// A fresh volatile reader holds a writer's first sample until it learns which earlier sequence
+// numbers it may skip: from the GAP a writer sends when it matches the reader (only when its history
+// is not empty, and lost when the reader did not know the writer yet) or from a heartbeat. The reader
+// asks for that heartbeat with its "initial" acknack, every initialAcknackDelay until one comes (Fast
+// DDS 2.9: WriterProxy::perform_initial_ack_nack; the writer answers a preemptive acknack with a
+// heartbeat). At the default 70 ms, a fresh bigha client's ACCEPTED and solution 0 waited 60-190 ms
+// for the writer's periodic heartbeat in 14 of 20 first plans (bench/fresh_clients.cpp), though the
+// daemon wrote them at once.
+const eprosima::fastrtps::Duration_t kInitialAcknackDelay(0, 2000000);
+
 }  // namespace
 
 dds::DataWriterQos writer_qos(TopicKind kind, bool per_identity) {
@@ -163,6 +177,7 @@ dds::DataWriterQos writer_qos(TopicKind kind, bool per_identity) {
 dds::DataReaderQos reader_qos(TopicKind kind, const ReaderLimits& limits) {
   dds::DataReaderQos qos = dds::DataReaderQos();
   apply(qos, reader_side(kind), keyed(kind), limits.max_instances);
+  qos.reliable_reader_qos().times.initialAcknackDelay = kInitialAcknackDelay;
   // Preallocated at the (guarded) type's largest size: Fast DDS refuses a larger sample as it
   // arrives, before storing it, and never allocates more than max_samples of them. The buffers are
   // zero pages until written, so a sample costs the memory it fills, not the bound.

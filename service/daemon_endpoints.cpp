@@ -113,7 +113,9 @@ class DiscoveryListener : public dds::DomainParticipantListener {
       if (info.status == S::REMOVED_WRITER) {
         peers_.writer_gone(info.info.guid());
       } else {
-        peers_.writer_seen(info.info.guid(), info.info.m_qos.m_partition.getNames());
+        const auto& user_data = info.info.m_qos.m_userData.data_vec();
+        peers_.writer_seen(info.info.guid(), info.info.m_qos.m_partition.getNames(),
+                           std::vector<uint8_t>(user_data.begin(), user_data.end()));
       }
     } catch (...) {
     }

@@ -10,7 +10,16 @@ using eprosima::fastrtps::rtps::GUID_t;
 
 PeerRegistry::PeerRegistry(bool secure, std::string pool) : secure_(secure), pool_(std::move(pool)) {}
 
-void PeerRegistry::writer_seen(const GUID_t& writer, const std::vector<std::string>& partitions) {
+void PeerRegistry::writer_seen(const GUID_t& writer, const std::vector<std::string>& partitions,
+                               const std::vector<uint8_t>& user_data) {
+  {
+    std::lock_guard lock(mutex_);
+    if (wire::declares_readers_first(user_data)) {
+      readers_first_.insert(writer);
+    } else {
+      readers_first_.erase(writer);
+    }
+  }
   if (!secure_) return;
   std::optional<std::string> subject;
   int named = 0;
@@ -32,10 +41,14 @@ void PeerRegistry::writer_seen(const GUID_t& writer, const std::vector<std::stri
 void PeerRegistry::writer_gone(const GUID_t& writer) {
   std::lock_guard lock(mutex_);
   subject_of_writer_.erase(writer);
+  readers_first_.erase(writer);
 }
 
 std::vector<std::string> PeerRegistry::participant_gone(const wire::GuidPrefix& participant) {
   std::lock_guard lock(mutex_);
+  for (auto it = readers_first_.begin(); it != readers_first_.end();) {
+    it = it->guidPrefix == participant ? readers_first_.erase(it) : std::next(it);
+  }
   std::set<std::string> lost;
   for (auto it = subject_of_writer_.begin(); it != subject_of_writer_.end();) {
     if (it->first.guidPrefix == participant) {
@@ -56,6 +69,10 @@ std::optional<ReplyRoute> PeerRegistry::route_of(const eprosima::fastrtps::rtps:
   r.request_id = std::move(request_id);
   r.participant = writer.guidPrefix;
   r.requester = wire::participant_identity(writer.guidPrefix);
+  {
+    std::lock_guard lock(mutex_);
+    r.readers_first = readers_first_.count(writer) > 0;
+  }
   if (!secure_) {
     r.identity = r.requester;
     r.account = wire::process_account(writer.guidPrefix);

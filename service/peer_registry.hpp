@@ -12,6 +12,7 @@
 #include <map>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -24,8 +25,10 @@ class PeerRegistry {
  public:
   PeerRegistry(bool secure, std::string pool);
 
-  // A remote writer was discovered (or changed its QoS) with these partitions; writer_gone when removed.
-  void writer_seen(const eprosima::fastrtps::rtps::GUID_t& writer, const std::vector<std::string>& partitions);
+  // A remote writer was discovered (or changed its QoS) with these partitions and USER_DATA;
+  // writer_gone when removed.
+  void writer_seen(const eprosima::fastrtps::rtps::GUID_t& writer, const std::vector<std::string>& partitions,
+                   const std::vector<uint8_t>& user_data = {});
   void writer_gone(const eprosima::fastrtps::rtps::GUID_t& writer);
   // A remote participant left or was dropped: forgets its writers; returns the secure-mode
   // subjects that no live participant uses any more.
@@ -43,6 +46,7 @@ class PeerRegistry {
   const std::string pool_;
   mutable std::mutex mutex_;
   std::map<eprosima::fastrtps::rtps::GUID_t, std::string> subject_of_writer_;  // secure mode only
+  std::set<eprosima::fastrtps::rtps::GUID_t> readers_first_;  // writers declaring wire::kReadersFirstUserData
 };
 
 }  // namespace bigha::service

@@ -141,7 +141,7 @@ bool ReplyOutbox::take_solution_token_locked(const ReplyRoute& route, Clock::tim
 
 bool ReplyOutbox::gate_open_locked(Box& b, bool is_status, Clock::time_point now, std::vector<ReplyRoute>& unmatched) {
   const Clock::time_point since = is_status ? b.status_since : b.solution_since;
-  const bool open = since != Clock::time_point::max() && now - since >= options_.first_contact_settle;
+  const bool open = since != Clock::time_point::max() && (b.route.readers_first || now - since >= options_.first_contact_settle);
   if (open || now - b.created < options_.match_timeout) return open;
   if (is_status && !b.unmatched_reported) {
     b.unmatched_reported = true;
@@ -185,6 +185,11 @@ void ReplyOutbox::loop() {
         auto it = boxes_.find(closed[i].first);
         if (it == boxes_.end() || !since[i]) continue;
         (closed[i].second ? it->second.status_since : it->second.solution_since) = *since[i];
+        const double held_ms = std::chrono::duration<double, std::milli>(Clock::now() - it->second.created).count();
+        if (held_ms > 1.0) {
+          spdlog::debug("request {}: the {} writer matched {}'s reader {:.1f} ms after its first answer was queued",
+                        it->second.route.request_id, closed[i].second ? "status" : "solution", it->second.route.requester, held_ms);
+        }
       }
     }
     bool wrote = false, gated = false;

@@ -15,8 +15,9 @@
 //    matched its reader: a writer matched on this side may not be known yet on the reader's, and a
 //    reader that learns of a writer after its first samples were sent loses them (Cyclone DDS 0.10
 //    starts a new volatile reader at the writer's first heartbeat it processes). The settle lets
-//    the reader's first handshake with the writer finish. A client whose readers matched before it
-//    sent its request (bigha's client waits for that) gets solution 0 the moment it exists;
+//    the reader's first handshake with the writer finish. A requester whose request writer declares
+//    that it sends only after its readers matched (ReplyRoute::readers_first, wire::kReadersFirstUserData:
+//    bigha's client) has no such reader, and gets every answer, solution 0 first, the moment it exists;
 //  - an account has at most `max_outboxes_per_account` requests with answers waiting, and the
 //    outbox `max_outboxes` in all (bounded memory: a box is about 1 kB); an answer beyond them is
 //    not queued, counted in answers_dropped and reported through on_overflow with its count;

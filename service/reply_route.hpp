@@ -16,6 +16,9 @@ struct ReplyRoute {
   // "process:..."), secure mode the subject (= identity). Rate limits, queue and slot shares and
   // the scheduler's round robin count accounts, so more participants buy a process nothing.
   std::string account;
+  // The request's writer declared wire::kReadersFirstUserData: the requester's readers matched the
+  // daemon's writers before it sent, so its answers need no settle (reply_outbox.hpp).
+  bool readers_first = false;
   std::string requester;          // the sending participant ("guid:..."), written into every answer
   wire::GuidPrefix participant;   // the same, as DDS names it: answers wait until its readers matched
 };

@@ -41,6 +41,7 @@ void SessionPool::publish_status(Session& s, wire::StatusKind status, std::strin
   e.message = std::move(message);
   e.map_version = s.job.request.map ? s.job.request.map->version : 0;
   if (s.job.request.map) e.map_id = s.job.request.map->id;
+  e.total_ms = ms_since(s.job.received);  // EXECUTING: from the request's arrival to the search's start
   std::lock_guard lock(s.mutex);
   if (s.terminal) return;
   spdlog::info("request {} {} ({}, map '{}' v{}){}{}", e.route.request_id, wire::status_kind_name(status), e.route.identity,

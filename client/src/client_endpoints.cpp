@@ -52,9 +52,10 @@ dds::ContentFilteredTopic* Client::Impl::own_samples_of(dds::Topic* topic) {
   return filtered;
 }
 
-dds::DataWriter* Client::Impl::make_writer(dds::Topic* topic, wire::TopicKind kind, dds::DataWriterListener* listener) {
+dds::DataWriter* Client::Impl::make_writer(dds::Topic* topic, wire::TopicKind kind, dds::DataWriterListener* listener,
+                                           std::string_view user_data) {
   try {
-    return wire::create_writer({security_subject, {}}, publisher, topic, kind, listener);
+    return wire::create_writer({security_subject, {}}, publisher, topic, kind, listener, false, user_data);
   } catch (const wire::EndpointRefused& e) {
     throw ClientError(e.what());
   }
@@ -70,7 +71,8 @@ void Client::Impl::ensure_planning_endpoints() {
   try {
     // The request writer first: when the permissions do not let this participant plan, its
     // refusal is the one to report.
-    requests_w = make_writer(topics.request, wire::TopicKind::kPlanRequest, &request_listener);
+    // plan() sends only to a usable daemon: one whose answer writers this client's readers matched.
+    requests_w = make_writer(topics.request, wire::TopicKind::kPlanRequest, &request_listener, wire::kReadersFirstUserData);
     cancel_writer = make_writer(topics.cancel, wire::TopicKind::kPlanCancel);
     solution_listener = make_reader<wire::PlanSolution>(
         subscriber, own_samples_of(topics.solution), wire::TopicKind::kPlanSolution,

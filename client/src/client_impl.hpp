@@ -120,7 +120,8 @@ struct Client::Impl {
   eprosima::fastdds::dds::ContentFilteredTopic* own_samples_of(eprosima::fastdds::dds::Topic* topic);
   // A writer with the project's QoS on this client's publisher; throws ClientError with the refusal.
   eprosima::fastdds::dds::DataWriter* make_writer(eprosima::fastdds::dds::Topic* topic, wire::TopicKind kind,
-                                                  eprosima::fastdds::dds::DataWriterListener* listener = nullptr);
+                                                  eprosima::fastdds::dds::DataWriterListener* listener = nullptr,
+                                                  std::string_view user_data = {});
   // The request and cancel writers and the solution and status readers (secure mode: on the first
   // plan() or cancel()). Throws ClientError when they cannot be made, and on every later call.
   void ensure_planning_endpoints();

@@ -136,9 +136,22 @@ TEST(ReplyOutbox, TheSettleRunsFromTheMatchNotFromTheRequest) {
   w = writers.written(6);
   ASSERT_EQ(w.size(), 6u);
   EXPECT_LT(w[5].at - first, options.first_contact_settle) << "no fixed hold before the first answer";
+  // A requester that declared it sends only after its readers matched (bigha's client): no settle,
+  // even for a reader matched just now.
+  writers.match(5, Clock::now());
+  ReplyRoute declared = route("d", 5);
+  declared.readers_first = true;
+  const auto fresh = Clock::now();
+  outbox.status(declared, status(wire::ACCEPTED));
+  outbox.solution(declared, solution(0));
+  w = writers.written(8);
+  ASSERT_EQ(w.size(), 8u);
+  EXPECT_LT(w[7].at - fresh, options.first_contact_settle) << "readers first: solution 0 leaves at once";
   std::printf("FIGURE outbox: a reader matched just now: first answer %.1f ms after the match; the next request "
-              "%.1f ms; a participant matched earlier: solution 0 %.1f ms after it was queued (settle %.0f ms)\n",
-              ms(w[0].at - matched), ms(w[3].at - again), ms(w[5].at - first), ms(options.first_contact_settle));
+              "%.1f ms; a participant matched earlier: solution 0 %.1f ms after it was queued; readers first, matched "
+              "just now: %.1f ms (settle %.0f ms)\n",
+              ms(w[0].at - matched), ms(w[3].at - again), ms(w[5].at - first), ms(w[7].at - fresh),
+              ms(options.first_contact_settle));
 }
 
 TEST(ReplyOutbox, UnderBackPressureSolutionZeroAndTheNewestStay) {

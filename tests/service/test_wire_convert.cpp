@@ -10,7 +10,7 @@ namespace {
 
 using namespace bigha;
 
-service::ReplyRoute route() { return {"request-7", "subject:CN=planner", "subject:CN=planner", "guid:0102030405060708090a0b0c", {}}; }
+service::ReplyRoute route() { return {"request-7", "subject:CN=planner", "subject:CN=planner", false, "guid:0102030405060708090a0b0c", {}}; }
 
 PlanSolutionEvent path_of(std::size_t n) {
   PlanSolutionEvent e;

@@ -53,12 +53,12 @@ eprosima::fastdds::dds::DataReader* create_reader(const EndpointOwner& owner, ep
                                                   eprosima::fastdds::dds::DataReaderListener* listener,
                                                   const ReaderLimits& limits = {});
 
-// A writer of `topic` with writer_qos(kind, per_identity); a listener hears publication_matched
-// only. Throws EndpointRefused.
+// A writer of `topic` with writer_qos(kind, per_identity) and `user_data` (USER_DATA QoS, e.g.
+// kReadersFirstUserData); a listener hears publication_matched only. Throws EndpointRefused.
 eprosima::fastdds::dds::DataWriter* create_writer(const EndpointOwner& owner, eprosima::fastdds::dds::Publisher* publisher,
                                                   eprosima::fastdds::dds::Topic* topic, TopicKind kind,
                                                   eprosima::fastdds::dds::DataWriterListener* listener = nullptr,
-                                                  bool per_identity = false);
+                                                  bool per_identity = false, std::string_view user_data = {});
 
 // Writes `sample`; false when Fast DDS refuses it or Fast CDR throws (a sample that does not fit its
 // buffers), and for a null writer.

@@ -5,6 +5,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
@@ -19,6 +20,15 @@ inline constexpr const char* kPlanStatusTopic = "bigha/plan_status";
 inline constexpr const char* kDaemonStatusTopic = "bigha/daemon_status";
 
 inline constexpr const char* kDefaultPool = "default";
+
+// A request writer's USER_DATA QoS: "this writer sends a request only once its participant's
+// plan_status and plan_solution readers have matched the daemon's writers" (bigha's client does).
+// A daemon then writes answers to that participant the moment they exist; to any other it holds the
+// first answers until ReplyOutbox's settle has passed since its writers matched the readers (a
+// reader that learns of a writer after the writer's first samples loses them). The claim concerns
+// only the claimant's own answers: a peer that claims it falsely only loses its own.
+inline constexpr std::string_view kReadersFirstUserData = "bigha:readers-first";
+bool declares_readers_first(const std::vector<uint8_t>& user_data);
 
 // Every publisher and subscriber of a pool uses the partition named after it, so pools sharing a
 // domain never see each other's requests, maps or replies.
