@@ -248,6 +248,7 @@ struct Daemon::Impl : SessionSink, ReplyWriters {
   void on_participant_gone(const wire::GuidPrefix& participant, const std::string& why, const std::vector<std::string>& lost) {
     const std::string identity = wire::participant_identity(participant);
     const std::size_t n = pool->cancel_from(participant, "the client that sent it is gone (" + why + "); ended by the daemon");
+    outbox->forget(participant);
     if (n > 0) {
       spdlog::warn("{}: its client is gone ({}): {} request(s) canceled", identity, why, n);
     } else {
@@ -266,8 +267,13 @@ struct Daemon::Impl : SessionSink, ReplyWriters {
     why << "no plan_status reader of the requesting participant (" << r.requester << ") matched this daemon's writer within "
         << options.config.limits().reply_match_timeout_s() << " s, so no answer could reach it; make the readers before "
         << "sending requests (docs/WIRE.md)";
-    spdlog::warn("request {} of {}: {}", r.request_id, r.identity, why.str());
-    pool->cancel(r.identity, r.request_id, why.str());
+    // Logged as a warning when it ends an active request; a peer that reads no answers at all (a
+    // flood's thousands of REJECTED) would otherwise flood the log too.
+    if (pool->cancel(r.identity, r.request_id, why.str())) {
+      spdlog::warn("request {} of {}: {}", r.request_id, r.identity, why.str());
+    } else {
+      spdlog::debug("request {} of {}: {}", r.request_id, r.identity, why.str());
+    }
   }
 
   // ---- answers: SessionSink (pool and search threads) into the outbox ----------------------------

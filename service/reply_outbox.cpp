@@ -1,6 +1,7 @@
 #include "reply_outbox.hpp"
 
 #include <algorithm>
+#include <tuple>
 
 #include <spdlog/spdlog.h>
 
@@ -139,9 +140,18 @@ bool ReplyOutbox::take_solution_token_locked(const ReplyRoute& route, Clock::tim
   return true;
 }
 
+void ReplyOutbox::forget(const wire::GuidPrefix& participant) {
+  std::lock_guard lock(mutex_);
+  answered_.erase(participant);
+}
+
 bool ReplyOutbox::gate_open_locked(Box& b, bool is_status, Clock::time_point now, std::vector<ReplyRoute>& unmatched) {
+  // The settle runs from the later of the request's arrival (the box) and the match, for a
+  // participant's first answers only.
   const Clock::time_point since = is_status ? b.status_since : b.solution_since;
-  const bool open = since != Clock::time_point::max() && (b.route.readers_first || now - since >= options_.first_contact_settle);
+  const bool open = since != Clock::time_point::max() &&
+                    (b.route.readers_first || answered_.count(b.route.participant) > 0 ||
+                     now - std::max(since, b.created) >= options_.first_contact_settle);
   if (open || now - b.created < options_.match_timeout) return open;
   if (is_status && !b.unmatched_reported) {
     b.unmatched_reported = true;
@@ -173,22 +183,30 @@ void ReplyOutbox::loop() {
       if ((is_status ? b.status_since : b.solution_since) == Clock::time_point::max()) closed.emplace_back(key, is_status);
     }
     if (!closed.empty()) {
-      std::vector<std::pair<ReplyRoute, bool>> asks;
-      for (const auto& [key, is_status] : closed) asks.emplace_back(boxes_.at(key).route, is_status);
+      // One question per writer, requesting participant and gate, however many of its requests
+      // wait: a peer with thousands of unanswered requests (a burst, a flood) costs one each.
+      using Ask = std::tuple<std::string, wire::GuidPrefix, bool>;  // (identity's writer, participant, status gate)
+      std::map<Ask, std::pair<ReplyRoute, std::optional<Clock::time_point>>> asks;
+      for (const auto& [key, is_status] : closed) {
+        const ReplyRoute& r = boxes_.at(key).route;
+        asks.try_emplace(Ask{options_.writer_per_identity ? r.identity : std::string(), r.participant, is_status}, r, std::nullopt);
+      }
       lock.unlock();
-      std::vector<std::optional<Clock::time_point>> since(asks.size());
-      for (std::size_t i = 0; i < asks.size(); ++i) {
-        since[i] = asks[i].second ? writers_.status_matched(asks[i].first) : writers_.solution_matched(asks[i].first);
+      for (auto& [ask, answer] : asks) {
+        answer.second = std::get<2>(ask) ? writers_.status_matched(answer.first) : writers_.solution_matched(answer.first);
       }
       lock.lock();
-      for (std::size_t i = 0; i < closed.size(); ++i) {
-        auto it = boxes_.find(closed[i].first);
-        if (it == boxes_.end() || !since[i]) continue;
-        (closed[i].second ? it->second.status_since : it->second.solution_since) = *since[i];
+      for (const auto& [key, is_status] : closed) {
+        auto it = boxes_.find(key);
+        if (it == boxes_.end()) continue;
+        const ReplyRoute& r = it->second.route;
+        const auto& since = asks.at(Ask{options_.writer_per_identity ? r.identity : std::string(), r.participant, is_status}).second;
+        if (!since) continue;
+        (is_status ? it->second.status_since : it->second.solution_since) = *since;
         const double held_ms = std::chrono::duration<double, std::milli>(Clock::now() - it->second.created).count();
         if (held_ms > 1.0) {
           spdlog::debug("request {}: the {} writer matched {}'s reader {:.1f} ms after its first answer was queued",
-                        it->second.route.request_id, closed[i].second ? "status" : "solution", it->second.route.requester, held_ms);
+                        r.request_id, is_status ? "status" : "solution", r.requester, held_ms);
         }
       }
     }
@@ -225,6 +243,10 @@ void ReplyOutbox::loop() {
       b.messages.pop_front();
       --queued_;
       const ReplyRoute route = b.route;
+      // Bounded by the participants live at once (forget() on leaving); a flood of short-lived
+      // participants only costs them the settle again.
+      if (answered_.size() >= 4096) answered_.clear();
+      answered_.insert(route.participant);
       auto next = std::next(it);
       if (is_status) {
         auto& status = std::get<wire::PlanStatus>(message);

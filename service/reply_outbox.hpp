@@ -11,13 +11,16 @@
 //    volatile writer delivers only to readers it matched before writing), at most `match_timeout`:
 //    then statuses are written anyway and the daemon is told (on_unmatched: it ends the request
 //    with a clear outcome), and waiting solutions are dropped;
-//  - answers to a participant also wait until `first_contact_settle` has passed since the writer
-//    matched its reader: a writer matched on this side may not be known yet on the reader's, and a
+//  - a participant's first answers also wait until `first_contact_settle` has passed since the
+//    writer matched its reader and since the request arrived (the later of the two); its later
+//    requests do not wait. A writer matched on this side may not be known yet on the reader's, and a
 //    reader that learns of a writer after its first samples were sent loses them (Cyclone DDS 0.10
-//    starts a new volatile reader at the writer's first heartbeat it processes). The settle lets
-//    the reader's first handshake with the writer finish. A requester whose request writer declares
-//    that it sends only after its readers matched (ReplyRoute::readers_first, wire::kReadersFirstUserData:
-//    bigha's client) has no such reader, and gets every answer, solution 0 first, the moment it exists;
+//    starts a new volatile reader at the writer's first heartbeat it processes); the settle lets the
+//    reader's first handshake with the writer finish (from the match alone, a Cyclone client that
+//    wrote before its readers matched lost replies 2 times in 100). A requester whose request writer
+//    declares that it sends only after its readers matched (ReplyRoute::readers_first,
+//    wire::kReadersFirstUserData: bigha's client) has no such reader and gets every answer, solution 0
+//    first, the moment the writer matched its reader;
 //  - an account has at most `max_outboxes_per_account` requests with answers waiting, and the
 //    outbox `max_outboxes` in all (bounded memory: a box is about 1 kB); an answer beyond them is
 //    not queued, counted in answers_dropped and reported through on_overflow with its count;
@@ -30,6 +33,7 @@
 #include <functional>
 #include <map>
 #include <optional>
+#include <set>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -92,6 +96,8 @@ class ReplyOutbox {
   bool drain(std::chrono::milliseconds timeout);
   // Stops the writer thread; what is still queued is dropped. Idempotent.
   void stop();
+  // `participant` is gone: its next first answers settle again (and the table stays small).
+  void forget(const wire::GuidPrefix& participant);
 
   uint64_t solutions_dropped() const;
   uint64_t answers_dropped() const;  // statuses and solutions that could not be written or queued
@@ -127,6 +133,7 @@ class ReplyOutbox {
   std::condition_variable drained_cv_;
   std::map<Key, Box> boxes_;
   std::map<std::string, std::size_t> per_account_;
+  std::set<wire::GuidPrefix> answered_;  // participants already written an answer: no settle for them
   std::map<std::string, uint64_t> overflow_;  // answers not queued, by identity (64 at most, then "<others>")
   struct Bucket {
     double tokens = 0;

@@ -8,9 +8,11 @@
  * Writes PLANS city requests the moment it sees DAEMON's status and its writer matched DAEMON's
  * request reader (before the daemon's writers can have matched its readers: the race that lost
  * replies), then checks that each request saw ACCEPTED,
- * every solution the terminal status counts and one terminal status; publishes a map and waits for
- * the daemon to list it. Prints one line
- *   cyclone: plans=N accepted=N terminal=N complete=N lost_replies=K foreign_answers=F map=ok|missing
+ * every solution the terminal status counts (solution 0 and the last, the best, among them: the
+ * daemon never coalesces those away, docs/WIRE.md) and one terminal status; publishes a map and waits
+ * for the daemon to list it. Prints one line
+ *   cyclone: plans=N accepted=N terminal=N complete=N first_and_best=N lost_replies=K foreign_answers=F map=ok|missing
+ *            solution0_delay_ms=D (the largest over its plans: solution 0 taken minus found, an upper bound)
  * and exits 0 when nothing was lost and every request ended once, 1 otherwise, 2 when the daemon was
  * never seen. PLANS 0: one request that runs for 60 s, "executing" printed once it runs, then the
  * client waits to be killed (to measure how soon the daemon notices a dead client). */
@@ -34,6 +36,9 @@ typedef struct {
   uint32_t solutions_counted, dropped;
   bool seen[MAX_SOLUTIONS];
   uint32_t received;
+  /* When the request was written and solution 0 taken (this host's monotonic clock, s); the
+     daemon's EXECUTING total_ms (arrival to search start) and solution 0's elapsed_ms. */
+  double sent_at, solution0_at, executing_total_ms, solution0_elapsed_ms;
 } track_t;
 
 static double now_s(void) {
@@ -183,6 +188,8 @@ int main(int argc, char** argv) {
     /* hold: forward only; a backward search starts at the goal itself and would reach it */
     r.options.planner = hold ? bigha_wire_PLANNER_FORWARD : bigha_wire_PLANNER_BIDIRECTIONAL;  /* schedule 0: the daemon's choice */
     r.options.hysteresis = -1;
+    tracks[i].sent_at = now_s();
+    tracks[i].executing_total_ms = -1;
     if (dds_write(w_req, &r) < 0) fprintf(stderr, "cyclone: request %d not written\n", i);
   }
 
@@ -205,6 +212,7 @@ int main(int argc, char** argv) {
       track_t* t = find(tracks, plans, s->request_id);
       if (t == NULL) continue;
       if (s->status == bigha_wire_ACCEPTED) t->accepted = true;
+      if (s->status == bigha_wire_EXECUTING) t->executing_total_ms = s->statistics.total_ms;
       if (hold && s->status == bigha_wire_EXECUTING) {
         printf("executing\n");
         fflush(stdout);
@@ -232,6 +240,10 @@ int main(int argc, char** argv) {
       track_t* t = find(tracks, plans, s->request_id);
       if (t == NULL || s->sequence_number >= MAX_SOLUTIONS) continue;
       if (!t->seen[s->sequence_number]) ++t->received;
+      if (s->sequence_number == 0 && !t->seen[0]) {
+        t->solution0_at = now_s();
+        t->solution0_elapsed_ms = s->elapsed_ms;
+      }
       t->seen[s->sequence_number] = true;
     }
     if (n > 0) dds_return_loan(r_sol, samples, n);
@@ -248,13 +260,22 @@ int main(int argc, char** argv) {
     if (all_ended_at != 0 && now_s() > all_ended_at + 3) break;
     if (done < plans) dds_sleepfor(DDS_MSECS(2));
   }
-  int accepted = 0, terminal = 0, complete = 0, lost = 0;
+  int accepted = 0, terminal = 0, complete = 0, first_and_best = 0, lost = 0;
+  /* Solution 0's delivery: taken minus found (sent + total_ms + elapsed_ms; the request's own trip
+     and this loop's 2 ms polling included: an upper bound); -1 when unknown. */
+  double solution0_delay_ms = -1;
   for (int i = 0; i < plans; ++i) {
     const track_t* t = &tracks[i];
     accepted += t->accepted;
     terminal += t->terminal_count == 1;
     const bool all = t->terminal && t->received + t->dropped == t->solutions_counted;
     complete += all;
+    const uint32_t n = t->solutions_counted;
+    first_and_best += t->terminal && (n == 0 || (n <= MAX_SOLUTIONS && t->seen[0] && t->seen[n - 1]));
+    if (t->seen[0] && t->executing_total_ms >= 0) {
+      const double d = 1000.0 * (t->solution0_at - t->sent_at) - (t->executing_total_ms + t->solution0_elapsed_ms);
+      if (d > solution0_delay_ms) solution0_delay_ms = d;
+    }
     /* A lost reply: a request with no first status (ACCEPTED, or a REJECTED), or a solution the
        terminal status counts that never arrived. */
     lost += !t->answered + (t->terminal ? (int)(t->solutions_counted - t->dropped - t->received) : 0);
@@ -292,8 +313,10 @@ int main(int argc, char** argv) {
     if (!map_listed) dds_sleepfor(DDS_MSECS(20));
   }
 
-  printf("cyclone: plans=%d accepted=%d terminal=%d complete=%d lost_replies=%d foreign_answers=%d map=%s\n", plans,
-         accepted, terminal, complete, lost, foreign, map_listed ? "ok" : "missing");
+  printf("cyclone: plans=%d accepted=%d terminal=%d complete=%d first_and_best=%d lost_replies=%d foreign_answers=%d "
+         "map=%s solution0_delay_ms=%.1f\n",
+         plans, accepted, terminal, complete, first_and_best, lost, foreign, map_listed ? "ok" : "missing",
+         solution0_delay_ms);
   dds_delete(pp);
-  return lost == 0 && terminal == plans && complete == plans && map_listed ? 0 : 1;
+  return lost == 0 && terminal == plans && complete == plans && first_and_best == plans && map_listed ? 0 : 1;
 }

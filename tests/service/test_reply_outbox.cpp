@@ -98,7 +98,7 @@ wire::PlanSolution solution(uint32_t sequence_number) {
   return s;
 }
 
-TEST(ReplyOutbox, TheSettleRunsFromTheMatchNotFromTheRequest) {
+TEST(ReplyOutbox, FirstAnswersSettleUnlessTheRequesterDeclaresReadersFirst) {
   RecordingWriters writers;
   ReplyOutbox::Options options;
   // A settle long against any stall of a loaded (or sanitized) machine: "settled" is a lower bound
@@ -121,21 +121,23 @@ TEST(ReplyOutbox, TheSettleRunsFromTheMatchNotFromTheRequest) {
   EXPECT_TRUE(w[1].solution);
   EXPECT_EQ(w[2].status, wire::SUCCEEDED);
 
-  // The same participant's next request: at once (its match is older than the settle).
+  // The same participant's next request: at once (it was answered already).
   const auto again = Clock::now();
   outbox.status(route("b", 1), status(wire::ACCEPTED));
   w = writers.written(4);
   ASSERT_EQ(w.size(), 4u);
-  EXPECT_LT(w[3].at - again, options.first_contact_settle) << "a participant matched long ago does not settle";
+  EXPECT_LT(w[3].at - again, options.first_contact_settle) << "a participant already answered does not settle again";
 
-  // A participant whose readers matched long before its first request (bigha's client waits for
-  // its readers before it sends): its very first answers leave at once, solution 0 included.
+  // A participant whose readers matched long before its first request, without declaring it: the
+  // settle runs from the request's arrival (the reader's side of the handshake is unknown).
   const auto first = Clock::now();
   outbox.status(route("c", 2), status(wire::ACCEPTED));
   outbox.solution(route("c", 2), solution(0));
   w = writers.written(6);
   ASSERT_EQ(w.size(), 6u);
-  EXPECT_LT(w[5].at - first, options.first_contact_settle) << "no fixed hold before the first answer";
+  EXPECT_GE(w[5].at - first, options.first_contact_settle) << "an undeclared first contact settles from its arrival";
+  // Once gone, its next first contact settles again.
+  outbox.forget(route("c", 2).participant);
   // A requester that declared it sends only after its readers matched (bigha's client): no settle,
   // even for a reader matched just now.
   writers.match(5, Clock::now());
@@ -148,8 +150,8 @@ TEST(ReplyOutbox, TheSettleRunsFromTheMatchNotFromTheRequest) {
   ASSERT_EQ(w.size(), 8u);
   EXPECT_LT(w[7].at - fresh, options.first_contact_settle) << "readers first: solution 0 leaves at once";
   std::printf("FIGURE outbox: a reader matched just now: first answer %.1f ms after the match; the next request "
-              "%.1f ms; a participant matched earlier: solution 0 %.1f ms after it was queued; readers first, matched "
-              "just now: %.1f ms (settle %.0f ms)\n",
+              "%.1f ms; a participant matched earlier, undeclared: solution 0 %.1f ms after it was queued; readers first, "
+              "matched just now: %.1f ms (settle %.0f ms)\n",
               ms(w[0].at - matched), ms(w[3].at - again), ms(w[5].at - first), ms(w[7].at - fresh),
               ms(options.first_contact_settle));
 }
