@@ -148,8 +148,13 @@ const eprosima::fastrtps::Duration_t kHeartbeatPeriod(0, 100000000);
 // DDS 2.9: WriterProxy::perform_initial_ack_nack; the writer answers a preemptive acknack with a
 // heartbeat). At the default 70 ms, a fresh bigha client's ACCEPTED and solution 0 waited 60-190 ms
 // for the writer's periodic heartbeat in 14 of 20 first plans (bench/fresh_clients.cpp), though the
-// daemon wrote them at once.
-const eprosima::fastrtps::Duration_t kInitialAcknackDelay(0, 2000000);
+// daemon wrote them at once. Only the answer readers ask that often: the daemon's own readers keep
+// the default. A reader repeats the ask until the writer's first heartbeat, and a writer that never
+// sends one (it left, or it never wrote) would be asked every 2 ms until its lease ends: with every
+// reader of the daemon doing that, 3 flood processes that exited kept bighad's shared-memory thread
+// busy opening their ports and a victim went unanswered for 60 s (security.id_flood, 1 run in 3).
+const eprosima::fastrtps::Duration_t kAnswerInitialAcknackDelay(0, 2000000);
+
 
 }  // namespace
 
@@ -177,7 +182,9 @@ dds::DataWriterQos writer_qos(TopicKind kind, bool per_identity) {
 dds::DataReaderQos reader_qos(TopicKind kind, const ReaderLimits& limits) {
   dds::DataReaderQos qos = dds::DataReaderQos();
   apply(qos, reader_side(kind), keyed(kind), limits.max_instances);
-  qos.reliable_reader_qos().times.initialAcknackDelay = kInitialAcknackDelay;
+  if (kind == TopicKind::kPlanStatus || kind == TopicKind::kPlanSolution) {
+    qos.reliable_reader_qos().times.initialAcknackDelay = kAnswerInitialAcknackDelay;
+  }
   // Preallocated at the (guarded) type's largest size: Fast DDS refuses a larger sample as it
   // arrives, before storing it, and never allocates more than max_samples of them. The buffers are
   // zero pages until written, so a sample costs the memory it fills, not the bound.
