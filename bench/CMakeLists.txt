@@ -21,7 +21,7 @@ if(TARGET bigha_client AND TARGET bighad AND TARGET bigha_child_daemon)
   bigha_warnings(bigha-lease-flood)
   # How soon a fresh client gets solution 0 of its first plan (issue 28).
   add_executable(bigha-fresh-clients fresh_clients.cpp)
-  target_link_libraries(bigha-fresh-clients PRIVATE bigha_client bigha_core bigha_child_daemon)
+  target_link_libraries(bigha-fresh-clients PRIVATE bigha_client bigha_core bigha_child_daemon bigha_cli_support)
   target_compile_definitions(bigha-fresh-clients PRIVATE BIGHA_BIGHAD_PATH="$<TARGET_FILE:bighad>"
                                                          BIGHA_DATA_DIR="${BIGHA_DATA_DIR}")
   add_dependencies(bigha-fresh-clients bighad)

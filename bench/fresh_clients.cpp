@@ -21,6 +21,7 @@
 #include <thread>
 #include <vector>
 
+#include "bigha/cli_support/stats.hpp"
 #include "bigha/client/client.hpp"
 #include "child_daemon.hpp"
 
@@ -37,12 +38,6 @@ using Clock = std::chrono::steady_clock;
 namespace {
 
 double ms(Clock::duration d) { return std::chrono::duration<double, std::milli>(d).count(); }
-
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, static_cast<std::size_t>(p * static_cast<double>(v.size())))];
-}
 
 }  // namespace
 
@@ -137,8 +132,8 @@ int main(int argc, char** argv) {
   const auto within = std::count_if(delays.begin(), delays.end(), [](double d) { return d <= 5.0; });
   std::printf("fresh-clients: n=%d failed=%d missing_solution0=%d dropped=%llu delay_ms p50=%.2f p90=%.2f p99=%.2f max=%.2f "
               "within_5ms=%ld\n",
-              clients, failed, missing, static_cast<unsigned long long>(dropped), percentile(delays, 0.5),
-              percentile(delays, 0.9), percentile(delays, 0.99), percentile(delays, 1.0), static_cast<long>(within));
+              clients, failed, missing, static_cast<unsigned long long>(dropped), cli_support::percentile(delays, 0.5),
+              cli_support::percentile(delays, 0.9), cli_support::percentile(delays, 0.99), cli_support::percentile(delays, 1.0), static_cast<long>(within));
   daemon.terminate(std::chrono::seconds(10));
   if (log_level == "warn") {
     daemon.remove_files();

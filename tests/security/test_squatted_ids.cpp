@@ -36,14 +36,14 @@ TEST(HostileIds, SquattedReusedAndRotatedIdsHarmNobodyElse) {
   EXPECT_EQ(ids.size(), 3u);
 
   // Squatting: the attacker takes the id the victim will use (even one a user chose) first. (The
-  // attacker shares this process's account with the victim, so the victim's request waits for the
-  // squat's one slot of the account: a short squat, still running when its reuse arrives.)
+  // attacker shares this process's account with the victim, so the victim's request waits, ACCEPTED,
+  // for the account's one slot: a long squat, surely still running when its reuse arrives.)
   RawRequest squat;
   squat.request_id = "alice-0";
   squat.target_daemon = "ids";
   squat.start = itest::city_request().problem.start;
   squat.goal = itest::city_request().problem.goal;
-  squat.max_expansions_per_direction = 20000;
+  squat.max_expansions_per_direction = 200000;
   attacker.send(wire::kPlanRequestTopic, squat.encode());
   // Reuse: the same id again while it runs, from the same (attacking) identity.
   attacker.send(wire::kPlanRequestTopic, squat.encode());

@@ -196,15 +196,17 @@ TEST(SessionPool, ParticipantsOfOneProcessShareItsLimits) {
     j.route.account = "process:flood";
     return j;
   };
+  // The first job runs before the others come (the queue limit counts jobs no worker has taken).
+  pool.submit(of_process("f0", 0));
+  ASSERT_TRUE(sink.wait_for_executing(1, 5s));
   int refused = 0;
   for (int p = 0; p < 8; ++p) {
-    for (int i = 0; i < 5; ++i) {
+    for (int i = p == 0 ? 1 : 0; i < 5; ++i) {
       const std::string id = numbered("f", p * 5 + i);
       pool.submit(of_process(id, p));
       refused += rejected_over_capacity(sink, id) ? 1 : 0;
     }
   }
-  ASSERT_TRUE(sink.wait_for_executing(1, 5s));
   EXPECT_EQ(refused, 40 - 1 - 4) << "one running and four queued for the whole process, whatever its participants";
   EXPECT_FALSE(sink.wait_for_executing(2, 200ms)) << "the process may not take the second slot";
   PoolJob calm = job("c0", "guid:calm");
