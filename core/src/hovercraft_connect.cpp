@@ -17,19 +17,27 @@ bool Hovercraft::steer_feasible(const State& a, const Steer& u, const State& b) 
   if (!(u.dt_s > 0 && u.dt_s <= params_.dt_s * (1 + 1e-9))) return false;
   if (!(std::abs(u.thrust_mps2) <= params_.thrust_mps2 * (1 + 1e-9) + 1e-12)) return false;
   if (!(std::abs(u.torque_radps2) <= params_.torque_radps2 * (1 + 1e-9) + 1e-12)) return false;
-  if (!limits_ok(b[3], b[4], b[5]) || !checker_.is_free(b[0], b[1], b[2])) return false;
+  if (!limits_ok(b[3], b[4], b[5])) return false;
+  // The footprint by the motion rule: inside a step the craft drifts in a straight line and turns at
+  // a constant rate (as in propagate).
   const double dtheta = angle_diff(b[2], a[2]);
-  const int n = sweep_subdivisions(std::hypot(b[0] - a[0], b[1] - a[1]), dtheta, circumscribed_m_,
-                                   checker_.map().grid.resolution_m);
-  for (int k = 1; k < n; ++k) {
-    const double t = static_cast<double>(k) / n;
-    if (!checker_.is_free(a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]), a[2] + t * dtheta)) return false;
-  }
-  return true;
+  auto pose_at = [&](double t) {
+    const double th = a[2] + t * dtheta;
+    return PlanarPose{a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]), std::cos(th), std::sin(th)};
+  };
+  return sweep_free(checker_, pose_at(0.0), PlanarPose{b[0], b[1], std::cos(b[2]), std::sin(b[2])},
+                    spin_bend_m(dtheta, circumscribed_m_), pose_at);
 }
 
+// The paper mode's bridge: the footprint by the motion rule (a linear drift and turn), the velocity
+// limits at states sampled every half cell.
 bool Hovercraft::straight_line_free(const State& a, const State& b) const {
   const double dtheta = angle_diff(b[2], a[2]);
+  auto pose_at = [&](double t) {
+    const double th = a[2] + t * dtheta;
+    return PlanarPose{a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]), std::cos(th), std::sin(th)};
+  };
+  if (!sweep_free(checker_, pose_at(0.0), pose_at(1.0), spin_bend_m(dtheta, circumscribed_m_), pose_at)) return false;
   const int n = sweep_subdivisions(std::hypot(b[0] - a[0], b[1] - a[1]), dtheta, circumscribed_m_,
                                    checker_.map().grid.resolution_m);
   for (int k = 0; k <= n; ++k) {
@@ -37,7 +45,7 @@ bool Hovercraft::straight_line_free(const State& a, const State& b) const {
     State s;
     for (std::size_t i = 0; i < kDim; ++i) s[i] = a[i] + t * (b[i] - a[i]);
     s[2] = wrap_angle(a[2] + t * dtheta);
-    if (!is_valid(s)) return false;
+    if (!limits_ok(s[3], s[4], s[5])) return false;
   }
   return true;
 }

@@ -75,24 +75,23 @@ bool KinematicCar::steer_feasible(const State& a, const Steer& u, const State& b
   if (!(top > 0) || !(std::abs(u.speed_mps - top) <= 1e-6 * top)) return false;
   if (!(std::abs(u.ds_m) <= top * params_.dt_s * (1 + 1e-9))) return false;  // the integration spacing
   if (!(u.curvature >= min_curvature_ - 1e-9 && u.curvature <= max_curvature_ + 1e-9)) return false;
-  if (!checker_.is_free(b[0], b[1], b[2])) return false;
-  const int n = sweep_subdivisions(u.ds_m, u.curvature * u.ds_m, circumscribed_m_, checker_.map().grid.resolution_m);
-  for (int k = 1; k < n; ++k) {
-    const State p = steer_step(a, Steer{u.curvature, u.ds_m * k / n, u.speed_mps}, Direction::kForward);
-    if (!checker_.is_free(p[0], p[1], p[2])) return false;
-  }
-  return true;
+  auto pose_at = [&](double f) {  // the step's arc, shorter
+    PlanarPose q{a[0], a[1], std::cos(a[2]), std::sin(a[2])};
+    arc_advance(q.x, q.y, q.c, q.s, u.curvature, f * u.ds_m);
+    return q;
+  };
+  return sweep_free(checker_, pose_at(0.0), PlanarPose{b[0], b[1], std::cos(b[2]), std::sin(b[2])},
+                    arc_bend_m(u.curvature * u.ds_m, u.ds_m, circumscribed_m_), pose_at);
 }
 
+// The paper mode's bridge: a linear drift and turn, by the motion rule.
 bool KinematicCar::straight_line_free(const State& a, const State& b) const {
   const double dtheta = angle_diff(b[2], a[2]);
-  const double dist = std::hypot(b[0] - a[0], b[1] - a[1]);
-  const int n = sweep_subdivisions(dist, dtheta, circumscribed_m_, checker_.map().grid.resolution_m);
-  for (int k = 0; k <= n; ++k) {
-    const double t = static_cast<double>(k) / n;
-    if (!checker_.is_free(a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]), wrap_angle(a[2] + t * dtheta))) return false;
-  }
-  return true;
+  auto pose_at = [&](double t) {
+    const double th = a[2] + t * dtheta;
+    return PlanarPose{a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]), std::cos(th), std::sin(th)};
+  };
+  return sweep_free(checker_, pose_at(0.0), pose_at(1.0), spin_bend_m(dtheta, circumscribed_m_), pose_at);
 }
 
 }  // namespace bigha

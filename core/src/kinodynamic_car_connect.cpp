@@ -20,29 +20,24 @@ bool KinodynamicCar::steer_feasible(const State& a, const Steer& u, const State&
   // Both ends with this step's curvature (an edge checks all its states with its control).
   if (!state_ok(b[0], b[1], b[2], std::cos(b[2]), std::sin(b[2]), b[3], u.curvature)) return false;
   if (!dynamics_ok(a[0], a[1], std::cos(a[2]), std::sin(a[2]), a[3], u.curvature)) return false;
-  const double ds = 0.5 * (a[3] + b[3]) * u.dt_s;
-  const int n = sweep_subdivisions(ds, u.curvature * ds, circumscribed_m_, checker_.map().grid.resolution_m);
-  for (int k = 1; k < n; ++k) {
-    const double sigma = ds * k / n;  // arc length along the step
-    const double half = 0.5 * u.curvature * sigma;
-    const double chord = sigma * sinc_small(half);
-    const double heading = a[2] + half;
-    if (!checker_.is_free(a[0] + chord * std::cos(heading), a[1] + chord * std::sin(heading), a[2] + 2 * half)) return false;
-  }
-  // The sweep follows the net arc; where the speed changes sign the car first rolls past it, to the
-  // pose where v = 0 (as in propagate).
-  if (a[3] * b[3] < 0) {
-    const double rest_s = 0.5 * a[3] * (u.dt_s * a[3] / (a[3] - b[3]));  // arc length to v = 0
-    const double half = 0.5 * u.curvature * rest_s;
-    const double chord = rest_s * sinc_small(half);
-    const double heading = a[2] + half;
-    if (!checker_.is_free(a[0] + chord * std::cos(heading), a[1] + chord * std::sin(heading), a[2] + 2 * half)) return false;
-  }
-  return true;
+  // The footprint by the edges' own step check (the motion rule, with the clearance certificates of
+  // a and b).
+  const Integrator before{a[0], a[1], a[2], a[3], std::cos(a[2]), std::sin(a[2])};
+  const Integrator after{b[0], b[1], b[2], b[3], std::cos(b[2]), std::sin(b[2])};
+  EdgeCollision collision(checker_, circumscribed_m_, u.dt_s * std::max(std::abs(a[3]), std::abs(b[3])));
+  collision.start_from(0, a[0], a[1]);
+  return step_free(before, after, u.curvature, u.accel_mps2 * u.dt_s, 1.0, u.dt_s, true, collision, 1);
 }
 
 bool KinodynamicCar::straight_line_free(const State& a, const State& b) const {
   const double dtheta = angle_diff(b[2], a[2]);
+  // The footprint by the motion rule (a linear drift and turn); the speed and terrain limits at
+  // states sampled every half cell.
+  auto pose_at = [&](double t) {
+    const double th = a[2] + t * dtheta;
+    return PlanarPose{a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]), std::cos(th), std::sin(th)};
+  };
+  if (!sweep_free(checker_, pose_at(0.0), pose_at(1.0), spin_bend_m(dtheta, circumscribed_m_), pose_at)) return false;
   const int n = sweep_subdivisions(std::hypot(b[0] - a[0], b[1] - a[1]), dtheta, circumscribed_m_,
                                    checker_.map().grid.resolution_m);
   for (int k = 0; k <= n; ++k) {

@@ -179,14 +179,16 @@ TEST(Frame, WorldCellWorldRoundTrip) {
 // (y' = 102.4 m - y, theta' = -theta). Best costs measured in the image frame, before the change of
 // frame, with `bigha plan --tolerance 2,2,0.2` (lockstep, 50000 expansions per direction) on the issue-11
 // branch (commit 64cccce: drivable paths with true costs): 95.000000 and 67.396598 m. (On main 1ba5ad4,
-// whose bridges were charged a lower bound, they were 93.614266 and 65.860857 m.)
+// whose bridges were charged a lower bound, they were 93.614266 and 65.860857 m.) With the sound
+// motion rule (issue 26: swept hulls instead of sampled sub-poses, which had let a path through 1.6 mm
+// of an obstacle) the second is 67.500000 m: the search refuses motions it had wrongly accepted.
 struct AuthorsCase {
   std::vector<double> image_start, image_goal, start, goal;
   double cost_before_m;
 };
 const AuthorsCase kBerlinCases[] = {
     {{94.5, 19.5, 2.828}, {38.7, 81.6, 0.632}, {94.5, 82.9, -2.828}, {38.7, 20.8, -0.632}, 95.000000},
-    {{17.6, 72.0, 0.940}, {40.3, 16.9, 1.091}, {17.6, 30.4, -0.940}, {40.3, 85.5, -1.091}, 67.396598},
+    {{17.6, 72.0, 0.940}, {40.3, 16.9, 1.091}, {17.6, 30.4, -0.940}, {40.3, 85.5, -1.091}, 67.500000},
 };
 
 double berlin_cost(const MapSnapshotPtr& map, const std::vector<double>& start, const std::vector<double>& goal) {
@@ -215,7 +217,8 @@ TEST(Frame, ConvertedAuthorsBerlinCasesKeepTheirBestCost) {
     SCOPED_TRACE(c.cost_before_m);
     // The same physical problem in both frames: the same best cost. Not to the bit: the search's
     // cells (4 m at level 0, counted from y = 0) do not mirror onto themselves across 102.4 m, so
-    // the anytime search takes another course (measured: 95.000 and 67.500 m, 0.0% and +0.15%). The
+    // the anytime search may take another course (measured before the motion rule: 95.000 and
+    // 67.500 m against 67.397 in the image frame, 0.0% and +0.15%; with it both frames agree). The
     // image-frame run on the flipped grid is the old computation itself: it must match to the digit.
     const double image = berlin_cost(image_frame, c.image_start, c.image_goal);
     const double converted = berlin_cost(berlin, c.start, c.goal);

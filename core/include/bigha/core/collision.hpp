@@ -11,6 +11,11 @@
 
 namespace bigha {
 
+// A pose with its heading as cosine and sine: centre (x, y) in metres, (c, s) = (cos theta, sin theta).
+struct PlanarPose {
+  double x = 0, y = 0, c = 1, s = 0;
+};
+
 struct Footprint {
   double length_m = 2.6;  // along the heading
   double width_m = 1.6;   // across the heading
@@ -26,6 +31,12 @@ struct Footprint {
 // a time in the mask, are tested exactly against the whole footprint (separating axes). The result
 // equals the exact answer except for poses that only touch an obstacle; it does not depend on the
 // leaf size or on how the heading is given.
+//
+// Touching is free, everywhere: a footprint (or a swept region) and an obstacle cell collide when
+// their interiors overlap; shapes that share only boundary points are apart (separated()).
+//
+// motion_free is the one rule for motions (edges' steps, connection steps, bridges, the validator):
+// see its comment and DESIGN.md section 3.
 class FastCollisionChecker {
  public:
   FastCollisionChecker(MapSnapshotPtr map, Footprint footprint);
@@ -35,12 +46,30 @@ class FastCollisionChecker {
   // The same for a caller that has already looked up map().clearance.clearance_m(x_m, y_m) (any
   // lower bound of the clearance gives the same answer).
   bool is_free_with_clearance(double x_m, double y_m, double cos_theta, double sin_theta, double clearance_m) const;
+
+  // The motion rule. True when the footprint is free along a motion from pose a to pose b during
+  // which no point of the footprint strays more than bend_m (metres, >= 0) from the straight segment
+  // between its own positions at a and b. Every position of such a point lies within bend_m of that
+  // segment, and the segment lies in the convex hull of the footprints at a and b, so the motion
+  // sweeps a subset of H = conv(F(a) u F(b)) grown by bend_m; H is what is tested, exactly (its
+  // vertices are those of the two footprints grown by bend_m on every side, which contain F grown
+  // by the disc of radius bend_m). Sound: "free" means no point of the footprint enters an obstacle
+  // cell anywhere along the motion. With a == b and bend_m == 0 it is is_free. Regions of H are
+  // first proven free with the clearance field (discs around the midpoints of pieces of the
+  // footprint that cover the piece at a, at b and in between), the rest cell by cell. Both centres
+  // must lie in the map (outside is obstacle).
+  bool motion_free(const PlanarPose& a, const PlanarPose& b, double bend_m) const;
+
+  // Whether a shape and a cell are apart along one axis: the distance between their centres'
+  // projections against the sum of their half-extents on it. Equal means touching, which is free.
+  static bool separated(double centre_distance, double half_extents) { return centre_distance >= half_extents; }
   const Footprint& footprint() const { return footprint_; }
   const MapSnapshot& map() const { return *map_; }
   const MapSnapshotPtr& map_ptr() const { return map_; }
 
  private:
   struct Pose;
+  struct Sweep;
   // The split hierarchy is the same for every pose: piece sizes per depth, precomputed.
   struct Level {
     double half_u = 0, half_v = 0, reach = 0;  // piece half-extents (u along the heading) and half-diagonal
@@ -52,6 +81,8 @@ class FastCollisionChecker {
   bool piece_free(const Pose& pose, double cu, double cv, int depth) const;
   bool cells_free(const Pose& pose, double px, double py, double reach) const;
   bool masked_cells_free(const Pose& pose, double px, double py, double reach) const;
+  bool sweep_piece_free(Sweep& sweep, double cu, double cv, int depth) const;
+  bool sweep_cells_free(Sweep& sweep, double px, double py, double reach) const;
   MapSnapshotPtr map_;
   const GridMap* grid_;
   const DistanceField* field_;

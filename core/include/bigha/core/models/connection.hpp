@@ -9,12 +9,13 @@
 //   infer_steer(a, b, dt)         the step that would lead from a to b in dt seconds, if the model has
 //                                 one of that shape (the caller checks that it reproduces b)
 //   steer_feasible(a, u, b)       the step's control limits, the state limits at a and b, and the
-//                                 footprint swept from a to b at no coarser than half a cell
+//                                 footprint along the step by the motion rule (edge_collision.hpp)
 //   connection_cost(...)          the true cost of a connection, costed like the model's edges
 //   connect(u, v, dir, max_cost)  a feasible motion from u to v cheaper than max_cost, or nothing
 //   edge_step_duration_s(c)       seconds per integration step of control c (the path's time stamps)
-//   straight_line_free(a, b)      the paper mode's straight bridge, swept at no coarser than half a
-//                                 cell (never executable, but never through a wall either)
+//   straight_line_free(a, b)      the paper mode's straight bridge (a linear drift and turn) by the
+//                                 motion rule, other state limits sampled every half cell (never
+//                                 executable, but never through a wall either)
 //
 // Direction of a connection: kForward: the motion starts exactly at u (bit for bit) and ends at v or
 // within the model's documented end tolerance of it; kBackward: it ends exactly at u and starts at (or
@@ -42,8 +43,10 @@ struct Connection {
   double cost = 0;            // the model's units (metres or seconds)
 };
 
-// Sub-steps per step so that no point of a footprint of radius reach_m moves more than half a cell
-// between two checked poses, for a step that moves the centre by at most move_m and turns by turn_rad.
+// Samples per motion so that no point of a footprint of radius reach_m moves more than half a cell
+// between two of them, for a motion that moves the centre by at most move_m and turns by turn_rad: the
+// spacing at which bridges check the state limits other than the footprint (which the motion rule
+// checks along the whole motion).
 inline int sweep_subdivisions(double move_m, double turn_rad, double reach_m, double resolution_m) {
   const double travel = std::abs(move_m) + reach_m * std::abs(turn_rad);
   const double n = std::ceil(travel / (0.5 * resolution_m));

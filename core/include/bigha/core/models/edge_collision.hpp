@@ -1,16 +1,31 @@
 #pragma once
-// Footprint checks of one edge, step by step in integration order: each step's end state and the
-// motion inside the step, with runs of states certified at once by the clearance field.
+// The motion rule and the footprint checks of one edge.
 //
-// If a state's centre has clearance c (a lower bound of its distance to any obstacle, the outside of
-// the map included) and c exceeds the footprint's circumscribed radius R, then every pose whose
-// centre lies within c - R of it is collision free too, whatever its heading, so the exact check (and
-// FastCollisionChecker, which equals it except for poses that only touch) would call it free.
-// Centres k steps later lie within k * step_reach of it along the motion (step_reach bounds one
-// step's arc length), so the next ceil((c - R) / step_reach) - 1 states and the steps up to them need
-// no look-up at all. States that are not covered go to FastCollisionChecker::is_free_with_clearance
-// (with the clearance just looked up and the heading's cosine and sine that the models carry); the
-// motion between two states is checked as step_free says.
+// The one motion rule (FastCollisionChecker::motion_free, DESIGN.md section 3): a motion from pose a
+// to pose b is free when the convex hull of the footprints at a and b, grown by the motion's bend, is
+// free, where the bend bounds how far any footprint point strays from the straight segment between
+// its two end positions. Motions whose bend exceeds kMaxBendM are cut into pieces first
+// (sweep_free), which divides the bend by the square of their number. Edges' steps, connection steps,
+// paper-mode bridges and the path validator (which replays edges and checks connection steps with
+// the model's steer_feasible) all use it, so what one accepts the others accept.
+//
+// Bends of the models' motions (a path's distance from its chord, i.e. from the linear
+// interpolation of its ends, is at most max |p''| / 8 over the unit parameter):
+//   arc_bend_m   an arc of constant curvature k, length ds, dtheta = k ds: a rotation about the turning
+//                centre; a point at distance rho <= 1 / |k| + reach from it has |p''| = rho dtheta^2,
+//                so bend <= |dtheta| (|ds| + reach |dtheta|) / 8 (0 for a straight step);
+//   spin_bend_m  a linear drift with the heading turning at a constant rate (the hovercraft's step, a
+//                straight bridge): the drift is linear, so only the turn bends: reach dtheta^2 / 8.
+//
+// Edges: each step in integration order, from the edge's start vertex (valid, not re-checked) to
+// state `index`; runs of states certified at once by the clearance field. If a state's centre has
+// clearance c (a lower bound of its distance to any obstacle, the outside of the map included) and
+// c exceeds the footprint's circumscribed radius R, then every pose whose centre lies within c - R of
+// it is collision free too, whatever its heading. Centres k steps later lie within k * step_reach of
+// it along the motion (step_reach bounds one step's arc length), so the next
+// ceil((c - R) / step_reach) - 1 states and the steps up to them need no look-up at all. A step
+// between two states whose margins (c - R) add up to more than step_reach is free too: each of its
+// poses lies within one of the two certified discs. Every other step goes to the motion rule.
 #include <cmath>
 #include <limits>
 
@@ -18,56 +33,67 @@
 
 namespace bigha {
 
+// Bend of an arc step (see above), metres.
+inline double arc_bend_m(double dtheta, double ds, double reach_m) {
+  const double t = std::abs(dtheta);
+  return 0.125 * t * (std::abs(ds) + reach_m * t);
+}
+// Bend of a linear drift with a constant turn rate, metres.
+inline double spin_bend_m(double dtheta, double reach_m) { return 0.125 * reach_m * dtheta * dtheta; }
+
+// The largest bend tested in one piece: the hull is grown by the bend, so a motion is refused only
+// where an obstacle lies within about twice this of what the footprint really sweeps.
+inline constexpr double kMaxBendM = 0.005;
+
+// The motion rule with the cut into pieces. pose_at(f) gives the pose at fraction f of the parameter
+// the bend was computed for (arc length for arcs, time for spin_bend_m's drift).
+template <class PoseAt>
+bool sweep_free(const FastCollisionChecker& checker, const PlanarPose& a, const PlanarPose& b, double bend_m,
+                PoseAt&& pose_at) {
+  if (bend_m <= kMaxBendM) return checker.motion_free(a, b, bend_m);
+  const double pieces = std::ceil(std::sqrt(bend_m / kMaxBendM));
+  if (!(pieces <= 1e5)) return false;  // no motion of a model bends this far (or a NaN)
+  const int n = static_cast<int>(pieces);
+  const double piece_bend = bend_m / (pieces * pieces);
+  PlanarPose prev = a;
+  for (int q = 1; q <= n; ++q) {
+    const PlanarPose next = q == n ? b : pose_at(static_cast<double>(q) / n);
+    if (!checker.motion_free(prev, next, piece_bend)) return false;
+    prev = next;
+  }
+  return true;
+}
+
 class EdgeCollision {
  public:
-  // The farthest a point of the footprint moves sideways between two poses checked inside a turning
-  // step, metres. Half a cell was not enough: on race-2 (0.1 m/cell) a step at 3.4 m/s and full
-  // steering moves the corners 4.6 cm, and poses at 75-90% of it collide while both states are free.
-  static constexpr double kSweepTolM = 0.01;
-
   EdgeCollision(const FastCollisionChecker& checker, double circumscribed_m, double step_reach_m)
       : checker_(checker), circumscribed_m_(circumscribed_m), step_reach_m_(step_reach_m) {}
 
-  // Sub-poses (n for step_free) for a step whose footprint points move `sideways_m` off the path the
-  // two states' footprints cover (a car: its turn times R; the hovercraft: plus its drift across).
-  static int sweep_steps(double sideways_m) {
-    const double n = std::ceil(std::abs(sideways_m) / kSweepTolM);
-    return n < 1 ? 1 : (n > 1000 ? 1000 : static_cast<int>(n));
-  }
-
-  // One step swept: state `index` (its fast check) and the motion from state index - 1 to it, for an edge
-  // whose earlier states passed. Checking states alone misses what a turning footprint's corners
-  // sweep between them (centimetres at a step of 0.2 m with full steering). Every pose inside the
-  // step is within step_reach of both of its states along the motion, so the step needs no look-up
-  // inside when the clearance margins (clearance - R) of its two states add up to more than
-  // step_reach: each pose is then inside one of the two states' certified discs. Otherwise
-  // pose_at(f, x, y, c, s) gives the pose at fraction f of the step, and the poses at f = q / n,
-  // q = 1 .. n - 1, get the fast check (n = sweep_steps(...): no point of the footprint moves more
-  // than kSweepTolM sideways between two checked poses).
+  // The step from pose a (state index - 1, whose step passed) to pose b (state `index`), with the
+  // step's bend and pose_at for sweep_free: free by a certificate, or by the motion rule (which
+  // includes b's own footprint).
   template <class PoseAt>
-  bool step_free(int index, double x, double y, double c, double s, int n, PoseAt&& pose_at) {
+  bool step_free(int index, const PlanarPose& a, const PlanarPose& b, double bend_m, PoseAt&& pose_at) {
     const double prev_margin = last_margin_;
     if (index <= covered_) {
       last_margin_ = cert_margin_ - (index - cert_index_) * step_reach_m_;
       return true;  // the certificate's disc holds the whole step
     }
-    const double clearance = checker_.map().clearance.clearance_m(x, y);
+    const double clearance = checker_.map().clearance.clearance_m(b.x, b.y);
     last_margin_ = clearance - circumscribed_m_;
-    if (!certify(index, clearance) && !checker_.is_free_with_clearance(x, y, c, s, clearance)) return false;
+    certify(index, clearance);
     if (prev_margin + last_margin_ > step_reach_m_) return true;
-    for (int q = 1; q < n; ++q) {
-      double px, py, pc, ps;
-      pose_at(static_cast<double>(q) / n, px, py, pc, ps);
-      if (!pose_free(px, py, pc, ps)) return false;
-    }
-    return true;
+    return sweep_free(checker_, a, b, bend_m, pose_at);
   }
 
-  // A pose between states index - 1 and index (e.g. where the speed changes sign inside a step,
-  // which is no farther along the motion than state index): free when state index is covered, else
-  // the fast check; it covers nothing.
-  bool free_inside(int index, double x, double y, double c, double s) const {
-    return index <= covered_ || pose_free(x, y, c, s);
+  // A leg of the motion inside step `index` that ends at neither of its states (the kinodynamic car's
+  // roll to v = 0 where the speed changes sign), before step_free of that step: no farther along the
+  // motion from state index - 1 than step_reach. Free when covered by a certificate, else by the
+  // motion rule; it certifies nothing.
+  template <class PoseAt>
+  bool leg_free(int index, const PlanarPose& a, const PlanarPose& b, double bend_m, PoseAt&& pose_at) const {
+    if (index <= covered_ || last_margin_ > step_reach_m_) return true;
+    return sweep_free(checker_, a, b, bend_m, pose_at);
   }
 
   // Uses the clearance at state `index` (known valid, e.g. the edge's start vertex) to cover the
@@ -88,11 +114,6 @@ class EdgeCollision {
     const double steps = step_reach_m_ > 0 ? std::ceil(margin / step_reach_m_) - 1.0 : kBig;
     covered_ = index + (steps < kBig ? steps : kBig);
     return true;
-  }
-
-  bool pose_free(double x, double y, double c, double s) const {
-    const double clearance = checker_.map().clearance.clearance_m(x, y);
-    return clearance > circumscribed_m_ || checker_.is_free_with_clearance(x, y, c, s, clearance);
   }
 
   static constexpr double kBig = 1e9;

@@ -29,9 +29,9 @@
 // Connection (connection.hpp): local steering by shooting (shooting.hpp), as for the kinodynamic
 // car: n steps of one duration h <= dt, thrust and torque constant over each of up to four blocks and
 // anywhere in [-a, a] x [-alpha, alpha]; solved until the motion ends within 1e-9 (m, rad, m/s,
-// rad/s) of v in every dimension, else it fails. Checked like edges (limits and footprint at every
-// state) plus the footprint swept between states at half a cell (within a step the pose moves only
-// in the drift, linearly in time). Cost: its duration.
+// rad/s) of v in every dimension, else it fails. Checked like edges: limits at every state, and the
+// footprint along every step by the motion rule (within a step the pose moves only in the drift,
+// linearly in time, while the heading turns at a constant rate). Cost: its duration.
 //
 // Joins replay first (kJoinByReplayFirst): driving v's Backward branch with its own controls from u
 // reaches the goal region far more often than shooting from u to v succeeds (race-2, 12 problems:
@@ -117,20 +117,17 @@ class Hovercraft {
       // Inside a step the craft moves in a straight line and turns at a constant rate (one drift
       // with the half-step velocity, one rotation).
       const double dx = in.x - x0, dy = in.y - y0, dth = in.th - th0;
-      auto pose_at = [&](double f, double& x, double& y, double& c, double& sn) {
-        x = x0 + f * dx, y = y0 + f * dy;
+      auto pose_at = [&](double f) {
+        PlanarPose q{x0 + f * dx, y0 + f * dy, c0, s0};
         double rs, rc;
         sincos_small(f * dth, rs, rc);
-        c = c0, sn = s0;
-        rotate(c, sn, rc, rs);
+        rotate(q.c, q.s, rc, rs);
+        return q;
       };
-      // A drift along either axis of the footprint stays inside the two states' footprints; a
-      // diagonal one (du, dv) takes two corners out of them by up to du dv / (du + dv), and the turn
-      // moves every point by up to R |dth|.
-      const double du = std::abs(dx * c0 + dy * s0), dv = std::abs(dy * c0 - dx * s0);
-      const double drift_out = du + dv > 0 ? du * dv / (du + dv) : 0.0;
-      const int sweep = EdgeCollision::sweep_steps(drift_out + circumscribed_m_ * std::abs(dth));
-      if (!collision.step_free(i, in.x, in.y, in.c, in.s, sweep, pose_at)) return kInf;
+      if (!collision.step_free(i, PlanarPose{x0, y0, c0, s0}, PlanarPose{in.x, in.y, in.c, in.s},
+                               spin_bend_m(dth, circumscribed_m_), pose_at)) {
+        return kInf;
+      }
     }
     out = in.state();
     return edge_time_s_;

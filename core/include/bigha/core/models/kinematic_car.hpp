@@ -5,10 +5,10 @@
 // Controls: every steering angle x every speed (default 5 x 2 = 10): control = steer_index * speeds
 // + speed_index. Curvature tan(steer) / wheelbase. One edge is steps_per_edge steps of dt, each an
 // exact arc (planar_step.hpp), so Backward (the same control with time reversed, giving the
-// predecessor) is the exact inverse of Forward up to rounding. The footprint is checked with
-// FastCollisionChecker at every step (it checks the map bounds first); the edge's own start state is
-// not re-checked (it is a vertex, so it is valid). Runs of steps far from obstacles are certified by
-// the clearance field with one look-up (edge_collision.hpp; the same answer as checking each step).
+// predecessor) is the exact inverse of Forward up to rounding. The footprint is checked along every
+// step by the motion rule (edge_collision.hpp: the hull of the step's two footprints grown by the
+// arc's bend; the map bounds first); the edge's own start state is not re-checked (it is a vertex, so
+// it is valid). Runs of steps far from obstacles are certified by the clearance field with one look-up.
 //
 // Cost: path length |v| dt steps, times reverse_penalty for edges driven backwards (>= 1, so the
 // Reeds-Shepp length stays a lower bound).
@@ -33,7 +33,7 @@
 // Each segment is driven in integration steps of at most |v| dt at the model's fastest speed of that
 // sign, with the curvatures +-1/r and 0 of the steering set's extremes and centre (r: the smaller of
 // the left and right turning radii; words that need a speed sign or curvature the controls lack are
-// skipped). Every step's footprint is checked at no coarser than half a cell. It ends on v up to
+// skipped). Every step is checked by the motion rule, as edges' steps are. It ends on v up to
 // rounding (< 1e-9 m).
 #include <algorithm>
 #include <array>
@@ -109,20 +109,18 @@ class KinematicCar {
     const StartPose start = start_pose(serial_, checker_, s[0], s[1], s[2]);
     EdgeCollision collision(checker_, circumscribed_m_, a.step_length_m);
     collision.start_from_clearance(0, start.clearance);
-    // Sub-poses per step (EdgeCollision::step_free): the car moves along its heading, which the two
-    // states' footprints cover (a step is shorter than the footprint); only the turn moves the
-    // corners out of them.
-    const int sweep = EdgeCollision::sweep_steps(circumscribed_m_ * a.dtheta);
     const double step_ds = (dir == Direction::kForward ? 1.0 : -1.0) * std::copysign(a.step_length_m, a.chord);
-    double px = s[0], py = s[1], pc = start.c, ps = start.s;  // the pose before the step
+    const double bend = arc_bend_m(a.dtheta, step_ds, circumscribed_m_);
+    PlanarPose before{s[0], s[1], start.c, start.s};
     auto free = [&](int i, double x, double y, double c, double sn, double /*theta*/) {
-      auto pose_at = [&](double f, double& qx, double& qy, double& qc, double& qs) {  // the same arc, shorter
-        const Arc part = make_arc(a.curvature, f * step_ds);
-        qx = px, qy = py, qc = pc, qs = ps;
-        arc_step(qx, qy, qc, qs, part.chord, part.half_cos, part.half_sin);
+      const PlanarPose after{x, y, c, sn};
+      auto pose_at = [&](double f) {  // the same arc, shorter
+        PlanarPose q = before;
+        arc_advance(q.x, q.y, q.c, q.s, a.curvature, f * step_ds);
+        return q;
       };
-      if (!collision.step_free(i, x, y, c, sn, sweep, pose_at)) return false;
-      px = x, py = y, pc = c, ps = sn;
+      if (!collision.step_free(i, before, after, bend, pose_at)) return false;
+      before = after;
       return true;
     };
     if (!drive(s, start.c, start.s, a, dir, free, out)) return kInf;

@@ -44,7 +44,8 @@
 // precision to which the search stores v itself (about 4e-6 m at 50 m), so the join that replays
 // v's Backward branch from the motion's end follows the branch the search checked. The result is
 // checked like an edge (every state: speed, footprint, attitude, load and rollover with the
-// curvatures of the steps on either side) plus the footprint swept between states at half a cell.
+// curvatures of the steps on either side), and the footprint along every step by the edges' own
+// step check (the motion rule).
 // Cost as for edges: time, plus reversal_penalty_s if the speed changes sign along the motion.
 #include <algorithm>
 #include <array>
@@ -125,9 +126,6 @@ class KinodynamicCar {
     // v is linear in time, so no step is longer than dt times the larger end speed.
     const double step_reach = params_.dt_s * std::max(std::abs(s[3]), std::abs(s[3] + params_.steps_per_edge * dv));
     EdgeCollision collision(checker_, circumscribed_m_, step_reach);
-    // Sub-poses per step (EdgeCollision::step_free): a car moves along its heading, which the two
-    // states' footprints cover; only the turn moves the corners out of them.
-    const int sweep = EdgeCollision::sweep_steps(circumscribed_m_ * u.curvature * step_reach);
     collision.start_from_clearance(0, start.clearance);
     double vmin = s[3], vmax = s[3];
     // v is linear along the edge, so at most one step changes its sign: step `turn` (-1: none).
@@ -145,19 +143,10 @@ class KinodynamicCar {
     for (int i = 0; i < params_.steps_per_edge;) {
       int n = 0;
       for (; n < kChunk && i < params_.steps_per_edge; ++n, ++i) {
-        // Where the speed changes sign inside a step, the car rolls past both of the step's states
-        // before it turns back: that pose is checked too (it lies between states i and i + 1).
-        if (i == turn && !rest_free(in, u.curvature, dv, sign, collision, i + 1)) return kInf;
         const Integrator before = in;
         in.step(u.curvature, dv, sign, params_.dt_s);
         if (!speed_ok(in.v)) return kInf;
-        // The motion inside the step at fraction f of its time: the same exact arc, shorter.
-        auto pose_at = [&](double f, double& x, double& y, double& c, double& sn) {
-          Integrator part = before;
-          part.step(u.curvature, f * dv, sign, f * params_.dt_s);
-          x = part.x, y = part.y, c = part.c, sn = part.s;
-        };
-        if (!collision.step_free(i + 1, in.x, in.y, in.c, in.s, sweep, pose_at)) return kInf;
+        if (!step_free(before, in, u.curvature, dv, sign, params_.dt_s, i == turn, collision, i + 1)) return kInf;
         vmin = std::min(vmin, in.v);
         vmax = std::max(vmax, in.v);
         chunk[n] = {in.x, in.y, in.c, in.s, in.v};
@@ -402,13 +391,32 @@ class KinodynamicCar {
     State state() const { return {x, y, wrap_near(th), v}; }
   };
 
-  // For a step(k, dv, sign, dt) that changes the speed's sign: is the pose inside it where v = 0 free?
-  // v is linear in time, so the car rolls on, stops and comes back: that pose lies farther along the
-  // arc than both of the step's states. `index` is the step's end state (EdgeCollision::free_inside).
-  bool rest_free(Integrator in, double k, double dv, double sign, const EdgeCollision& collision, int index) const {
-    if (!(in.v * (in.v + dv) < 0)) return true;  // it stops exactly at a state (checked as such)
-    in.step(k, -in.v, sign, params_.dt_s * in.v / -dv);
-    return collision.free_inside(index, in.x, in.y, in.c, in.s);
+  // The footprint along one step(k, dv, sign, h) from `before` to `after` (state `index`). The step
+  // is an exact arc whatever the speed does, so its motion is the arc's geometry (arc_bend_m). Where
+  // the speed changes sign inside it (`turns`), the car rolls on to v = 0, farther along the arc than
+  // both states, and comes back: the two legs are checked, which cover the net arc too.
+  bool step_free(const Integrator& before, const Integrator& after, double k, double dv, double sign, double h,
+                 bool turns, EdgeCollision& collision, int index) const {
+    auto leg = [&](const Integrator& from, double ds) {
+      return [&from, k, ds](double f) {
+        PlanarPose q{from.x, from.y, from.c, from.s};
+        arc_advance(q.x, q.y, q.c, q.s, k, f * ds);
+        return q;
+      };
+    };
+    const PlanarPose b{after.x, after.y, after.c, after.s};
+    const double ds = sign * 0.5 * (before.v + after.v) * h;  // the net arc (Integrator::step)
+    if (turns && before.v * after.v < 0) {
+      const double h_in = h * before.v / -dv;  // time to v = 0
+      Integrator rest = before;
+      rest.step(k, -before.v, sign, h_in);
+      const double ds_in = sign * 0.5 * before.v * h_in, ds_back = ds - ds_in;
+      const PlanarPose a{before.x, before.y, before.c, before.s}, r{rest.x, rest.y, rest.c, rest.s};
+      return collision.leg_free(index, a, r, arc_bend_m(k * ds_in, ds_in, circumscribed_m_), leg(before, ds_in)) &&
+             collision.step_free(index, r, b, arc_bend_m(k * ds_back, ds_back, circumscribed_m_), leg(rest, ds_back));
+    }
+    const PlanarPose a{before.x, before.y, before.c, before.s};
+    return collision.step_free(index, a, b, arc_bend_m(k * ds, ds, circumscribed_m_), leg(before, ds));
   }
 
   // Time to cover `excess` at rate 1 / inv_rate; 0 when nothing is left (also for an infinite inverse

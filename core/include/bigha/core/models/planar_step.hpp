@@ -58,4 +58,13 @@ inline void arc_step(double& x, double& y, double& c, double& s, double chord, d
   rotate(c, s, hc, hs);  // end heading
 }
 
+// The pose reached from (x, y, c, s) along an arc of curvature k (1/m) and signed length ds (m):
+// the same exact step as arc_step's.
+inline void arc_advance(double& x, double& y, double& c, double& s, double k, double ds) {
+  const double half = 0.5 * k * ds;
+  double hs, hc;
+  sincos_small(half, hs, hc);
+  arc_step(x, y, c, s, ds * sinc_small(half), hc, hs);
+}
+
 }  // namespace bigha

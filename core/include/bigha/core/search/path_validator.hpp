@@ -8,7 +8,8 @@
 //     step lasting the model's step duration, the piece's cost the edge's cost;
 //   - a kConnection piece: every step is one integration step of a control inside the model's
 //     limits (recovered from the pair of states and their times, then integrated again: within
-//     1e-6), feasible with the footprint swept at half a cell, its cost the model's connection cost;
+//     1e-6), feasible (steer_feasible: limits, the footprint by the motion rule), its cost the
+//     model's connection cost;
 //   - a kBridge piece (paper mode) is refused unless options.allow_bridges, and then only checked
 //     for collisions along the straight line;
 //   - every state is free by the exact check (FCL for footprints; the exact segment test for the
