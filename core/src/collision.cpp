@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <limits>
 
 namespace bigha {
 
@@ -39,23 +40,33 @@ struct FastCollisionChecker::Pose {
   }
 };
 
-// A motion being checked (motion_free): its two poses, the grown footprints' corners, their
-// bounding box, and, once a cell has to be tested, their convex hull H as edges with outward
-// normals. A cell is apart from H when it is apart from the bounding box or beyond one of H's
-// edges (separating axes of two convex polygons: the cell's axes and H's edge normals).
+// A motion being checked (motion_free): its two poses and, once cells have to be tested, the grown
+// footprints' corners and bounding box, and their convex hull H. Cells are tested a row at a time:
+// the cells of a row whose interiors meet H are those whose x-range meets the x-extent of H within
+// the row's band (H is convex, so its part in the band is convex too and projects onto an interval).
+// Strict comparisons make touching free; H meeting a band only on its border line counts as
+// meeting it (a refusal of something that only touches: on the safe side, and of measure zero).
 struct FastCollisionChecker::Sweep {
+  static constexpr int kMaxRows = 128;  // rows of H whose columns are computed at once
   PlanarPose a, b;
   double bend;
-  double half_cell;
+  const Footprint* footprint;
+  bool framed = false;         // corners and bounding box computed (frame())
   double px[8], py[8];         // corners of the grown footprints at a and b
-  double x0, x1, y0, y1;       // bounding box of H, metres
-  int col0, col1, row0, row1;  // cells that the bounding box overlaps
-  int edges = -1;              // H's edges (-1: not built yet)
-  double nx[8], ny[8], offset[8], cell_reach[8];  // per edge: outward normal, n . vertex, half a cell on n
+  double y0 = 0, y1 = 0;       // H's extent in y, metres
+  int col0 = 0, col1 = -1, row0 = 0, row1 = -1;  // cells that H's bounding box overlaps
+  int vertices = -1;           // H, counter-clockwise (-1: not built yet)
+  double hx[8], hy[8];
+  int rows = 0;
+  int lo[kMaxRows], hi[kMaxRows];  // per row from row0: columns meeting H (lo > hi: none)
 
-  Sweep(const GridMap& g, double inv_res, const PlanarPose& pa, const PlanarPose& pb, double bend_m, const Footprint& f)
-      : a(pa), b(pb), bend(bend_m), half_cell(0.5 * g.resolution_m) {
-    const double hl = 0.5 * f.length_m + bend_m, hw = 0.5 * f.width_m + bend_m;
+  Sweep(const PlanarPose& pa, const PlanarPose& pb, double bend_m, const Footprint& f)
+      : a(pa), b(pb), bend(bend_m), footprint(&f) {}
+
+  // The corners and their bounding box, for the first cell test (most motions need none).
+  void frame(const GridMap& g, double inv_res) {
+    framed = true;
+    const double hl = 0.5 * footprint->length_m + bend, hw = 0.5 * footprint->width_m + bend;
     int k = 0;
     for (const PlanarPose* p : {&a, &b}) {
       for (const auto& [u, v] : {std::pair{hl, hw}, {-hl, hw}, {-hl, -hw}, {hl, -hw}}) {
@@ -64,7 +75,7 @@ struct FastCollisionChecker::Sweep {
         ++k;
       }
     }
-    x0 = x1 = px[0];
+    double x0 = px[0], x1 = px[0];
     y0 = y1 = py[0];
     for (int i = 1; i < 8; ++i) {
       x0 = std::min(x0, px[i]), x1 = std::max(x1, px[i]);
@@ -76,9 +87,9 @@ struct FastCollisionChecker::Sweep {
     row1 = static_cast<int>(std::floor((y1 - g.origin_y_m) * inv_res));
   }
 
-  // H by Andrew's monotone chain over the 8 corners, counter-clockwise; collinear and repeated
-  // corners dropped (a == b gives the rectangle).
-  void build_hull() {
+  // H by Andrew's monotone chain over the corners (collinear and repeated corners dropped, so a == b
+  // gives the rectangle), and the columns of every row, for the first row that holds an obstacle.
+  void build_hull(const GridMap& g, double inv_res) {
     int order[8] = {0, 1, 2, 3, 4, 5, 6, 7};
     std::sort(order, order + 8, [&](int i, int j) { return px[i] < px[j] || (px[i] == px[j] && py[i] < py[j]); });
     int hull[17];
@@ -92,28 +103,73 @@ struct FastCollisionChecker::Sweep {
       while (m >= lower && cross(hull[m - 2], hull[m - 1], order[i]) <= 0) --m;
       hull[m++] = order[i];
     }
-    edges = m - 1;  // the last vertex repeats the first
-    for (int e = 0; e < edges; ++e) {
-      const int p = hull[e], q = hull[e + 1];
-      // Counter-clockwise: the outward normal of p -> q is the edge direction turned clockwise.
-      nx[e] = py[q] - py[p];
-      ny[e] = px[p] - px[q];
-      offset[e] = nx[e] * px[p] + ny[e] * py[p];
-      cell_reach[e] = half_cell * (std::abs(nx[e]) + std::abs(ny[e]));
+    vertices = m - 1;  // the last vertex repeats the first
+    for (int i = 0; i < vertices; ++i) hx[i] = px[hull[i]], hy[i] = py[hull[i]];
+    rows = row1 - row0 + 1;
+    if (rows > kMaxRows) return;  // columns() works row by row
+    // Each edge adds its x-range inside every row band it crosses: the x-extent of H in a band is
+    // that of its boundary there.
+    double xl[kMaxRows], xr[kMaxRows];
+    std::fill(xl, xl + rows, std::numeric_limits<double>::infinity());
+    std::fill(xr, xr + rows, -std::numeric_limits<double>::infinity());
+    for (int i = 0; i < vertices; ++i) {
+      const int j = i + 1 == vertices ? 0 : i + 1;
+      double xa = hx[i], ya = hy[i], xb = hx[j], yb = hy[j];
+      if (ya > yb) std::swap(xa, xb), std::swap(ya, yb);
+      const int ra = std::clamp(static_cast<int>(std::floor((ya - g.origin_y_m) * inv_res)) - row0, 0, rows - 1);
+      const int rb = std::clamp(static_cast<int>(std::floor((yb - g.origin_y_m) * inv_res)) - row0, 0, rows - 1);
+      const double slope = yb > ya ? (xb - xa) / (yb - ya) : 0.0;
+      for (int r = ra; r <= rb; ++r) {
+        const double band_lo = g.origin_y_m + (row0 + r) * g.resolution_m;
+        const double y_in = std::max(ya, band_lo), y_out = std::min(yb, band_lo + g.resolution_m);
+        const double x_in = r == ra ? xa : xa + slope * (y_in - ya), x_out = r == rb ? xb : xa + slope * (y_out - ya);
+        xl[r] = std::min({xl[r], x_in, x_out}), xr[r] = std::max({xr[r], x_in, x_out});
+      }
+    }
+    for (int r = 0; r < rows; ++r) to_columns(g, inv_res, xl[r], xr[r], lo[r], hi[r]);
+  }
+
+  // Cell c spans [origin + c res, origin + (c + 1) res]: it meets (xl, xr) with both comparisons
+  // strict.
+  static void to_columns(const GridMap& g, double inv_res, double xl, double xr, int& first, int& last) {
+    if (xl < xr) {
+      first = static_cast<int>(std::floor((xl - g.origin_x_m) * inv_res));
+      last = static_cast<int>(std::ceil((xr - g.origin_x_m) * inv_res)) - 1;
+    } else {
+      first = 1, last = 0;
     }
   }
 
-  bool overlaps(const GridMap& g, int col, int row) {
-    const double cx = g.x_of(col), cy = g.y_of(row);
-    if (separated(x0 - cx, half_cell) || separated(cx - x1, half_cell) || separated(y0 - cy, half_cell) ||
-        separated(cy - y1, half_cell)) {
-      return false;
+  // The columns [first, last] of row `row` whose cells' interiors meet H (first > last: none).
+  void columns(const GridMap& g, double inv_res, int row, int& first, int& last) {
+    if (vertices < 0) build_hull(g, inv_res);
+    if (rows <= kMaxRows) {
+      if (row < row0 || row > row1) {
+        first = 1, last = 0;
+      } else {
+        first = lo[row - row0], last = hi[row - row0];
+      }
+      return;
     }
-    if (edges < 0) build_hull();
-    for (int e = 0; e < edges; ++e) {
-      if (separated(nx[e] * cx + ny[e] * cy - offset[e], cell_reach[e])) return false;
+    const double band_lo = g.origin_y_m + row * g.resolution_m, band_hi = band_lo + g.resolution_m;
+    double xl = std::numeric_limits<double>::infinity(), xr = -xl;
+    for (int i = 0; i < vertices; ++i) {
+      const int j = i + 1 == vertices ? 0 : i + 1;
+      const double ya = hy[i], yb = hy[j];
+      if (std::max(ya, yb) < band_lo || std::min(ya, yb) > band_hi) continue;
+      if (ya == yb) {
+        xl = std::min({xl, hx[i], hx[j]}), xr = std::max({xr, hx[i], hx[j]});
+        continue;
+      }
+      // The part of the edge inside the band: where y crosses band_lo and band_hi.
+      const double inv = 1.0 / (yb - ya);
+      double t0 = (band_lo - ya) * inv, t1 = (band_hi - ya) * inv;
+      if (t0 > t1) std::swap(t0, t1);
+      t0 = std::max(t0, 0.0), t1 = std::min(t1, 1.0);
+      const double xa = hx[i] + t0 * (hx[j] - hx[i]), xb = hx[i] + t1 * (hx[j] - hx[i]);
+      xl = std::min({xl, xa, xb}), xr = std::max({xr, xa, xb});
     }
-    return true;
+    to_columns(g, inv_res, xl, xr, first, last);
   }
 };
 
@@ -254,9 +310,10 @@ bool FastCollisionChecker::motion_free(const PlanarPose& a, const PlanarPose& b,
     return false;
   }
   // H lies within R + |ab| / 2 + bend of the midpoint of the centres.
-  const double half_move = 0.5 * std::hypot(b.x - a.x, b.y - a.y);
+  const double dx = b.x - a.x, dy = b.y - a.y;
+  const double half_move = 0.5 * std::sqrt(dx * dx + dy * dy);
   if (field_->clearance_m(0.5 * (a.x + b.x), 0.5 * (a.y + b.y)) >= circumscribed_m_ + half_move + bend_m) return true;
-  Sweep sweep(*grid_, inv_resolution_, a, b, bend_m, footprint_);
+  Sweep sweep(a, b, bend_m, footprint_);
   const double piece_half_u = levels_[0].half_u;
   for (int i = 0; i < pieces_; ++i) {
     if (!sweep_piece_free(sweep, -0.5 * footprint_.length_m + (2 * i + 1) * piece_half_u, 0.0, 0)) return false;
@@ -274,8 +331,9 @@ bool FastCollisionChecker::sweep_piece_free(Sweep& sweep, double cu, double cv, 
   const PlanarPose& b = sweep.b;
   const double ax = a.x + a.c * cu - a.s * cv, ay = a.y + a.s * cu + a.c * cv;
   const double bx = b.x + b.c * cu - b.s * cv, by = b.y + b.s * cu + b.c * cv;
+  const double dx = bx - ax, dy = by - ay;
   const double mx = 0.5 * (ax + bx), my = 0.5 * (ay + by);
-  const double reach = l.reach + 0.5 * std::hypot(bx - ax, by - ay) + sweep.bend;
+  const double reach = l.reach + 0.5 * std::sqrt(dx * dx + dy * dy) + sweep.bend;
   if (field_->clearance_m(mx, my) >= reach) return true;
   if (depth == leaf_depth_) return sweep_cells_free(sweep, mx, my, reach);
   if (l.split_u) {
@@ -284,29 +342,32 @@ bool FastCollisionChecker::sweep_piece_free(Sweep& sweep, double cu, double cv, 
   return sweep_piece_free(sweep, cu, cv - 0.5 * l.half_v, depth + 1) && sweep_piece_free(sweep, cu, cv + 0.5 * l.half_v, depth + 1);
 }
 
-// Every obstacle cell (outside the map included) within `reach` of (px, py) and inside H's bounding
-// box is tested against H. The obstacle mask serves rows in runs of up to kMaxRun cells where it
-// covers them; elsewhere the grid answers cell by cell.
+// Every obstacle cell (outside the map included) within `reach` of (px, py) whose interior meets H, a
+// row at a time: rows of the obstacle mask without an obstacle need no geometry. Where the mask does
+// not cover a row (or the run is too long for one query), the grid answers.
 bool FastCollisionChecker::sweep_cells_free(Sweep& sweep, double px, double py, double reach) const {
   const GridMap& g = *grid_;
+  if (!sweep.framed) sweep.frame(g, inv_resolution_);
   const int c0 = std::max(sweep.col0, static_cast<int>(std::floor((px - reach - g.origin_x_m) * inv_resolution_)));
   const int c1 = std::min(sweep.col1, static_cast<int>(std::floor((px + reach - g.origin_x_m) * inv_resolution_)));
   const int r0 = std::max(sweep.row0, static_cast<int>(std::floor((py - reach - g.origin_y_m) * inv_resolution_)));
   const int r1 = std::min(sweep.row1, static_cast<int>(std::floor((py + reach - g.origin_y_m) * inv_resolution_)));
+  if (c0 > c1) return true;
+  const bool one_run = !mask_->empty() && c1 - c0 < ObstacleMask::kMaxRun;
   for (int r = r0; r <= r1; ++r) {
-    for (int start = c0; start <= c1; start += ObstacleMask::kMaxRun) {
-      const int end = std::min(c1, start + ObstacleMask::kMaxRun - 1);
-      if (!mask_->empty() && mask_->covers(start, end, r)) {
-        uint64_t bits = mask_->run(start, end, r);
-        while (bits != 0) {
-          if (sweep.overlaps(g, start + std::countr_zero(bits), r)) return false;
-          bits &= bits - 1;
-        }
-        continue;
-      }
-      for (int c = start; c <= end; ++c) {
-        if (!g.is_free_cell(c, r) && sweep.overlaps(g, c, r)) return false;
-      }
+    int first, last;
+    if (one_run && mask_->covers(c0, c1, r)) {
+      const uint64_t bits = mask_->run(c0, c1, r);
+      if (bits == 0) continue;
+      sweep.columns(g, inv_resolution_, r, first, last);
+      first = std::max(first, c0), last = std::min(last, c1);
+      if (first <= last && ((bits >> (first - c0)) & (~0ull >> (63 - (last - first)))) != 0) return false;
+      continue;
+    }
+    sweep.columns(g, inv_resolution_, r, first, last);
+    first = std::max(first, c0), last = std::min(last, c1);
+    for (int c = first; c <= last; ++c) {
+      if (!g.is_free_cell(c, r)) return false;
     }
   }
   return true;
