@@ -47,7 +47,7 @@ struct FastCollisionChecker::Pose {
 // Strict comparisons make touching free; H meeting a band only on its border line counts as
 // meeting it (a refusal of something that only touches: on the safe side, and of measure zero).
 struct FastCollisionChecker::Sweep {
-  static constexpr int kMaxRows = 128;  // rows of H whose columns are computed at once
+  static constexpr int kMaxRows = 128;  // rows of H whose columns are kept
   PlanarPose a, b;
   double bend;
   const Footprint* footprint;
@@ -57,8 +57,8 @@ struct FastCollisionChecker::Sweep {
   int col0 = 0, col1 = -1, row0 = 0, row1 = -1;  // cells that H's bounding box overlaps
   int vertices = -1;           // H, counter-clockwise (-1: not built yet)
   double hx[8], hy[8];
-  int rows = 0;
-  int lo[kMaxRows], hi[kMaxRows];  // per row from row0: columns meeting H (lo > hi: none)
+  uint64_t cached[kMaxRows / 64] = {};  // which rows' columns are known
+  int lo[kMaxRows], hi[kMaxRows];        // per row from row0: columns meeting H (lo > hi: none)
 
   Sweep(const PlanarPose& pa, const PlanarPose& pb, double bend_m, const Footprint& f)
       : a(pa), b(pb), bend(bend_m), footprint(&f) {}
@@ -88,8 +88,8 @@ struct FastCollisionChecker::Sweep {
   }
 
   // H by Andrew's monotone chain over the corners (collinear and repeated corners dropped, so a == b
-  // gives the rectangle), and the columns of every row, for the first row that holds an obstacle.
-  void build_hull(const GridMap& g, double inv_res) {
+  // gives the rectangle), for the first row that holds an obstacle.
+  void build_hull() {
     int order[8] = {0, 1, 2, 3, 4, 5, 6, 7};
     std::sort(order, order + 8, [&](int i, int j) { return px[i] < px[j] || (px[i] == px[j] && py[i] < py[j]); });
     int hull[17];
@@ -105,50 +105,16 @@ struct FastCollisionChecker::Sweep {
     }
     vertices = m - 1;  // the last vertex repeats the first
     for (int i = 0; i < vertices; ++i) hx[i] = px[hull[i]], hy[i] = py[hull[i]];
-    rows = row1 - row0 + 1;
-    if (rows > kMaxRows) return;  // columns() works row by row
-    // Each edge adds its x-range inside every row band it crosses: the x-extent of H in a band is
-    // that of its boundary there.
-    double xl[kMaxRows], xr[kMaxRows];
-    std::fill(xl, xl + rows, std::numeric_limits<double>::infinity());
-    std::fill(xr, xr + rows, -std::numeric_limits<double>::infinity());
-    for (int i = 0; i < vertices; ++i) {
-      const int j = i + 1 == vertices ? 0 : i + 1;
-      double xa = hx[i], ya = hy[i], xb = hx[j], yb = hy[j];
-      if (ya > yb) std::swap(xa, xb), std::swap(ya, yb);
-      const int ra = std::clamp(static_cast<int>(std::floor((ya - g.origin_y_m) * inv_res)) - row0, 0, rows - 1);
-      const int rb = std::clamp(static_cast<int>(std::floor((yb - g.origin_y_m) * inv_res)) - row0, 0, rows - 1);
-      const double slope = yb > ya ? (xb - xa) / (yb - ya) : 0.0;
-      for (int r = ra; r <= rb; ++r) {
-        const double band_lo = g.origin_y_m + (row0 + r) * g.resolution_m;
-        const double y_in = std::max(ya, band_lo), y_out = std::min(yb, band_lo + g.resolution_m);
-        const double x_in = r == ra ? xa : xa + slope * (y_in - ya), x_out = r == rb ? xb : xa + slope * (y_out - ya);
-        xl[r] = std::min({xl[r], x_in, x_out}), xr[r] = std::max({xr[r], x_in, x_out});
-      }
-    }
-    for (int r = 0; r < rows; ++r) to_columns(g, inv_res, xl[r], xr[r], lo[r], hi[r]);
   }
 
-  // Cell c spans [origin + c res, origin + (c + 1) res]: it meets (xl, xr) with both comparisons
-  // strict.
-  static void to_columns(const GridMap& g, double inv_res, double xl, double xr, int& first, int& last) {
-    if (xl < xr) {
-      first = static_cast<int>(std::floor((xl - g.origin_x_m) * inv_res));
-      last = static_cast<int>(std::ceil((xr - g.origin_x_m) * inv_res)) - 1;
-    } else {
-      first = 1, last = 0;
-    }
-  }
-
-  // The columns [first, last] of row `row` whose cells' interiors meet H (first > last: none).
+  // The columns [first, last] of row `row` whose cells' interiors meet H (first > last: none):
+  // computed for the rows that hold an obstacle only, once each.
   void columns(const GridMap& g, double inv_res, int row, int& first, int& last) {
-    if (vertices < 0) build_hull(g, inv_res);
-    if (rows <= kMaxRows) {
-      if (row < row0 || row > row1) {
-        first = 1, last = 0;
-      } else {
-        first = lo[row - row0], last = hi[row - row0];
-      }
+    if (vertices < 0) build_hull();
+    const int slot = row - row0;
+    const bool cacheable = slot >= 0 && slot < kMaxRows;
+    if (cacheable && (cached[slot >> 6] >> (slot & 63) & 1)) {
+      first = lo[slot], last = hi[slot];
       return;
     }
     const double band_lo = g.origin_y_m + row * g.resolution_m, band_hi = band_lo + g.resolution_m;
@@ -169,7 +135,18 @@ struct FastCollisionChecker::Sweep {
       const double xa = hx[i] + t0 * (hx[j] - hx[i]), xb = hx[i] + t1 * (hx[j] - hx[i]);
       xl = std::min({xl, xa, xb}), xr = std::max({xr, xa, xb});
     }
-    to_columns(g, inv_res, xl, xr, first, last);
+    if (xl < xr) {
+      // Cell c spans [origin + c res, origin + (c + 1) res]: it meets (xl, xr) with both
+      // comparisons strict.
+      first = static_cast<int>(std::floor((xl - g.origin_x_m) * inv_res));
+      last = static_cast<int>(std::ceil((xr - g.origin_x_m) * inv_res)) - 1;
+    } else {
+      first = 1, last = 0;
+    }
+    if (cacheable) {
+      lo[slot] = first, hi[slot] = last;
+      cached[slot >> 6] |= 1ull << (slot & 63);
+    }
   }
 };
 
@@ -313,12 +290,51 @@ bool FastCollisionChecker::motion_free(const PlanarPose& a, const PlanarPose& b,
   const double dx = b.x - a.x, dy = b.y - a.y;
   const double half_move = 0.5 * std::sqrt(dx * dx + dy * dy);
   if (field_->clearance_m(0.5 * (a.x + b.x), 0.5 * (a.y + b.y)) >= circumscribed_m_ + half_move + bend_m) return true;
+  if (axis_cover_free(a, b, bend_m)) return true;
   Sweep sweep(a, b, bend_m, footprint_);
   const double piece_half_u = levels_[0].half_u;
   for (int i = 0; i < pieces_; ++i) {
     if (!sweep_piece_free(sweep, -0.5 * footprint_.length_m + (2 * i + 1) * piece_half_u, 0.0, 0)) return false;
   }
   return true;
+}
+
+// H lies in the box B aligned with the mean heading of a and b that holds both grown footprints.
+// Discs of clearance centred on B's long axis prove B free where they cover its whole width: a disc
+// of radius c at the axis covers the slice of B within sqrt(c^2 - w^2) of it along the axis (w: B's
+// half width). Walks the axis from one end, each look-up placed so that its disc, if the clearance
+// there is what the last one found, reaches back to the covered part; gives up (false: not proven)
+// after a few look-ups that leave a gap, or where the clearance does not reach across B. Near a
+// wall parallel to the motion (a street) this proves most motions with 3 to 5 look-ups.
+bool FastCollisionChecker::axis_cover_free(const PlanarPose& a, const PlanarPose& b, double bend_m) const {
+  double mc = a.c + b.c, ms = a.s + b.s;
+  const double norm = std::sqrt(mc * mc + ms * ms);
+  if (!(norm > 1.0)) return false;  // the headings differ by more than 120 degrees: not a thin box
+  mc /= norm, ms /= norm;
+  // Each footprint is turned by +-delta from the mean heading: its extents along and across it.
+  const double cos_d = a.c * mc + a.s * ms, sin_d = std::abs(a.s * mc - a.c * ms);
+  const double hl = 0.5 * footprint_.length_m + bend_m, hw = 0.5 * footprint_.width_m + bend_m;
+  const double eu = hl * cos_d + hw * sin_d, ev = hl * sin_d + hw * cos_d;
+  const double ua = a.x * mc + a.y * ms, va = -a.x * ms + a.y * mc;
+  const double ub = b.x * mc + b.y * ms, vb = -b.x * ms + b.y * mc;
+  const double u_lo = std::min(ua, ub) - eu, u_hi = std::max(ua, ub) + eu;
+  const double v_mid = 0.5 * (va + vb), w = 0.5 * std::abs(va - vb) + ev;
+  const double w2 = w * w;
+  double covered = u_lo, reach = 0.5 * w;  // reach: the last disc's half chord (a first guess)
+  for (int tries = 0; tries < 8; ++tries) {
+    const double u = covered + reach;
+    const double c = field_->clearance_m(u * mc - v_mid * ms, u * ms + v_mid * mc);
+    if (!(c > w)) return false;
+    const double h = std::sqrt(c * c - w2);
+    if (u - h <= covered) {
+      covered = u + h;
+      if (covered >= u_hi) return true;
+      reach = h;
+    } else {
+      reach = 0.9 * h;  // a gap: closer
+    }
+  }
+  return false;
 }
 
 // A piece of the footprint at (cu, cv) in the footprint's frame, swept: at a, at b and in between

@@ -8,7 +8,13 @@
 
 namespace bigha::testing {
 
-inline std::string data(const std::string& rel) { return std::string(BIGHA_DATA_DIR) + "/maps/" + rel; }
+// Built in place: GCC 12 warns falsely (-Warray-bounds) on BIGHA_DATA_DIR + "/maps/" + rel inlined.
+inline std::string data(const std::string& rel) {
+  std::string path(BIGHA_DATA_DIR);
+  path += "/maps/";
+  path += rel;
+  return path;
+}
 
 inline const MapSnapshotPtr& berlin() {
   static const MapSnapshotPtr m = MapSnapshot::build(load_map(data("street/Berlin_0_1024.map"), 0.1), "berlin");

@@ -81,6 +81,7 @@ class FastCollisionChecker {
   bool piece_free(const Pose& pose, double cu, double cv, int depth) const;
   bool cells_free(const Pose& pose, double px, double py, double reach) const;
   bool masked_cells_free(const Pose& pose, double px, double py, double reach) const;
+  bool axis_cover_free(const PlanarPose& a, const PlanarPose& b, double bend_m) const;
   bool sweep_piece_free(Sweep& sweep, double cu, double cv, int depth) const;
   bool sweep_cells_free(Sweep& sweep, double px, double py, double reach) const;
   MapSnapshotPtr map_;
