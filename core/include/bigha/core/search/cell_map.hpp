@@ -12,6 +12,14 @@ namespace bigha {
 template <int N>
 using CellKey = std::array<int32_t, N>;
 
+// floor(x) for x in int32 range (cell keys are: levels.hpp), exactly as static_cast<int32_t>(std::floor(x)).
+// Without SSE4.1's rounding instruction std::floor is a dozen instructions, and the search computes
+// several keys per successor; this is a truncation and a compare.
+inline int32_t floor_to_int32(double x) {
+  const int64_t t = static_cast<int64_t>(x);  // towards zero
+  return static_cast<int32_t>(t - (x < static_cast<double>(t) ? 1 : 0));
+}
+
 template <int N>
 inline uint64_t hash_cell(const CellKey<N>& k) {
   uint64_t h = 0x9E3779B97F4A7C15ull;

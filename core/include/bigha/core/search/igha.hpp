@@ -26,6 +26,7 @@
 #include "bigha/core/search/cell_map.hpp"
 #include "bigha/core/search/igha_config.hpp"
 #include "bigha/core/search/levels.hpp"
+#include "bigha/core/search/vertex_cell_map.hpp"
 #include "bigha/core/search/vertex_pool.hpp"
 
 namespace bigha {
@@ -161,18 +162,7 @@ class Igha {
 
   // The state of a vertex as doubles, angles re-wrapped after the float round trip. Safe to call
   // from the other direction's thread for a vertex published through the near-meet index.
-  State state_of(uint32_t id) const {
-    const Vertex<N>& v = pool_[id];
-    State s;
-    for (int i = 0; i < N; ++i) {
-      s[i] = v.state[i];
-      if (M::kPeriodic[i]) {
-        if (s[i] >= kPi) s[i] -= kTwoPi;
-        if (s[i] < -kPi) s[i] += kTwoPi;
-      }
-    }
-    return s;
-  }
+  State state_of(uint32_t id) const { return widen(pool_[id].state); }
   double g_of(uint32_t id) const { return pool_[id].g; }
   // Vertex ids from the root to id.
   std::vector<uint32_t> branch(uint32_t id) const {
@@ -194,7 +184,7 @@ class Igha {
     CellKey<N> k;
     for (int i = 0; i < N; ++i) {
       const double x = M::kPeriodic[i] ? s[i] + kPi : s[i];
-      k[i] = static_cast<int32_t>(std::floor(x * inv_cell_[level][i]));
+      k[i] = floor_to_int32(x * inv_cell_[level][i]);
     }
     return k;
   }
@@ -240,26 +230,62 @@ class Igha {
     for (int i = 0; i < N; ++i) f[i] = static_cast<float>(s[i]);
     return f;
   }
+  // A stored (float) state as doubles, angles re-wrapped: what state_of() gives for the vertex.
+  static State widen(const std::array<float, N>& f) {
+    State s;
+    for (int i = 0; i < N; ++i) {
+      s[i] = f[i];
+      if (M::kPeriodic[i]) {
+        if (s[i] >= kPi) s[i] -= kTwoPi;
+        if (s[i] < -kPi) s[i] += kTwoPi;
+      }
+    }
+    return s;
+  }
+  // widen(fs) for a vertex about to be stored, kept out of line on purpose: inlined next to the
+  // to_float() that made fs, GCC 12's SLP vectorizer (-O3) folded the float -> double round trip of
+  // the non-periodic dimensions away, using the double state itself; a key's float-rounding exception
+  // then went unseen and the dedupe map missed a vertex.
+  [[gnu::noinline]] static State stored_state(const std::array<float, N>& fs) { return widen(fs); }
+  // The cell maps recompute a stored vertex's key from its state (vertex_cell_map.hpp).
+  struct KeyOf {
+    const Igha* search;
+    int level;
+    CellKey<N> operator()(uint32_t id) const { return search->cell_of(search->state_of(id), level); }
+    void prefetch(uint32_t id) const { __builtin_prefetch(&search->pool_[id]); }
+  };
+  KeyOf key_of(int level) const { return {this, level}; }
+  static constexpr uint32_t kNone = VertexCellMap<N>::kNone;
+  // For a key computed from the vertex's own stored state (Project, Activate): never an exception.
+  static constexpr auto kStoredKey = [] { return true; };
+  static_assert(VertexPool<N>::kMaxVertices - 1 <= VertexCellMap<N>::kMaxId, "every vertex id fits a cell map's slot");
 
   void insert_root(const Root& r) {
-    Vertex<N> v{to_float(r.state), r.g, static_cast<float>(model_.heuristic(r.state, dir_)), kNoVertex, 0,
+    const std::array<float, N> fs = to_float(r.state);
+    Vertex<N> v{r.g, fs, static_cast<float>(model_.heuristic(r.state, dir_)), kNoVertex, 0,
                 VertexStatus::kActive, static_cast<uint8_t>(level_), r.index};
     const uint32_t id = pool_.add(v);
     count_generated();
-    bool inserted = false;
-    uint32_t& e = dominance_[level_].find_or_insert(cell_of(r.state, level_), id, inserted);
-    if (inserted || r.g < pool_[e].g) {
-      if (!inserted && pool_[e].status == VertexStatus::kActive) demote(e);
-      e = id;
+    const State stored = stored_state(fs);
+    const CellKey<N> key = cell_of(r.state, level_);
+    const bool plain = same_cell<N>(key, cell_of(stored, level_));
+    VertexCellMap<N>& dom = dominance_[level_];
+    const auto e = dom.find_or_insert(key, id, [&] { return plain; }, key_of(level_));
+    if (e.id == kNone || r.g < pool_[e.id].g) {
+      if (e.id != kNone) {
+        if (pool_[e.id].status == VertexStatus::kActive) demote(e.id);
+        dom.set(e.slot, key, id, plain);
+      }
       push_active(id);
     } else {
       pool_[id].status = VertexStatus::kFrozen;
       frozen_.push_back(id);
     }
     if (cfg_.dedupe) {
-      bool ins = false;
-      uint32_t& d = dedupe_.find_or_insert(cell_of(r.state, cfg_.num_levels), id, ins);
-      if (!ins && r.g < pool_[d].g) d = id;
+      const CellKey<N> dkey = cell_of(r.state, cfg_.num_levels);
+      const bool dplain = same_cell<N>(dkey, cell_of(stored, cfg_.num_levels));
+      const auto d = dedupe_.find_or_insert(dkey, id, [&] { return dplain; }, key_of(cfg_.num_levels));
+      if (d.id != kNone && r.g < pool_[d.id].g) dedupe_.set(d.slot, dkey, id, dplain);
     }
     if (on_generated_) on_generated_(generated_ctx_, id);
   }
@@ -290,21 +316,25 @@ class Igha {
       const double g = g_parent + cost;
       const double h = model_.heuristic(out, dir_);
       if (g + h >= incumbent_cost()) continue;  // branch and bound: it could never improve the incumbent
+      const std::array<float, N> fs = to_float(out);
+      const State stored = stored_state(fs);  // the state the vertex will have: what the cell maps key it by
       if (cfg_.dedupe) {
-        bool ins = false;
         const uint32_t next_id = pool_.size();
-        uint32_t& d = dedupe_.find_or_insert(dedupe_key, next_id, ins);
-        if (!ins) {
-          if (pool_[d].g <= g) continue;
-          d = next_id;
+        const auto plain = [&] { return same_cell<N>(dedupe_key, cell_of(stored, cfg_.num_levels)); };
+        const auto d = dedupe_.find_or_insert(dedupe_key, next_id, plain, key_of(cfg_.num_levels));
+        if (d.id != kNone) {
+          if (pool_[d.id].g <= g) continue;
+          dedupe_.set(d.slot, dedupe_key, next_id, plain());
         }
       }
-      add_successor(out, g, h, id, static_cast<uint8_t>(c));
+      add_successor(out, fs, stored, g, h, id, static_cast<uint8_t>(c));
     }
   }
 
-  void add_successor(const State& s, double g, double h, uint32_t parent, uint8_t control) {
-    const uint32_t id = pool_.add(Vertex<N>{to_float(s), g, static_cast<float>(h), parent, control,
+  // s: the successor's state as integrated; fs and stored: as the vertex keeps it (float) and gives it back.
+  void add_successor(const State& s, const std::array<float, N>& fs, const State& stored, double g, double h,
+                     uint32_t parent, uint8_t control) {
+    const uint32_t id = pool_.add(Vertex<N>{g, fs, static_cast<float>(h), parent, control,
                                             VertexStatus::kFrozen, static_cast<uint8_t>(level_),
                                             pool_[parent].root_index});
     count_generated();
@@ -312,20 +342,25 @@ class Igha {
     if (cfg_.hysteresis >= 0 && cfg_.variant == IghaVariant::kIgha) {
       // Novel at a coarser level: record it there (the coarsest such level) for Shift.
       for (int l = 0; l < level_; ++l) {
-        bool ins = false;
-        uint32_t& e = dominance_[l].find_or_insert(cell_of(s, l), id, ins);
-        if (ins || g < pool_[e].g) {
-          e = id;
+        const CellKey<N> key = cell_of(s, l);
+        const auto plain = [&] { return same_cell<N>(key, cell_of(stored, l)); };
+        const auto e = dominance_[l].find_or_insert(key, id, plain, key_of(l));
+        if (e.id == kNone || g < pool_[e.id].g) {
+          if (e.id != kNone) dominance_[l].set(e.slot, key, id, plain());
           v.novel_level = static_cast<uint8_t>(l);
           break;
         }
       }
     }
-    bool inserted = false;
-    uint32_t& e = dominance_[level_].find_or_insert(cell_of(s, level_), id, inserted);
-    if (inserted || g < pool_[e].g) {
-      if (!inserted && pool_[e].status == VertexStatus::kActive) demote(e);
-      e = id;
+    const CellKey<N> key = cell_of(s, level_);
+    const auto plain = [&] { return same_cell<N>(key, cell_of(stored, level_)); };
+    VertexCellMap<N>& dom = dominance_[level_];
+    const auto e = dom.find_or_insert(key, id, plain, key_of(level_));
+    if (e.id == kNone || g < pool_[e.id].g) {
+      if (e.id != kNone) {
+        if (pool_[e.id].status == VertexStatus::kActive) demote(e.id);
+        dom.set(e.slot, key, id, plain());
+      }
       v.status = VertexStatus::kActive;
       push_active(id);
     } else {
@@ -398,14 +433,14 @@ class Igha {
   // Project: every expanded (or target) vertex registers its cost in its cell at the new level.
   // Returns false when stopped.
   bool project() {
-    CellMap<N>& dom = dominance_[level_];
+    VertexCellMap<N>& dom = dominance_[level_];
     for (uint32_t id = 0; id < pool_.size(); ++id) {
       if (stop_requested(id)) return false;
       const Vertex<N>& v = pool_[id];
       if (v.status != VertexStatus::kExpanded && v.status != VertexStatus::kTarget) continue;
-      bool ins = false;
-      uint32_t& e = dom.find_or_insert(cell_of(state_of(id), level_), id, ins);
-      if (!ins && v.g < pool_[e].g) e = id;
+      const CellKey<N> key = cell_of(state_of(id), level_);
+      const auto e = dom.find_or_insert(key, id, kStoredKey, key_of(level_));
+      if (e.id != kNone && v.g < pool_[e.id].g) dom.set(e.slot, key, id, true);
     }
     return true;
   }
@@ -413,14 +448,15 @@ class Igha {
   // Activate: per cell, the cheapest frozen vertex (ties: the older one) becomes active unless a
   // registered vertex of lower cost holds the cell. Returns false when stopped.
   bool activate() {
-    CellMap<N>& dom = dominance_[level_];
-    CellMap<N> cheapest(frozen_.size());
+    VertexCellMap<N>& dom = dominance_[level_];
+    VertexCellMap<N> cheapest(frozen_.size());
+    const auto key_here = key_of(level_);
     for (uint32_t id : frozen_) {
       if (stop_requested(id)) return false;
       const Vertex<N>& v = pool_[id];
-      bool ins = false;
-      uint32_t& e = cheapest.find_or_insert(cell_of(state_of(id), level_), id, ins);
-      if (!ins && (v.g < pool_[e].g || (v.g == pool_[e].g && id < e))) e = id;
+      const CellKey<N> key = cell_of(state_of(id), level_);
+      const auto e = cheapest.find_or_insert(key, id, kStoredKey, key_here);
+      if (e.id != kNone && (v.g < pool_[e.id].g || (v.g == pool_[e.id].g && id < e.id))) cheapest.set(e.slot, key, id, true);
     }
     // Activate it unless a registered vertex of lower cost holds the cell.
     std::vector<uint32_t> still_frozen;
@@ -429,11 +465,10 @@ class Igha {
       Vertex<N>& v = pool_[id];
       v.novel_level = static_cast<uint8_t>(level_);
       const CellKey<N> key = cell_of(state_of(id), level_);
-      if (*cheapest.find(key) == id) {
-        bool ins = false;
-        uint32_t& e = dom.find_or_insert(key, id, ins);
-        if (ins || v.g <= pool_[e].g) {
-          e = id;
+      if (cheapest.find(key, key_here) == id) {
+        const auto e = dom.find_or_insert(key, id, kStoredKey, key_here);
+        if (e.id == kNone || v.g <= pool_[e.id].g) {
+          if (e.id != kNone) dom.set(e.slot, key, id, true);
           v.status = VertexStatus::kActive;
           push_active(id);
           continue;
@@ -480,8 +515,8 @@ class Igha {
   VertexPool<N> pool_;
   std::vector<HeapEntry> heap_;
   std::vector<uint32_t> frozen_;                 // ids with status kFrozen (may hold stale entries)
-  std::vector<CellMap<N>> dominance_;  // per level: the cheapest registered vertex per cell
-  CellMap<N> dedupe_;                  // one level finer than the finest: near-duplicate filter
+  std::vector<VertexCellMap<N>> dominance_;  // per level: the cheapest registered vertex per cell
+  VertexCellMap<N> dedupe_;                  // one level finer than the finest: near-duplicate filter
   std::vector<Root> roots_;
 
   int level_ = 0;

@@ -22,10 +22,14 @@ enum class VertexStatus : uint8_t {
   kPruned = 4    // dropped by Bound (f >= incumbent); never revisited
 };
 
+// Packed to 4-byte alignment, g first: 8 + 4N + 12 bytes with no padding (32 B for N = 3, 36 for
+// N = 4, 44 for N = 6; 8-byte alignment padded N = 4 and 6 to 40 and 48). An unaligned g only
+// straddles a cache line where the vertex does anyway; x86 loads it at full speed.
+#pragma pack(push, 4)
 template <int N>
 struct Vertex {
-  std::array<float, N> state;  // metres, radians, m/s (float: the hot path's precision is ample)
   double g;                    // cost from this direction's root
+  std::array<float, N> state;  // metres, radians, m/s (float: the hot path's precision is ample)
   float h;                     // heuristic at creation
   uint32_t parent;             // kNoVertex for a root
   uint8_t control;             // control index of the edge parent -> this
@@ -33,13 +37,17 @@ struct Vertex {
   uint8_t novel_level;         // coarsest level at which this vertex was dominant when generated
   uint8_t root_index;          // which root it descends from (Backward goal samples)
 };
+#pragma pack(pop)
+static_assert(sizeof(Vertex<3>) == 32 && sizeof(Vertex<4>) == 36 && sizeof(Vertex<6>) == 44);
 
 template <int N>
 class VertexPool {
  public:
   static constexpr uint32_t kChunkBits = 14;
   static constexpr uint32_t kChunkSize = 1u << kChunkBits;
-  static constexpr uint32_t kMaxChunks = 1u << 14;  // 268M vertices
+  static constexpr uint32_t kMaxChunks = 1u << 14;
+  // 268M vertices less one: the cell maps keep an id in 28 bits and need one value free (vertex_cell_map.hpp).
+  static constexpr uint32_t kMaxVertices = (1u << 28) - 1;
 
   VertexPool() : chunks_(std::make_unique<std::unique_ptr<Vertex<N>[]>[]>(kMaxChunks)) {}
 
@@ -47,8 +55,8 @@ class VertexPool {
   uint32_t add(const Vertex<N>& v) {
     const uint32_t id = size_;
     const uint32_t c = id >> kChunkBits;
+    if (id >= kMaxVertices) throw std::length_error("vertex pool exhausted");
     if ((id & (kChunkSize - 1)) == 0) {
-      if (c >= kMaxChunks) throw std::length_error("vertex pool exhausted");
       chunks_[c] = std::make_unique<Vertex<N>[]>(kChunkSize);
     }
     chunks_[c][id & (kChunkSize - 1)] = v;
