@@ -2,11 +2,14 @@
 // known exactly (Dijkstra on the same motion graph).
 #include <gtest/gtest.h>
 
+#include <map>
 #include <queue>
+#include <random>
 #include <set>
 
 #include "bigha/core/search/igha.hpp"
 #include "bigha/core/search/incumbent.hpp"
+#include "bigha/core/search/vertex_cell_map.hpp"
 #include "lattice_model.hpp"
 
 namespace bigha {
@@ -166,6 +169,48 @@ TEST(Igha, HybridAStarAndRestartVariantsFindValidSolutions) {
     ASSERT_FALSE(b.costs.empty());
     EXPECT_NEAR(b.costs.back(), optimum, 1e-9);
   }
+}
+
+// The cell maps keep only ids and recompute keys from the vertices: a key that is not its vertex's
+// own (an exception) must still be found exactly, across growth and replacement, and never mistaken
+// for the vertex's own key.
+TEST(VertexCellMap, ExceptionsAndOwnKeysAreFoundExactlyAcrossGrowthAndReplacement) {
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<int32_t> coord(-40, 40);
+  std::vector<CellKey<3>> own;  // id -> the key its "stored state" gives
+  const auto key_of = [&](uint32_t id) { return own[id]; };
+  VertexCellMap<3> map;
+  std::map<CellKey<3>, uint32_t> expected;
+  for (uint32_t id = 0; id < 20000; ++id) {
+    own.push_back({coord(rng), coord(rng), coord(rng)});
+    CellKey<3> key = own[id];
+    const bool exception = id % 5 == 0;
+    if (exception) key[1] += 1;  // the double state's cell, one cell over
+    const auto hit = map.find_or_insert(key, id, [&] { return !exception; }, key_of);
+    const auto it = expected.find(key);
+    if (it == expected.end()) {
+      ASSERT_EQ(hit.id, VertexCellMap<3>::kNone);
+      expected[key] = id;
+    } else {
+      ASSERT_EQ(hit.id, it->second);
+      if (id % 2 == 0) {  // a cheaper vertex takes the cell over
+        map.set(hit.slot, key, id, !exception);
+        it->second = id;
+      }
+    }
+  }
+  EXPECT_EQ(map.size(), expected.size());
+  EXPECT_GT(map.exceptions(), 0u);
+  for (const auto& [key, id] : expected) {
+    ASSERT_EQ(map.find(key, key_of), id);
+  }
+  // Keys nobody inserted, including the own cells of exception vertices, are absent.
+  for (uint32_t id = 0; id < own.size(); id += 5) {
+    if (!expected.count(own[id])) {
+      ASSERT_EQ(map.find(own[id], key_of), VertexCellMap<3>::kNone);
+    }
+  }
+  EXPECT_EQ(map.bytes() % sizeof(uint32_t), 0u);
 }
 
 }  // namespace
