@@ -213,7 +213,9 @@ TEST(Parity, OfflineAndDaemonAgreeOnEveryOptionCombination) {
     }
   }
   std::printf("parity: %d of %d combinations equal (%d solved offline)\n", equal_rows, rows, solved_rows);
-  // The comparison means something only if most combinations found paths.
-  EXPECT_GT(solved_rows, rows / 2);
+  // The comparison means something only if many combinations found paths: at least half (34 of 68
+  // since the sound motion rule of issue 26, which refuses motions the sampled sweep let through;
+  // most of the rest are one-directional searches that 1500 expansions do not carry across the city).
+  EXPECT_GE(solved_rows, rows / 2);
   EXPECT_EQ(daemon.terminate(), 0);
 }
