@@ -54,21 +54,9 @@
 #include "bigha/core/models/planar_step.hpp"
 #include "bigha/core/models/start_memo.hpp"
 #include "bigha/core/models/target_region.hpp"
+#include "bigha/core/models/vehicle_params.hpp"
 
 namespace bigha {
-
-struct HovercraftParams {
-  double thrust_mps2 = 2.0;             // a: body-frame acceleration along the heading, m/s^2
-  double torque_radps2 = 1.0;           // alpha: yaw acceleration, rad/s^2
-  double linear_damping_per_s = 0.0;    // c
-  double angular_damping_per_s = 0.0;   // c_w
-  double max_speed_mps = 5.0;
-  double max_yaw_rate_radps = 1.5;
-  double dt_s = 0.05;
-  int steps_per_edge = 10;
-  // m, m, rad, m/s, m/s, rad/s; a last entry <= 0 means 2 * max_yaw_rate_radps.
-  std::array<double, 6> level0_cell = {4.0, 4.0, kTwoPi, 10.0, 10.0, 0.0};
-};
 
 class Hovercraft {
  public:

@@ -54,26 +54,9 @@
 #include "bigha/core/models/reeds_shepp.hpp"
 #include "bigha/core/models/start_memo.hpp"
 #include "bigha/core/models/target_region.hpp"
+#include "bigha/core/models/vehicle_params.hpp"
 
 namespace bigha {
-
-enum class GoalRegionForm : uint8_t {
-  kBox,             // along/cross/heading tolerances in the goal's frame
-  kReedsSheppBall,  // Reeds-Shepp distance to the goal <= rs_threshold_m
-};
-
-struct KinematicCarParams {
-  double wheelbase_m = 2.6;
-  std::vector<double> steering_deg = {-25.0, -10.0, 0.0, 10.0, 25.0};  // degrees, + turns left (theta grows)
-  std::vector<double> speeds_mps = {-5.0, 5.0};                        // signed speeds, m/s, non-zero
-  double dt_s = 0.05;
-  int steps_per_edge = 10;
-  double reverse_penalty = 1.0;  // >= 1: multiplies the cost of edges driven backwards (1 = none)
-  GoalRegionForm goal_form = GoalRegionForm::kBox;
-  double rs_threshold_m = 1.0;   // goal radius for kReedsSheppBall, metres
-  int goal_bound_samples = 40000;  // RS evaluations spent on the region bound D at construction
-  std::array<double, 3> level0_cell = {4.0, 4.0, kTwoPi};  // metres, metres, radians
-};
 
 class KinematicCar {
  public:

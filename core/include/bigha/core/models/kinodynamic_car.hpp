@@ -65,24 +65,9 @@
 #include "bigha/core/models/planar_step.hpp"
 #include "bigha/core/models/start_memo.hpp"
 #include "bigha/core/models/target_region.hpp"
+#include "bigha/core/models/vehicle_params.hpp"
 
 namespace bigha {
-
-struct KinodynamicCarParams {
-  double wheelbase_m = 2.6;
-  std::vector<double> steering_deg = {-25.0, -10.0, 0.0, 10.0, 25.0};  // degrees, + turns left (theta grows)
-  std::vector<double> accelerations_mps2 = {-5.0, 0.0, 5.0};
-  double max_speed_mps = 10.0;      // |v| must stay strictly below
-  double dt_s = 0.05;
-  int steps_per_edge = 10;
-  double max_roll_rad = 30.0 * kPi / 180.0;
-  double max_pitch_rad = 30.0 * kPi / 180.0;
-  double max_rollover_index = 0.8;  // |a_y / a_z|
-  double max_vertical_accel_dev_mps2 = 3.0;  // |a_z - g|
-  double gravity_mps2 = 9.81;
-  double reversal_penalty_s = 1.0;  // added when the speed changes sign within an edge
-  std::array<double, 4> level0_cell = {4.0, 4.0, kTwoPi, 10.0};  // m, m, rad, m/s
-};
 
 class KinodynamicCar {
  public:
