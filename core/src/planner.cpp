@@ -9,6 +9,7 @@
 #include "bigha/core/models/registry.hpp"
 #include "bigha/core/search/bi_igha.hpp"
 #include "bigha/core/search/path_validator.hpp"
+#include "bigha/core/vehicle_profile.hpp"
 
 namespace bigha {
 
@@ -68,11 +69,42 @@ std::string describe(const std::vector<double>& s) {
   return o.str();
 }
 
+// The problem's vehicle parameters for model M (checked by validate_without_model: the alternative
+// is M's), else M's defaults.
+template <class T, class V>
+constexpr bool kAlternativeOf = false;
+template <class T, class... Ts>
+constexpr bool kAlternativeOf<T, std::variant<Ts...>> = (std::is_same_v<T, Ts> || ...);
+
+template <class M>
+auto model_params(const PlanProblem& p) {
+  using Params = std::decay_t<decltype(std::declval<const M&>().params())>;
+  if constexpr (kAlternativeOf<Params, VehicleParams>) {
+    if (p.vehicle) {
+      if (const Params* q = std::get_if<Params>(&*p.vehicle)) return *q;
+    }
+  }
+  return Params{};
+}
+
+// A model constructor's refusal of its parameters (std::invalid_argument), told apart from other
+// errors so that plan() reports it as invalid input.
+struct ModelParamsError : std::invalid_argument {
+  using std::invalid_argument::invalid_argument;
+};
+
 // Builds the named model (known: checked by validate_without_model) and calls f(model).
 template <class F>
 auto with_model(const MapSnapshotPtr& map, const PlanProblem& p, F&& f) {
   auto r = for_model(p.model, [&]<class M>() {
-    return f(M(map, p.footprint, to_model_state<M>(p.start), to_model_state<M>(p.goal), p.tolerance, {}, p.start_tolerance));
+    std::optional<M> model;
+    try {
+      model.emplace(map, p.footprint, to_model_state<M>(p.start), to_model_state<M>(p.goal), p.tolerance, model_params<M>(p),
+                    p.start_tolerance);
+    } catch (const std::invalid_argument& e) {
+      throw ModelParamsError(e.what());
+    }
+    return f(*model);
   });
   if (!r) throw std::invalid_argument("unknown model " + p.model);
   return std::move(*r);
@@ -285,6 +317,15 @@ PlanError check_tolerances(const PlanProblem& p) {
   return {};
 }
 
+PlanError check_vehicle(const PlanProblem& p) {
+  if (!p.vehicle) return {};
+  const std::string_view for_model = vehicle_model(*p.vehicle);
+  if (for_model != p.model)
+    return err(E::kInvalidOption, "vehicle parameters are for " + std::string(for_model) + ", the problem's model is " + p.model);
+  if (const auto e = check_vehicle_params(*p.vehicle)) return err(E::kInvalidOption, "vehicle " + e->field + ": " + e->message);
+  return {};
+}
+
 PlanError check_options(const PlanOptions& o, const std::string& model, std::size_t n) {
   const std::string dim = std::to_string(n);
   if (o.num_levels < 1 || o.num_levels > kMaxLevels)
@@ -346,6 +387,7 @@ PlanError validate_without_model(const MapSnapshot& map, const PlanProblem& p, c
     }
   }
   if (PlanError e = check_tolerances(p); !e.ok()) return e;
+  if (PlanError e = check_vehicle(p); !e.ok()) return e;
   const GridMap& g = map.grid;
   auto where = [&](bool start, const std::vector<double>& s) -> PlanError {
     const char* what = start ? "start" : "goal";
@@ -392,7 +434,11 @@ std::string_view to_string(PlanErrorCode c) {
 PlanError validate_problem(const MapSnapshot& map, const PlanProblem& p, const PlanOptions& o) {
   if (PlanError e = validate_without_model(map, p, o); !e.ok()) return e;
   const MapSnapshotPtr alias(std::shared_ptr<const MapSnapshot>(&map, [](auto*) {}));
-  return with_model(alias, p, [&](const auto& model) { return check_model_limits(model, p); });
+  try {
+    return with_model(alias, p, [&](const auto& model) { return check_model_limits(model, p); });
+  } catch (const ModelParamsError& e) {
+    return err(E::kInvalidOption, std::string("vehicle: ") + e.what());
+  }
 }
 
 PlanResult plan(const MapSnapshotPtr& map, const PlanProblem& problem, const PlanOptions& options,
@@ -408,10 +454,14 @@ PlanResult plan(const MapSnapshotPtr& map, const PlanProblem& problem, const Pla
   if (PlanError e = validate_without_model(*map, problem, options); !e.ok()) return invalid(std::move(e));
   const std::span<const double> model_lcr = find_model(problem.model)->default_lcr;
   const std::vector<double> lcr = options.lcr.empty() ? std::vector<double>(model_lcr.begin(), model_lcr.end()) : options.lcr;
-  return with_model(map, problem, [&](const auto& model) {
-    if (PlanError e = check_model_limits(model, problem); !e.ok()) return invalid(std::move(e));
-    return run_search(model, map, options, on_solution, stop, lcr);
-  });
+  try {
+    return with_model(map, problem, [&](const auto& model) {
+      if (PlanError e = check_model_limits(model, problem); !e.ok()) return invalid(std::move(e));
+      return run_search(model, map, options, on_solution, stop, lcr);
+    });
+  } catch (const ModelParamsError& e) {
+    return invalid(err(E::kInvalidOption, std::string("vehicle: ") + e.what()));
+  }
 }
 
 std::string validate_solution(const MapSnapshotPtr& map, const PlanProblem& problem, const PlanSolutionEvent& solution,

@@ -12,6 +12,7 @@
 #include "bigha/core/collision.hpp"
 #include "bigha/core/map_snapshot.hpp"
 #include "bigha/core/models/goal_tolerance.hpp"
+#include "bigha/core/models/vehicle_params.hpp"
 #include "bigha/core/search/join_types.hpp"
 #include "bigha/core/search/levels.hpp"
 #include "bigha/core/search/planned_path.hpp"
@@ -51,6 +52,9 @@ struct PlanProblem {
   // exact start state whatever this says: the Backward branch is joined to the start.
   StartTolerance start_tolerance;
   Footprint footprint;
+  // The vehicle's model parameters (a vehicle profile's, vehicle_profile.hpp); empty = the model's
+  // defaults. When set, its alternative must be `model`'s (point2d has none).
+  std::optional<VehicleParams> vehicle;
 };
 
 struct PlanOptions {
@@ -113,7 +117,8 @@ enum class PlanErrorCode : uint8_t {
   kGoalInCollision,
   kInvalidTolerance,   // goal or start tolerance out of range
   kInvalidFootprint,   // footprint out of range
-  kInvalidOption,      // a PlanOptions field out of range, or a combination the planner does not run
+  kInvalidOption,      // a PlanOptions field out of range, a combination the planner does not run, or
+                       // PlanProblem::vehicle out of range or for another model
   kLast = kInvalidOption
 };
 std::string_view to_string(PlanErrorCode c);  // e.g. "start_outside_map"
