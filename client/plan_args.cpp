@@ -9,6 +9,7 @@
 #include <cstdlib>
 
 #include "bigha/cli_support/app.hpp"
+#include "bigha/core/vehicle_profile.hpp"
 
 namespace bigha::cli {
 
@@ -69,8 +70,10 @@ void add_plan_options(CLI::App& cmd, PlanArgs& a) {
       ->check(cs::number_list(3, 4, kRegionFormat));
   cmd.add_option("--start-tolerance", a.text.start_tolerance, "where the backward search may stop around the start")
       ->check(cs::number_list(3, 4, kRegionFormat, true));
-  cmd.add_option("--footprint", a.text.footprint, "vehicle rectangle LENGTH_M,WIDTH_M (default 2.6,1.6)")
+  cmd.add_option("--footprint", a.text.footprint, "vehicle rectangle LENGTH_M,WIDTH_M (default 2.6,1.6; overrides --vehicle's)")
       ->check(cs::number_list(2, 2, "LENGTH_M,WIDTH_M (positive)", true));
+  cmd.add_option("--vehicle", a.text.vehicle, "vehicle profile (YAML: model, footprint, the model's parameters; docs/VEHICLES.md)")
+      ->check(cs::non_empty("a profile file such as configs/vehicles/kinematic_car.yaml"));
   // The planner.
   cmd.add_option("--planner", a.text.planner, "search direction(s)")->check(cs::one_of({"forward", "backward", "bi"}));
   cmd.add_option("--schedule", a.text.schedule, "how the two searches share time")->check(cs::one_of({"lockstep", "threads"}));
@@ -128,8 +131,16 @@ void check_writable(const char* flag, const std::string& file) {
 
 void finish_plan_args(PlanArgs& a) {
   const auto& t = a.text;
+  if (!t.vehicle.empty() && a.daemon)
+    throw UsageError("--vehicle: applies only offline for now (the daemon does not take vehicle parameters yet)");
   if (!t.model.empty()) a.problem.model = t.model;
   else if (a.map_path.empty() && a.builtin_map == "terrain") a.problem.model = "kinodynamic_car";
+  if (!t.vehicle.empty()) {  // a bad profile throws std::invalid_argument: exit status 1
+    const VehicleProfile vehicle = load_vehicle_profile(t.vehicle);
+    if (!t.model.empty()) check_profile_model(vehicle, t.model);
+    apply_vehicle_profile(vehicle, a.problem);  // the profile's model, footprint and parameters
+    a.vehicle_name = vehicle.name;
+  }
   a.have_start = !t.start.empty();
   a.have_goal = !t.goal.empty();
   if (a.have_start) a.problem.start = cli_support::numbers(t.start);

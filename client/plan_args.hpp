@@ -41,18 +41,19 @@ struct PlanArgs {
   bool json = false;              // --json: one JSON event per line (docs/EVENTS.md)
   bool json_path = false;         // --json-path: solution events carry the path
   bool have_start = false, have_goal = false;
+  std::string vehicle_name;       // --vehicle FILE: the profile's name (its model, footprint and parameters are in problem)
 
   // The option texts before conversion (lists, words); finish_plan_args() turns them into the above.
   struct Text {
     std::string model, start, goal, tolerance, start_tolerance, footprint, planner, schedule, near_meet,
-        variant, lcr, hysteresis;
+        variant, lcr, hysteresis, vehicle;
   } text;
 };
 
 // Adds the options of `bigha plan` to `cmd`, writing into `a` when parsed.
 void add_plan_options(CLI::App& cmd, PlanArgs& a);
 // Converts what add_plan_options() parsed; throws UsageError naming the flag for what the parser
-// alone cannot see (combinations of flags).
+// alone cannot see (combinations of flags), std::invalid_argument for a bad --vehicle profile.
 void finish_plan_args(PlanArgs& a);
 
 }  // namespace bigha::cli

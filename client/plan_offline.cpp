@@ -80,8 +80,9 @@ int run_offline_plan(PlanArgs a) {
     return fail(a.json, kExitInput, err.message);
   }
   if (!a.json) {
-    std::printf("planning %s on %s (%dx%d cells, %.3f m/cell), planner %s, schedule %s, near-meet %s\n",
-                a.problem.model.c_str(), map_name.c_str(), map->grid.width, map->grid.height, map->grid.resolution_m,
+    const std::string vehicle = a.vehicle_name.empty() ? std::string() : " (vehicle " + a.vehicle_name + ")";
+    std::printf("planning %s%s on %s (%dx%d cells, %.3f m/cell), planner %s, schedule %s, near-meet %s\n",
+                a.problem.model.c_str(), vehicle.c_str(), map_name.c_str(), map->grid.width, map->grid.height, map->grid.resolution_m,
                 std::string(to_string(a.options.planner)).c_str(), std::string(to_string(a.options.schedule)).c_str(),
                 std::string(to_string(a.options.near_meet)).c_str());
   }

@@ -127,6 +127,37 @@ expect 2 "--model: 'car' is not one of point2d\|kinematic_car\|kinodynamic_car\|
 expect 2 "--deadline-ms: '-1' is not a number of milliseconds >= 0" -- "$BIGHA" plan --deadline-ms -1
 expect 2 "--json-path: applies only with --json" -- "$BIGHA" plan --json-path
 
+# Vehicle profiles (docs/VEHICLES.md): a bad profile exits 1 naming the file, the line and the key;
+# --model must agree with the profile's; the shipped default profile plans exactly as no profile.
+VEHICLES=$(dirname "$0")/../../configs/vehicles
+printf 'wheelbase_m: 2.6\nwheelbse_m: 3\n' >"$TMP/typo.yaml"
+expect 1 "typo.yaml: line 2: wheelbse_m: unknown key for model kinematic_car" -- "$BIGHA" plan --vehicle "$TMP/typo.yaml"
+printf 'steering_deg: [-95, 0, 95]\n' >"$TMP/steer.yaml"
+expect 1 "steer.yaml: line 1: steering_deg: \|-95\| degrees is not below 89 degrees" -- "$BIGHA" plan --vehicle "$TMP/steer.yaml"
+expect 1 "vehicle profile kinematic_car is for model kinematic_car, the plan's model is hovercraft" -- \
+  "$BIGHA" plan --vehicle "$VEHICLES/kinematic_car.yaml" --model hovercraft
+expect 1 "missing.yaml" -- "$BIGHA" plan --vehicle "$TMP/missing.yaml"
+expect 2 "--vehicle: applies only offline" -- "$BIGHA" plan --daemon --vehicle "$VEHICLES/kinematic_car.yaml"
+"$BIGHA" plan --max-expansions 3000 --json >"$TMP/plain" 2>"$TMP/err"
+"$BIGHA" plan --max-expansions 3000 --json --vehicle "$VEHICLES/kinematic_car.yaml" >"$TMP/profiled" 2>>"$TMP/err"
+"$BIGHA" plan --max-expansions 3000 --vehicle "$VEHICLES/kinematic_car.yaml" >"$TMP/profiled.txt" 2>>"$TMP/err"
+"$BIGHA" plan --max-expansions 3000 --json --vehicle "$VEHICLES/long_wheelbase_car.yaml" >"$TMP/longer" 2>>"$TMP/err"
+"$BIGHA" plan --max-expansions 3000 --json --vehicle "$VEHICLES/long_wheelbase_car.yaml" --footprint 2.6,1.6 \
+  >"$TMP/longer_fp" 2>>"$TMP/err"
+"$BIGHA" plan --builtin terrain --max-expansions 3000 --json --vehicle "$VEHICLES/kinodynamic_car.yaml" >"$TMP/terrain" 2>>"$TMP/err"
+if [ ! -s "$TMP/err" ] && grep -q '^planning kinematic_car (vehicle kinematic_car) on' "$TMP/profiled.txt" \
+   && /usr/bin/python3 - "$TMP/plain" "$TMP/profiled" "$TMP/longer" "$TMP/longer_fp" "$TMP/terrain" <<'PY'
+import json, sys
+done = [[json.loads(l) for l in open(f)][-1] for f in sys.argv[1:]]
+plain, profiled, longer, longer_fp, terrain = done
+assert plain["status"] == "solved" and profiled["status"] == "solved", done
+assert plain["best_cost"] == profiled["best_cost"], (plain, profiled)  # the defaults written out change nothing
+assert longer_fp["status"] == "solved" and longer_fp["best_cost"] > plain["best_cost"], longer_fp  # twice the radius: longer turns
+assert longer_fp["best_cost"] != longer["best_cost"], longer            # --footprint overrides the profile's
+assert terrain["status"] == "solved", terrain                           # the profile's model on the terrain map
+PY
+then pass=$((pass + 1)); else echo "FAIL: --vehicle plans"; cat "$TMP/err" "$TMP/profiled.txt" "$TMP/longer" "$TMP/longer_fp"; failures=$((failures + 1)); fi
+
 # --help and --version of every command: stdout, exit status 0; the help names the exit statuses.
 for words in "" "plan" "map" "map publish" "status"; do
   # shellcheck disable=SC2086
