@@ -28,8 +28,6 @@ PlanRequest berlin_request() {
   return r;
 }
 
-double wrap_angle(double a) { return std::remainder(a, 2 * M_PI); }
-
 }  // namespace
 
 TEST(PlanLifecycle, RequestOnShippedMapSucceedsWithValidPaths) {
