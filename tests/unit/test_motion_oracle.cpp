@@ -30,6 +30,21 @@ using testing::MotionOracle;
 
 constexpr double kDeepestAllowedM = 1e-6;
 
+// States the edge study starts from. Under AddressSanitizer (some 15x slower here) fewer: that stage
+// checks memory; the Release suite checks the geometry with all of them.
+#if defined(__SANITIZE_ADDRESS__)
+#define BIGHA_ORACLE_UNDER_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define BIGHA_ORACLE_UNDER_ASAN 1
+#endif
+#endif
+#ifdef BIGHA_ORACLE_UNDER_ASAN
+constexpr int kEdgeStates = 40;
+#else
+constexpr int kEdgeStates = 400;
+#endif
+
 const MapSnapshotPtr& milan_04() {
   static const MapSnapshotPtr m = MapSnapshot::build(load_map(testing::data("street/Milan_0_256.map"), 0.4), "milan-0.4");
   return m;
@@ -176,7 +191,7 @@ void edges_against_oracle(const char* name, const M& model, const MapSnapshotPtr
   int unreproduced = 0;
   std::vector<typename M::State> samples;
   const std::string model_name(M::kName);
-  for (int n = 0; n < 400;) {
+  for (int n = 0; n < kEdgeStates;) {
     const std::vector<double> v = bench::sample_free_state(rng, fast, model_name);
     if (map->clearance.clearance_m(v[0], v[1]) > near_m) continue;
     ++n;
