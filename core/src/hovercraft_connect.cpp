@@ -20,32 +20,19 @@ bool Hovercraft::steer_feasible(const State& a, const Steer& u, const State& b) 
   if (!limits_ok(b[3], b[4], b[5])) return false;
   // The footprint by the motion rule: inside a step the craft drifts in a straight line and turns at
   // a constant rate (as in propagate).
-  const double dtheta = angle_diff(b[2], a[2]);
-  auto pose_at = [&](double t) {
-    const double th = a[2] + t * dtheta;
-    return PlanarPose{a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]), std::cos(th), std::sin(th)};
-  };
-  return sweep_free(checker_, pose_at(0.0), PlanarPose{b[0], b[1], std::cos(b[2]), std::sin(b[2])},
-                    spin_bend_m(dtheta, circumscribed_m_), pose_at);
+  return drift_free(checker_, a, b, circumscribed_m_);
 }
 
 // The paper mode's bridge: the footprint by the motion rule (a linear drift and turn), the velocity
 // limits at states sampled every half cell.
 bool Hovercraft::straight_line_free(const State& a, const State& b) const {
+  if (!drift_free(checker_, a, b, circumscribed_m_)) return false;
   const double dtheta = angle_diff(b[2], a[2]);
-  auto pose_at = [&](double t) {
-    const double th = a[2] + t * dtheta;
-    return PlanarPose{a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]), std::cos(th), std::sin(th)};
-  };
-  if (!sweep_free(checker_, pose_at(0.0), pose_at(1.0), spin_bend_m(dtheta, circumscribed_m_), pose_at)) return false;
   const int n = sweep_subdivisions(std::hypot(b[0] - a[0], b[1] - a[1]), dtheta, circumscribed_m_,
                                    checker_.map().grid.resolution_m);
   for (int k = 0; k <= n; ++k) {
     const double t = static_cast<double>(k) / n;
-    State s;
-    for (std::size_t i = 0; i < kDim; ++i) s[i] = a[i] + t * (b[i] - a[i]);
-    s[2] = wrap_angle(a[2] + t * dtheta);
-    if (!limits_ok(s[3], s[4], s[5])) return false;
+    if (!limits_ok(a[3] + t * (b[3] - a[3]), a[4] + t * (b[4] - a[4]), a[5] + t * (b[5] - a[5]))) return false;
   }
   return true;
 }

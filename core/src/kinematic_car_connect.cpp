@@ -86,12 +86,7 @@ bool KinematicCar::steer_feasible(const State& a, const Steer& u, const State& b
 
 // The paper mode's bridge: a linear drift and turn, by the motion rule.
 bool KinematicCar::straight_line_free(const State& a, const State& b) const {
-  const double dtheta = angle_diff(b[2], a[2]);
-  auto pose_at = [&](double t) {
-    const double th = a[2] + t * dtheta;
-    return PlanarPose{a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]), std::cos(th), std::sin(th)};
-  };
-  return sweep_free(checker_, pose_at(0.0), pose_at(1.0), spin_bend_m(dtheta, circumscribed_m_), pose_at);
+  return drift_free(checker_, a, b, circumscribed_m_);
 }
 
 }  // namespace bigha

@@ -33,11 +33,7 @@ bool KinodynamicCar::straight_line_free(const State& a, const State& b) const {
   const double dtheta = angle_diff(b[2], a[2]);
   // The footprint by the motion rule (a linear drift and turn); the speed and terrain limits at
   // states sampled every half cell.
-  auto pose_at = [&](double t) {
-    const double th = a[2] + t * dtheta;
-    return PlanarPose{a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]), std::cos(th), std::sin(th)};
-  };
-  if (!sweep_free(checker_, pose_at(0.0), pose_at(1.0), spin_bend_m(dtheta, circumscribed_m_), pose_at)) return false;
+  if (!drift_free(checker_, a, b, circumscribed_m_)) return false;
   const int n = sweep_subdivisions(std::hypot(b[0] - a[0], b[1] - a[1]), dtheta, circumscribed_m_,
                                    checker_.map().grid.resolution_m);
   for (int k = 0; k <= n; ++k) {

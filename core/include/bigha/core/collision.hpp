@@ -33,7 +33,8 @@ struct Footprint {
 // leaf size or on how the heading is given.
 //
 // Touching is free, everywhere: a footprint (or a swept region) and an obstacle cell collide when
-// their interiors overlap; shapes that share only boundary points are apart (separated()).
+// their interiors overlap; shapes that share only boundary points are apart: separated() for a
+// pose's separating axes, strict comparisons for a swept hull's cells (collision.cpp, Sweep).
 //
 // motion_free is the one rule for motions (edges' steps, connection steps, bridges, the validator):
 // see its comment and DESIGN.md section 3.

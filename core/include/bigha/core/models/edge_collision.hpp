@@ -29,6 +29,7 @@
 #include <cmath>
 #include <limits>
 
+#include "bigha/core/angles.hpp"
 #include "bigha/core/collision.hpp"
 
 namespace bigha {
@@ -62,6 +63,19 @@ bool sweep_free(const FastCollisionChecker& checker, const PlanarPose& a, const 
     prev = next;
   }
   return true;
+}
+
+// A linear drift turning at a constant rate (the hovercraft's step, a paper-mode bridge) from the
+// pose (x, y, theta) of state a (its first three values) to that of b, by the motion rule.
+template <class S>
+bool drift_free(const FastCollisionChecker& checker, const S& a, const S& b, double reach_m) {
+  const double dtheta = angle_diff(b[2], a[2]);
+  auto pose_at = [&](double t) {
+    const double th = a[2] + t * dtheta;
+    return PlanarPose{a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]), std::cos(th), std::sin(th)};
+  };
+  return sweep_free(checker, pose_at(0.0), PlanarPose{b[0], b[1], std::cos(b[2]), std::sin(b[2])},
+                    spin_bend_m(dtheta, reach_m), pose_at);
 }
 
 class EdgeCollision {
