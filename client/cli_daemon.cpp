@@ -1,9 +1,12 @@
 #include "cli_daemon.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
+#include <optional>
+#include <string>
 
 #include "bigha/client/client.hpp"
 #include "bigha/core/map_generator.hpp"
@@ -202,6 +205,13 @@ int run_status(const StatusArgs& args) {
         j["maps"].push_back({{"id", m.id}, {"epoch", m.epoch}, {"version", m.version}, {"width", m.width},
                              {"height", m.height}, {"owner", m.owner}});
       }
+      j["vehicles"] = Json::array();
+      for (const auto& v : d.vehicles) {
+        Json radius = std::isfinite(v.min_turning_radius_m) ? Json(v.min_turning_radius_m) : Json(nullptr);
+        j["vehicles"].push_back({{"name", v.name}, {"model", v.model},
+                                 {"footprint", {{"length_m", v.footprint.length_m}, {"width_m", v.footprint.width_m}}},
+                                 {"min_turning_radius_m", radius}, {"max_speed_mps", v.max_speed_mps}});
+      }
       emit(j);
     } else {
       std::printf("%s (pool %s): up %.0f s, %u/%u slots busy, %u queued, %llu requests, %.0f expansions/s\n",
@@ -215,9 +225,29 @@ int run_status(const StatusArgs& args) {
                     static_cast<unsigned long long>(m.version), m.width, m.height,
                     m.owner.empty() ? "none (its publisher left; the next publisher may claim it)" : m.owner.c_str());
       }
+      for (const auto& v : d.vehicles) {
+        const std::string turns = v.min_turning_radius_m == 0 ? std::string("turns on the spot")
+                                  : std::isfinite(v.min_turning_radius_m)
+                                      ? "turning radius " + std::to_string(v.min_turning_radius_m).substr(0, 5) + " m"
+                                      : std::string("drives only straight");
+        std::printf("  vehicle %-20s %s, footprint %.2f x %.2f m, %s, up to %.1f m/s\n", v.name.c_str(), v.model.c_str(),
+                    v.footprint.length_m, v.footprint.width_m, turns.c_str(), v.max_speed_mps);
+      }
     }
   }
   return kExitOk;
+}
+
+// --vehicle-name: the profile as a live daemon of the pool lists it (its model and footprint, for the
+// demo problem's state size and the picture). Not listed: nullopt, and the daemon answers
+// UNKNOWN_VEHICLE naming the profiles it holds.
+std::optional<DaemonInfo::Vehicle> listed_vehicle(const Client& client, const std::string& name, double timeout_s) {
+  for (const DaemonInfo& d : client.daemons(timeout_s)) {
+    for (const auto& v : d.vehicles) {
+      if (v.name == name) return v;
+    }
+  }
+  return std::nullopt;
 }
 
 }  // namespace
@@ -228,6 +258,25 @@ int run_daemon_plan(PlanArgs a) {
   // Checked before planning, not after: the picture needs a local copy of the map.
   if (!a.png_path.empty() && a.map_path.empty() && a.map_id != "city" && a.map_id != "terrain") {
     throw UsageError("--png: needs the map on this machine: add --map FILE (the file the daemon holds as '" + a.map_id + "')");
+  }
+  ClientOptions options;
+  options.domain_id = a.domain_id;
+  options.pool = pool_from_env();
+  options.discovery_timeout_s = a.timeout_s;
+  options.answer_timeout_s = a.timeout_s;
+  options.security_dir = a.security_dir;
+  std::optional<Client> client;
+  try {
+    client.emplace(options);
+    announce_secure_mode(*client, options);
+  } catch (const ClientError& e) {
+    return fail(json, kExitNoDaemon, e.what());
+  }
+  if (!a.vehicle_name.empty()) {
+    if (const auto v = listed_vehicle(*client, a.vehicle_name, a.timeout_s)) {
+      if (!a.model_given) a.problem.model = v->model;  // else the daemon checks that they agree
+      if (!a.footprint_given) a.problem.footprint = v->footprint;
+    }
   }
   if (!a.have_start || !a.have_goal) {
     DemoProblem demo;
@@ -245,25 +294,18 @@ int run_daemon_plan(PlanArgs a) {
     if (!a.have_start) a.problem.start = fit(demo.start);
     if (!a.have_goal) a.problem.goal = fit(demo.goal);
   }
-  ClientOptions options;
-  options.domain_id = a.domain_id;
-  options.pool = pool_from_env();
-  options.discovery_timeout_s = a.timeout_s;
-  options.answer_timeout_s = a.timeout_s;
-  options.security_dir = a.security_dir;
   PlanRequest request;
   request.map_id = a.map_id;
   request.problem = a.problem;
   request.options = a.options;
+  request.vehicle = a.vehicle_name;
+  request.override_footprint = a.footprint_given;
   // --png draws both search trees, as offline: a sample of them arrives with the final status.
   if (!a.png_path.empty()) request.debug_tree_max_vertices = kDaemonPngTreeVertices;
   const std::string model = a.problem.model;
   const bool with_path = a.json_path;
-  std::optional<Client> client;
   PlanHandle handle;
   try {
-    client.emplace(options);
-    announce_secure_mode(*client, options);
     handle = client->plan(
         request, [&](const Solution& s) { print_daemon_solution(s, model, json, with_path); },
         [&](const StatusUpdate& u) {

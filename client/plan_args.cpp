@@ -74,6 +74,8 @@ void add_plan_options(CLI::App& cmd, PlanArgs& a) {
       ->check(cs::number_list(2, 2, "LENGTH_M,WIDTH_M (positive)", true));
   cmd.add_option("--vehicle", a.text.vehicle, "vehicle profile (YAML: model, footprint, the model's parameters; docs/VEHICLES.md)")
       ->check(cs::non_empty("a profile file such as configs/vehicles/kinematic_car.yaml"));
+  cmd.add_option("--vehicle-name", a.text.vehicle_name, "with --daemon: one of the daemon's vehicle profiles (bigha status lists them)")
+      ->check(cs::non_empty("a profile name such as long_wheelbase_car"));
   // The planner.
   cmd.add_option("--planner", a.text.planner, "search direction(s)")->check(cs::one_of({"forward", "backward", "bi"}));
   cmd.add_option("--schedule", a.text.schedule, "how the two searches share time")->check(cs::one_of({"lockstep", "threads"}));
@@ -131,8 +133,15 @@ void check_writable(const char* flag, const std::string& file) {
 
 void finish_plan_args(PlanArgs& a) {
   const auto& t = a.text;
-  if (!t.vehicle.empty() && a.daemon)
-    throw UsageError("--vehicle: applies only offline for now (the daemon does not take vehicle parameters yet)");
+  if (!t.vehicle.empty() && a.daemon) {
+    throw UsageError("--vehicle FILE: applies offline; with --daemon name one of the daemon's profiles with --vehicle-name NAME "
+                     "(bigha status lists them)");
+  }
+  if (!t.vehicle_name.empty() && !a.daemon)
+    throw UsageError("--vehicle-name: names one of a daemon's profiles and needs --daemon; offline use --vehicle FILE");
+  a.model_given = !t.model.empty();
+  a.footprint_given = !t.footprint.empty();
+  if (!t.vehicle_name.empty()) a.vehicle_name = t.vehicle_name;
   if (!t.model.empty()) a.problem.model = t.model;
   else if (a.map_path.empty() && a.builtin_map == "terrain") a.problem.model = "kinodynamic_car";
   if (!t.vehicle.empty()) {  // a bad profile throws std::invalid_argument: exit status 1

@@ -41,12 +41,15 @@ struct PlanArgs {
   bool json = false;              // --json: one JSON event per line (docs/EVENTS.md)
   bool json_path = false;         // --json-path: solution events carry the path
   bool have_start = false, have_goal = false;
-  std::string vehicle_name;       // --vehicle FILE: the profile's name (its model, footprint and parameters are in problem)
+  // The vehicle profile's name: offline --vehicle FILE's (its model, footprint and parameters are in
+  // problem); with --daemon --vehicle-name NAME, one of the daemon's profiles (sent by name).
+  std::string vehicle_name;
+  bool model_given = false, footprint_given = false;  // --model, --footprint
 
   // The option texts before conversion (lists, words); finish_plan_args() turns them into the above.
   struct Text {
     std::string model, start, goal, tolerance, start_tolerance, footprint, planner, schedule, near_meet,
-        variant, lcr, hysteresis, vehicle;
+        variant, lcr, hysteresis, vehicle, vehicle_name;
   } text;
 };
 

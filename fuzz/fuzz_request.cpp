@@ -36,6 +36,7 @@ using namespace bigha::service;
 struct World {
   DaemonConfig config;
   std::unique_ptr<MapStore> maps;
+  std::unique_ptr<VehicleProfiles> vehicles;
 };
 
 GridMap make_map(int width, int height, double resolution, double ox, double oy, bool elevation) {
@@ -63,6 +64,7 @@ World& world() {
   static World* w = [] {
     auto* out = new World;
     out->config = parse_config(default_config_text(), "<embedded>");
+    out->vehicles = std::make_unique<VehicleProfiles>(out->config, "", "<embedded>");
     MapStoreLimits limits;
     limits.max_maps = out->config.limits().max_maps();
     limits.max_map_cells = out->config.limits().max_map_cells();
@@ -172,6 +174,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, std::size_t size) {
   r.model(pick_string(in, models));
   r.map_id(pick_string(in, {"m", "tiny", "far", "fine", "none"}));
   r.replaces(pick_string(in, {"", "r1", "r0"}));
+  r.vehicle(pick_string(in, {"", "kinematic_car", "kinodynamic_car", "hovercraft", "long_wheelbase_car", "none"}));
   r.min_map_version(pick_count(in, 3));
   const int dim = std::max(model_state_dim(r.model().to_string()), 2);
   // Coordinates around the map the request names, so that some requests get past the range checks.
@@ -219,7 +222,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, std::size_t size) {
                  r.footprint().length_m(), r.footprint().width_m(), r.tolerance().along_track_m(),
                  r.tolerance().cross_track_m(), r.tolerance().heading_rad(), r.tolerance().speed_mps());
   }
-  const auto checked = validate_request(r, *w.maps, w.config);
+  const auto checked = validate_request(r, *w.maps, *w.vehicles, w.config);
   if (const auto* ok = std::get_if<ValidatedRequest>(&checked)) {
     using bigha::fuzz::bug;
     ++g_accepted;

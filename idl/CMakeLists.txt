@@ -24,8 +24,8 @@ set_target_properties(bigha_idl_types PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # OpenSSL (which Fast DDS's security plugins use too) to check a secure-mode folder with clear messages.
 find_package(OpenSSL REQUIRED)
-add_library(bigha_idl STATIC client_filter.cpp endpoints.cpp identity.cpp matched_peers.cpp participant.cpp security_files.cpp status_names.cpp topics.cpp
+add_library(bigha_idl STATIC client_filter.cpp endpoints.cpp footprint.cpp identity.cpp matched_peers.cpp participant.cpp security_files.cpp status_names.cpp topics.cpp
   wire_guard.cpp wire_schemas.cpp wire_topics.cpp)
 target_include_directories(bigha_idl PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(bigha_idl PUBLIC bigha_idl_types fastrtps fastcdr PRIVATE OpenSSL::Crypto)
+target_link_libraries(bigha_idl PUBLIC bigha_idl_types bigha_core fastrtps fastcdr PRIVATE OpenSSL::Crypto)
 bigha_warnings(bigha_idl)

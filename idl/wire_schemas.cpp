@@ -20,8 +20,13 @@ const WireSchema& goal_tolerance() {
   static const WireSchema s{"GoalTolerance", {f64("along_track_m"), f64("cross_track_m"), f64("heading_rad"), f64("speed_mps")}};
   return s;
 }
+const WireSchema& footprint_vertex() {
+  static const WireSchema s{"FootprintVertex", {f64("x_m"), f64("y_m")}};
+  return s;
+}
 const WireSchema& vehicle_footprint() {
-  static const WireSchema s{"VehicleFootprint", {f64("length_m"), f64("width_m")}};
+  static const WireSchema s{"VehicleFootprint", {f64("length_m"), f64("width_m"),
+                                                 {"polygon", K::kStructSeq, BIGHA_MAX_FOOTPRINT_VERTICES, &footprint_vertex()}}};
   return s;
 }
 const WireSchema& plan_budget() {
@@ -59,6 +64,12 @@ const WireSchema& map_rejection() {
                                              str("publisher", BIGHA_MAX_IDENTITY_LENGTH), str("reason", BIGHA_MAX_MESSAGE_LENGTH)}};
   return s;
 }
+const WireSchema& vehicle_info() {
+  static const WireSchema s{"VehicleInfo", {str("name", BIGHA_MAX_ID_LENGTH), str("model", BIGHA_MAX_MODEL_LENGTH),
+                                            nested("footprint", vehicle_footprint()), f64("min_turning_radius_m"),
+                                            f64("max_speed_mps")}};
+  return s;
+}
 const WireSchema& peer_refusal() {
   static const WireSchema s{"PeerRefusal", {str("peer", BIGHA_MAX_IDENTITY_LENGTH), str("topic", BIGHA_MAX_ID_LENGTH),
                                             str("reason", BIGHA_MAX_MESSAGE_LENGTH)}};
@@ -74,7 +85,7 @@ const WireSchema& plan_request_schema() {
                              nested("tolerance", goal_tolerance()), nested("footprint", vehicle_footprint()),
                              str("map_id", BIGHA_MAX_ID_LENGTH), u64("min_map_version"), nested("budget", plan_budget()),
                              nested("options", plan_request_options()), str("replaces", BIGHA_MAX_ID_LENGTH),
-                             nested("start_tolerance", goal_tolerance())}};
+                             nested("start_tolerance", goal_tolerance()), str("vehicle", BIGHA_MAX_ID_LENGTH)}};
   return s;
 }
 
@@ -134,7 +145,8 @@ const WireSchema& daemon_status_schema() {
                              f64("status_period_s"), {"map_rejections", K::kStructSeq, BIGHA_MAX_REFUSALS_LISTED, &map_rejection()},
                              u64("memory_budget_bytes"), u64("memory_charged_bytes"), u64("maps_charged_bytes"),
                              u64("samples_refused"), u64("solutions_dropped"),
-                             {"refusals", K::kStructSeq, BIGHA_MAX_REFUSALS_LISTED, &peer_refusal()}, u64("max_map_cells")}};
+                             {"refusals", K::kStructSeq, BIGHA_MAX_REFUSALS_LISTED, &peer_refusal()}, u64("max_map_cells"),
+                             {"vehicles", K::kStructSeq, BIGHA_MAX_VEHICLES_LISTED, &vehicle_info()}}};
   return s;
 }
 

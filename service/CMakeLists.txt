@@ -15,6 +15,18 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${BIGHA_DEFAULT_C
 file(READ ${BIGHA_DEFAULT_CONFIG_FILE} BIGHA_DEFAULT_CONFIG_TEXT)
 configure_file(default_config.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/default_config.cpp @ONLY)
 
+# The shipped vehicle profiles (configs/vehicles/*.yaml), embedded the same way: `vehicles { builtin: NAME }`.
+file(GLOB BIGHA_BUILTIN_VEHICLE_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/configs/vehicles/*.yaml)
+list(SORT BIGHA_BUILTIN_VEHICLE_FILES)
+set(BIGHA_BUILTIN_VEHICLE_ENTRIES "")
+foreach(vehicle_file ${BIGHA_BUILTIN_VEHICLE_FILES})
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${vehicle_file})
+  get_filename_component(vehicle_name ${vehicle_file} NAME_WE)
+  file(READ ${vehicle_file} vehicle_text)
+  string(APPEND BIGHA_BUILTIN_VEHICLE_ENTRIES "      {\"${vehicle_name}\", R\"bigha_yaml(${vehicle_text})bigha_yaml\"},\n")
+endforeach()
+configure_file(builtin_vehicles.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/builtin_vehicles.cpp @ONLY)
+
 add_library(bigha_service STATIC
   builtin_maps.cpp
   client_rate_limiter.cpp
@@ -30,8 +42,10 @@ add_library(bigha_service STATIC
   request_validation.cpp
   session_pool.cpp
   signals.cpp
+  vehicle_profiles.cpp
   wire_convert.cpp
-  ${CMAKE_CURRENT_BINARY_DIR}/default_config.cpp)
+  ${CMAKE_CURRENT_BINARY_DIR}/default_config.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/builtin_vehicles.cpp)
 target_include_directories(bigha_service PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(bigha_service PUBLIC bigha_core bigha_idl bigha_config_proto spdlog::spdlog Threads::Threads)
 bigha_warnings(bigha_service)

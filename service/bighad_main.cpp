@@ -17,6 +17,7 @@
 #include "config_loader.hpp"
 #include "daemon.hpp"
 #include "signals.hpp"
+#include "vehicle_profiles.hpp"
 
 namespace {
 
@@ -54,12 +55,14 @@ void add_options(CLI::App& app, Args& a) {
   app.add_option("--name", a.name, "overrides the configuration's daemon name");
   app.add_option("--pool", a.pool, "overrides the configuration's pool");
   app.add_option("--security", a.security_dir, "secure mode (DDS Security) with the files in DIR (below)");
-  app.add_flag("--check-config", a.check_only, "validate the configuration, build its built-in maps, and exit");
+  app.add_flag("--check-config", a.check_only, "validate the configuration, build its built-in maps, load its vehicle profiles, and exit");
   app.add_flag("--print-default-config", a.print_default, "print the embedded configuration and exit");
 }
 
-// --check-config: the configuration holds and every built-in map can be built within the limits.
+// --check-config: the configuration holds, every built-in map can be built within the limits and every
+// vehicle profile loads and passes its checks.
 int check_config(const bigha::service::DaemonOptions& options) {
+  const bigha::service::VehicleProfiles vehicles(options.config, options.config_dir, options.config_source);
   const auto maps = bigha::service::load_builtin_maps(options.config, options.config_dir);
   const uint64_t max_cells = options.config.limits().max_map_cells();
   for (const auto& m : maps) {
@@ -71,6 +74,8 @@ int check_config(const bigha::service::DaemonOptions& options) {
   }
   std::cout << "bighad: configuration OK; " << maps.size() << " built-in map(s) built:";
   for (const auto& m : maps) std::cout << " " << m->id << " (" << m->grid.width << " x " << m->grid.height << " cells)";
+  std::cout << "; " << vehicles.all().size() << " vehicle profile(s):";
+  for (const auto& [name, profile] : vehicles.all()) std::cout << " " << name << " (" << profile.model << ")";
   std::cout << "\n";
   return kExitOk;
 }
@@ -100,6 +105,7 @@ int main(int argc, char** argv) {
     validate_config(options.config, args.config_path ? *args.config_path : "<embedded default>");
     options.domain_id = args.domain_id ? *args.domain_id : bigha::wire::domain_id_from_env(0);
     if (args.config_path) options.config_dir = std::filesystem::absolute(*args.config_path).parent_path().string();
+    options.config_source = args.config_path ? *args.config_path : "<embedded default>";
     if (args.security_dir) {
       std::filesystem::path dir = std::filesystem::absolute(*args.security_dir).lexically_normal();
       if (!dir.has_filename()) dir = dir.parent_path();  // "certs/" -> ".../certs"
@@ -134,6 +140,9 @@ int main(int argc, char** argv) {
     const int sig = wait_for_termination_signal();
     daemon.shutdown(std::string("the daemon received ") + (sig == SIGINT ? "SIGINT" : "SIGTERM") +
                     " and is shutting down; resend the request to another daemon or after a restart");
+  } catch (const ConfigError& e) {  // a vehicle profile that does not load or hold
+    spdlog::critical("{}", e.what());
+    return kExitBadConfig;
   } catch (const std::exception& e) {
     spdlog::critical("{}", e.what());
     return kExitRuntime;

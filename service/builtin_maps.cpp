@@ -11,16 +11,16 @@
 
 namespace bigha::service {
 
-std::string expand_map_path(const std::string& path, const std::string& base_dir) {
+std::string expand_config_path(const std::string& path, const std::string& base_dir) {
   std::string out;
   for (std::size_t i = 0; i < path.size();) {
     if (path.compare(i, 2, "${") == 0) {
       const std::size_t end = path.find('}', i + 2);
-      if (end == std::string::npos) throw std::runtime_error("map path '" + path + "': '${' without a closing '}'");
+      if (end == std::string::npos) throw std::runtime_error("path '" + path + "': '${' without a closing '}'");
       const std::string name = path.substr(i + 2, end - i - 2);
       const char* value = std::getenv(name.c_str());
       if (value == nullptr) {
-        throw std::runtime_error("map path '" + path + "' uses ${" + name + "}, but the environment does not set " + name);
+        throw std::runtime_error("path '" + path + "' uses ${" + name + "}, but the environment does not set " + name);
       }
       out += value;
       i = end + 1;
@@ -40,7 +40,7 @@ std::vector<MapSnapshotPtr> load_builtin_maps(const DaemonConfig& config, const 
     GridMap grid;
     try {
       if (m.source_case() == BuiltinMap::kPath) {
-        grid = load_map(expand_map_path(m.path(), base_dir), resolution);
+        grid = load_map(expand_config_path(m.path(), base_dir), resolution);
       } else if (m.generated() == "city") {
         grid = m.width() > 0 && m.height() > 0
                    ? generate_city_map(m.seed(), static_cast<int>(m.width()), static_cast<int>(m.height()), resolution)

@@ -130,6 +130,18 @@ void validate_config(const DaemonConfig& c, const std::string& source) {
       fail(source, field + ".width", "width * height exceeds limits.max_map_cells");
     }
   }
+  if (static_cast<uint64_t>(c.vehicles_size()) > BIGHA_MAX_VEHICLES_LISTED) {
+    fail(source, "vehicles", "holds " + std::to_string(c.vehicles_size()) + " profiles, more than the " +
+                                 std::to_string(BIGHA_MAX_VEHICLES_LISTED) + " a daemon status lists (idl/bigha.idl)");
+  }
+  for (int i = 0; i < c.vehicles_size(); ++i) {  // the profiles themselves are loaded at start (vehicle_profiles.hpp)
+    const VehicleProfileSource& v = c.vehicles(i);
+    std::string field = "vehicles[";
+    field += std::to_string(i);
+    field += "]";
+    if (v.source_case() == VehicleProfileSource::SOURCE_NOT_SET) fail(source, field, "needs a path or builtin");
+    if (v.source_case() == VehicleProfileSource::kPath && v.path().empty()) fail(source, field + ".path", "must not be empty");
+  }
   require_positive_finite(source, "status_period_s", c.status_period_s());
   if (c.participant_lease_s() != 0) {
     try {

@@ -23,6 +23,7 @@
 #include "reply_outbox.hpp"
 #include "request_validation.hpp"
 #include "session_pool.hpp"
+#include "vehicle_profiles.hpp"
 #include "wire_convert.hpp"
 
 namespace bigha::service {
@@ -60,6 +61,7 @@ struct Daemon::Impl : SessionSink, ReplyWriters {
   std::shared_ptr<wire::RefusalLog> wire_refusals = std::make_shared<wire::RefusalLog>();  // samples beyond a bound
   wire::RefusalLog refusals;  // requests, cancels and claims refused for who sent them
   MapStore maps;
+  const VehicleProfiles vehicles;  // read-only after start: every thread looks them up without a lock
   PoolMembership membership;
   ClientRateLimiter rate_limiter;
   PeerRegistry peers;
@@ -86,6 +88,7 @@ struct Daemon::Impl : SessionSink, ReplyWriters {
         secure(!options.security_dir.empty()),
         memory(plan_memory(options.config, secure)),
         maps(map_limits(options.config, memory)),
+        vehicles(options.config, options.config_dir, options.config_source),
         membership(options.config.name(), options.config.status_period_s()),
         rate_limiter(options.config.limits().max_requests_per_s_per_client(),
                      options.config.limits().max_request_burst_per_client()),
@@ -122,10 +125,10 @@ struct Daemon::Impl : SessionSink, ReplyWriters {
     outbox->wake();  // answers that came while the endpoints were being made
     status_thread = std::thread([this] { status_loop(); });
     spdlog::info("bighad '{}' serving pool '{}' on DDS domain {}: {} slot(s), queue bound {}, {} map(s); memory {} MB: "
-                 "{} MB reserved, {} MB for map samples in flight, {} MB per plan, {} MB for maps",
+                 "{} MB reserved, {} MB for map samples in flight, {} MB per plan, {} MB for maps; vehicles: {}",
                  name, options.config.pool(), options.domain_id, options.config.slots(), options.config.queue_bound(),
                  maps.list().size(), memory.total_bytes / kMiB, memory.reserve_bytes / kMiB, memory.intake_bytes / kMiB,
-                 memory.plan_bytes / kMiB, memory.maps_bytes / kMiB);
+                 memory.plan_bytes / kMiB, memory.maps_bytes / kMiB, vehicles.names());
   }
 
   ~Impl() override { shutdown("the daemon is shutting down"); }
@@ -197,7 +200,7 @@ struct Daemon::Impl : SessionSink, ReplyWriters {
       ++rate_limited[rate_limited.size() < 64 || rate_limited.count(route->account) ? route->account : "<others>"];
       return;
     }
-    auto checked = validate_request(r, maps, options.config);
+    auto checked = validate_request(r, maps, vehicles, options.config);
     if (auto* rejection = std::get_if<Rejection>(&checked)) {
       pool->reject(*route, rejection->code, rejection->message);
       return;
@@ -355,6 +358,7 @@ struct Daemon::Impl : SessionSink, ReplyWriters {
     s.samples_refused(wire_refusals->count());
     s.solutions_dropped(outbox->solutions_dropped());
     s.max_map_cells(options.config.limits().max_map_cells());
+    for (const auto& [vehicle_name, profile] : vehicles.all()) s.vehicles().push_back(to_wire_vehicle_info(vehicle_name, profile));
     // The most recent refusals of both logs, oldest first.
     std::vector<wire::RefusalLog::Entry> recent = wire_refusals->recent();
     for (auto& e : refusals.recent()) recent.push_back(std::move(e));

@@ -15,14 +15,16 @@ namespace bigha::service {
 struct DaemonOptions {
   DaemonConfig config;
   int domain_id = 0;
-  std::string config_dir;     // folder of the configuration file, for relative map paths
+  std::string config_dir;     // folder of the configuration file, for relative map and vehicle profile paths
+  std::string config_source = "the configuration";  // names it in messages: its path, or "<embedded default>"
   std::string udp_interface;  // empty: 127.0.0.1
   std::string security_dir;   // secure mode (DDS Security) with the files in this folder; empty: off
 };
 
 class Daemon {
  public:
-  // Loads the built-in maps and joins the DDS domain. Throws std::runtime_error naming what failed.
+  // Loads the built-in maps and the vehicle profiles and joins the DDS domain. Throws
+  // std::runtime_error naming what failed (ConfigError for a bad vehicle profile).
   explicit Daemon(DaemonOptions options);
   ~Daemon();
   Daemon(const Daemon&) = delete;

@@ -15,6 +15,7 @@ wire::ErrorCode to_wire(PlanErrorCode code) {
     case PlanErrorCode::kInvalidTolerance: return wire::INVALID_TOLERANCE;
     case PlanErrorCode::kInvalidFootprint: return wire::INVALID_FOOTPRINT;
     case PlanErrorCode::kInvalidOption: return wire::INVALID_OPTION;
+    case PlanErrorCode::kInvalidVehicle: return wire::INVALID_VEHICLE;
   }
   return wire::INTERNAL;  // a code added to the core without a case here: the unit test fails
 }

@@ -5,6 +5,7 @@
 #include <sstream>
 #include <utility>
 
+#include "bigha/wire/footprint.hpp"
 #include "error_codes.hpp"
 
 namespace bigha::service {
@@ -90,7 +91,7 @@ std::optional<Rejection> convert_budget(const wire::PlanBudget& b, const Limits&
 }  // namespace
 
 std::variant<ValidatedRequest, Rejection> validate_request(const wire::PlanRequest& r, const MapStore& maps,
-                                                          const DaemonConfig& config) {
+                                                          const VehicleProfiles& vehicles, const DaemonConfig& config) {
   const Limits& limits = config.limits();
   const std::string request_id = r.request_id().to_string(), map_id = r.map_id().to_string(),
                     replaces = r.replaces().to_string();
@@ -99,6 +100,8 @@ std::variant<ValidatedRequest, Rejection> validate_request(const wire::PlanReque
   if (auto bad = check_id("request_id", request_id, max_id, true)) return *bad;
   if (auto bad = check_id("map_id", map_id, max_id, true)) return *bad;
   if (auto bad = check_id("replaces", replaces, max_id, false)) return *bad;
+  const std::string vehicle = r.vehicle().to_string();
+  if (auto bad = check_id("vehicle", vehicle, max_id, false)) return *bad;
   if (replaces == request_id) return reject(wire::INVALID_REQUEST, "a request cannot replace itself");
 
   ValidatedRequest out;
@@ -110,8 +113,19 @@ std::variant<ValidatedRequest, Rejection> validate_request(const wire::PlanReque
   p.tolerance = GoalTolerance{tol.along_track_m(), tol.cross_track_m(), tol.heading_rad(), tol.speed_mps()};
   const auto& st = r.start_tolerance();
   p.start_tolerance = StartTolerance{st.along_track_m(), st.cross_track_m(), st.heading_rad(), st.speed_mps()};
-  const auto& fp = r.footprint();
-  if (fp.length_m() != 0 || fp.width_m() != 0) p.footprint = Footprint{fp.length_m(), fp.width_m()};  // 0, 0 = default
+  if (!vehicle.empty()) {
+    const VehicleProfile* profile = vehicles.find(vehicle);
+    if (profile == nullptr) {
+      return reject(wire::UNKNOWN_VEHICLE, "this daemon has no vehicle profile '" + vehicle + "' (it has: " + vehicles.names() +
+                                               "; its status lists them, `bigha status`)");
+    }
+    if (!p.model.empty() && p.model != profile->model) {
+      return reject(wire::INVALID_VEHICLE, "vehicle '" + vehicle + "' is a " + profile->model + " profile, the request's model is " +
+                                               p.model + " (leave model empty for the profile's)");
+    }
+    apply_vehicle_profile(*profile, p);  // its model, footprint and parameters
+  }
+  if (auto footprint = wire::from_wire(r.footprint())) p.footprint = *footprint;  // all zero: the profile's or the model's
 
   PlanOptions& o = out.options;
   if (auto bad = convert_options(r.options(), o)) return *bad;

@@ -9,6 +9,7 @@
 #include "bigha/wire/bigha.h"
 #include "config.pb.h"
 #include "map_store.hpp"
+#include "vehicle_profiles.hpp"
 
 namespace bigha::service {
 
@@ -23,11 +24,12 @@ struct Rejection {
   std::string message;
 };
 
-// Checks, in order: ids, the options' enum values, budgets against this daemon's limits (0 = up to
+// Checks, in order: ids, the vehicle profile (held: else UNKNOWN_VEHICLE; for the request's model:
+// else INVALID_VEHICLE), the options' enum values, budgets against this daemon's limits (0 = up to
 // the limit), the map (known, recent enough); then the core's validate_problem (model, states,
-// tolerances, footprint, start and goal inside the map and collision free, option ranges), its
-// PlanErrorCode mapped one to one (error_codes.hpp). Never plans.
+// tolerances, footprint, start and goal inside the map and collision free, option ranges, the
+// vehicle's parameters), its PlanErrorCode mapped one to one (error_codes.hpp). Never plans.
 std::variant<ValidatedRequest, Rejection> validate_request(const wire::PlanRequest& request, const MapStore& maps,
-                                                          const DaemonConfig& config);
+                                                          const VehicleProfiles& vehicles, const DaemonConfig& config);
 
 }  // namespace bigha::service

@@ -98,9 +98,9 @@ PlanHandle Client::plan(PlanRequest request, std::function<void(const Solution&)
   impl_->ensure_planning_endpoints();
   if (request.request_id.empty()) request.request_id = random_request_id();
   const std::string id = request.request_id;
-  if (id.size() > BIGHA_MAX_ID_LENGTH || request.map_id.size() > BIGHA_MAX_ID_LENGTH ||
-      request.replaces.size() > BIGHA_MAX_ID_LENGTH || request.problem.model.size() > BIGHA_MAX_MODEL_LENGTH) {
-    throw ClientError("request id, map id and replaces must each have at most " + std::to_string(BIGHA_MAX_ID_LENGTH) +
+  if (id.size() > BIGHA_MAX_ID_LENGTH || request.map_id.size() > BIGHA_MAX_ID_LENGTH || request.replaces.size() > BIGHA_MAX_ID_LENGTH ||
+      request.vehicle.size() > BIGHA_MAX_ID_LENGTH || request.problem.model.size() > BIGHA_MAX_MODEL_LENGTH) {
+    throw ClientError("request id, map id, replaces and vehicle must each have at most " + std::to_string(BIGHA_MAX_ID_LENGTH) +
                       " characters, the model at most " + std::to_string(BIGHA_MAX_MODEL_LENGTH));
   }
   if (const std::string field = option_the_wire_cannot_carry(request); !field.empty()) {

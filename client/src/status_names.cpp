@@ -33,6 +33,8 @@ std::string_view to_string(ErrorCode c) {
     case ErrorCode::kInvalidTolerance: return "INVALID_TOLERANCE";
     case ErrorCode::kInvalidFootprint: return "INVALID_FOOTPRINT";
     case ErrorCode::kInvalidOption: return "INVALID_OPTION";
+    case ErrorCode::kUnknownVehicle: return "UNKNOWN_VEHICLE";
+    case ErrorCode::kInvalidVehicle: return "INVALID_VEHICLE";
   }
   return "?";
 }

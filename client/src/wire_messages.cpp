@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "bigha/wire/footprint.hpp"
+
 namespace bigha::client_detail {
 
 namespace {
@@ -28,6 +30,7 @@ std::string option_the_wire_cannot_carry(const PlanRequest& r) {
   if (o.join_work_share != d.join_work_share) return "join_work_share";
   if (o.join_work_base_expansions != d.join_work_base_expansions) return "join_work_base_expansions";
   if (o.max_vertices != 0) return "max_vertices (the daemon's memory budget sets it)";
+  if (r.problem.vehicle) return "problem.vehicle (vehicle parameters do not travel: name one of the daemon's profiles in vehicle)";
   if (r.problem.start.size() > BIGHA_MAX_STATE_DIM || r.problem.goal.size() > BIGHA_MAX_STATE_DIM ||
       o.lcr.size() > BIGHA_MAX_STATE_DIM) {
     return "start, goal or lcr with more than " + std::to_string(BIGHA_MAX_STATE_DIM) + " numbers";
@@ -43,10 +46,8 @@ wire::PlanRequest to_wire_request(const PlanRequest& r, const std::string& targe
   w.start(r.problem.start);
   w.goal(r.problem.goal);
   w.tolerance(to_wire_tolerance(r.problem.tolerance));
-  wire::VehicleFootprint fp;
-  fp.length_m(r.problem.footprint.length_m);
-  fp.width_m(r.problem.footprint.width_m);
-  w.footprint(fp);
+  w.vehicle(r.vehicle);
+  if (r.vehicle.empty() || r.override_footprint) w.footprint(wire::to_wire(r.problem.footprint));  // else all zero: the profile's
   w.map_id(r.map_id);
   w.min_map_version(r.min_map_version);
   wire::PlanBudget budget;
@@ -162,6 +163,8 @@ ErrorCode from_wire(wire::ErrorCode c) {
     case wire::INVALID_TOLERANCE: return ErrorCode::kInvalidTolerance;
     case wire::INVALID_FOOTPRINT: return ErrorCode::kInvalidFootprint;
     case wire::INVALID_OPTION: return ErrorCode::kInvalidOption;
+    case wire::UNKNOWN_VEHICLE: return ErrorCode::kUnknownVehicle;
+    case wire::INVALID_VEHICLE: return ErrorCode::kInvalidVehicle;
   }
   return ErrorCode::kInternal;  // a code this client does not know
 }
@@ -222,6 +225,10 @@ DaemonInfo from_wire(const wire::DaemonStatus& s) {
   d.samples_refused = s.samples_refused();
   d.solutions_dropped = s.solutions_dropped();
   d.max_map_cells = s.max_map_cells();
+  for (const auto& v : s.vehicles()) {
+    d.vehicles.push_back({v.name().to_string(), v.model().to_string(), wire::from_wire(v.footprint()).value_or(Footprint{}),
+                          v.min_turning_radius_m(), v.max_speed_mps()});
+  }
   return d;
 }
 

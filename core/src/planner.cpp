@@ -321,8 +321,8 @@ PlanError check_vehicle(const PlanProblem& p) {
   if (!p.vehicle) return {};
   const std::string_view for_model = vehicle_model(*p.vehicle);
   if (for_model != p.model)
-    return err(E::kInvalidOption, "vehicle parameters are for " + std::string(for_model) + ", the problem's model is " + p.model);
-  if (const auto e = check_vehicle_params(*p.vehicle)) return err(E::kInvalidOption, "vehicle " + e->field + ": " + e->message);
+    return err(E::kInvalidVehicle, "vehicle parameters are for " + std::string(for_model) + ", the problem's model is " + p.model);
+  if (const auto e = check_vehicle_params(*p.vehicle)) return err(E::kInvalidVehicle, "vehicle " + e->field + ": " + e->message);
   return {};
 }
 
@@ -427,6 +427,7 @@ std::string_view to_string(PlanErrorCode c) {
     case E::kInvalidTolerance: return "invalid_tolerance";
     case E::kInvalidFootprint: return "invalid_footprint";
     case E::kInvalidOption: return "invalid_option";
+    case E::kInvalidVehicle: return "invalid_vehicle";
   }
   return "?";
 }
@@ -437,7 +438,7 @@ PlanError validate_problem(const MapSnapshot& map, const PlanProblem& p, const P
   try {
     return with_model(alias, p, [&](const auto& model) { return check_model_limits(model, p); });
   } catch (const ModelParamsError& e) {
-    return err(E::kInvalidOption, std::string("vehicle: ") + e.what());
+    return err(E::kInvalidVehicle, std::string("vehicle: ") + e.what());
   }
 }
 
@@ -460,7 +461,7 @@ PlanResult plan(const MapSnapshotPtr& map, const PlanProblem& problem, const Pla
       return run_search(model, map, options, on_solution, stop, lcr);
     });
   } catch (const ModelParamsError& e) {
-    return invalid(err(E::kInvalidOption, std::string("vehicle: ") + e.what()));
+    return invalid(err(E::kInvalidVehicle, std::string("vehicle: ") + e.what()));
   }
 }
 

@@ -319,6 +319,37 @@ std::string_view vehicle_model(const VehicleParams& params) {
   return std::visit([](const auto& p) { return Keys<std::decay_t<decltype(p)>>::kModel; }, params);
 }
 
+double min_turning_radius_m(const VehicleParams& params) {
+  return std::visit(
+      [](const auto& p) -> double {
+        using P = std::decay_t<decltype(p)>;
+        if constexpr (std::is_same_v<P, HovercraftParams>) {
+          return 0.0;
+        } else {
+          double max_steer_deg = 0;
+          for (double s : p.steering_deg) max_steer_deg = std::max(max_steer_deg, std::abs(s));
+          if (max_steer_deg == 0) return std::numeric_limits<double>::infinity();
+          return p.wheelbase_m / std::tan(max_steer_deg / vehicle_profile_detail::kDegPerRad);
+        }
+      },
+      params);
+}
+
+double top_speed_mps(const VehicleParams& params) {
+  return std::visit(
+      [](const auto& p) -> double {
+        using P = std::decay_t<decltype(p)>;
+        if constexpr (std::is_same_v<P, KinematicCarParams>) {
+          double top = 0;
+          for (double v : p.speeds_mps) top = std::max(top, std::abs(v));
+          return top;
+        } else {
+          return p.max_speed_mps;
+        }
+      },
+      params);
+}
+
 std::optional<VehicleParams> default_vehicle_params(std::string_view model) {
   return for_params(model, [](auto p) { return VehicleParams(p); });
 }

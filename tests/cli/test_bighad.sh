@@ -28,6 +28,7 @@ run() {
 run 0 "Exit status: 0" EMPTY -- "$BIGHAD" --help
 run 0 "^bighad [0-9]+\.[0-9]+\.[0-9]+ \(git [0-9a-f]{7,}" EMPTY -- "$BIGHAD" --version
 run 0 "configuration OK; 2 built-in map\(s\) built: city \(600 x 600 cells\) terrain" "" -- "$BIGHAD" --check-config
+run 0 "4 vehicle profile\(s\): hovercraft \(hovercraft\) kinematic_car \(kinematic_car\) kinodynamic_car \(kinodynamic_car\) long_wheelbase_car" "" -- "$BIGHAD" --check-config
 run 2 EMPTY "--log-level: 'loud' is not one of" -- "$BIGHAD" --log-level loud
 run 2 EMPTY "--domain-id: '300' is not a DDS domain id" -- "$BIGHAD" --domain-id 300
 run 2 EMPTY "not expected: --frobnicate" -- "$BIGHAD" --frobnicate
@@ -42,5 +43,24 @@ run 2 EMPTY "gone.*no_such_map.map" -- "$BIGHAD" --config "$TMP/missing.pbtxt" -
 { sed 's/max_map_cells: [0-9]*/max_map_cells: 1000/' "$TMP/base.pbtxt";
   echo 'builtin_maps { id: "big" generated: "city" resolution_m: 0.1 seed: 7 }'; } >"$TMP/big.pbtxt"
 run 2 EMPTY "big.*max_map_cells" -- "$BIGHAD" --config "$TMP/big.pbtxt" --check-config
+# Vehicle profiles (issue 27): each bad one stops --check-config and the daemon itself with status 2,
+# naming the configuration's field and the profile's key.
+"$BIGHAD" --print-default-config | grep -v '^vehicles' >"$TMP/novehicles.pbtxt"
+printf 'model: kinematic_car\nwheelbase_m: -2\n' >"$TMP/negative.yaml"
+printf 'model: kinematic_car\nsteering_deg: [-90, 0, 90]\n' >"$TMP/steer90.yaml"
+printf 'model: kinematic_car\nsteering_deg: []\n' >"$TMP/nocontrols.yaml"
+printf 'model: kinodynamic_car\nmax_speed_mps: .nan\n' >"$TMP/nan.yaml"
+printf 'model: kinematic_car\nwheel_base_m: 3\n' >"$TMP/unknown.yaml"
+printf 'model: kinodynamic_car\naccelerations_mps2: [-1, 0, 1]\nmax_speed_mps: 0.2\ndt_s: 0.05\nsteps_per_edge: 10\n' >"$TMP/slow.yaml"
+for bad in negative:wheelbase_m steer90:steering_deg nocontrols:steering_deg nan:max_speed_mps unknown:wheel_base_m \
+           slow:max_speed_mps; do
+  name=${bad%%:*} key=${bad#*:}
+  { cat "$TMP/novehicles.pbtxt"; echo "vehicles { path: \"$name.yaml\" }"; } >"$TMP/$name.pbtxt"
+  run 2 EMPTY "field 'vehicles\[0\]\.path'.*$key" -- "$BIGHAD" --config "$TMP/$name.pbtxt" --check-config
+done
+{ cat "$TMP/novehicles.pbtxt"; echo 'vehicles { path: "negative.yaml" }'; } >"$TMP/daemon_bad.pbtxt"
+run 2 "vehicles\[0\]\.path.*wheelbase_m" "" -- "$BIGHAD" --config "$TMP/daemon_bad.pbtxt" --domain-id 199
+{ cat "$TMP/novehicles.pbtxt"; echo 'vehicles { builtin: "submarine" }'; } >"$TMP/nobuiltin.pbtxt"
+run 2 EMPTY "vehicles\[0\]\.builtin.*no shipped profile 'submarine'" -- "$BIGHAD" --config "$TMP/nobuiltin.pbtxt" --check-config
 echo "bighad-cli: $pass passed, $failures failed"
 [ "$failures" -eq 0 ]

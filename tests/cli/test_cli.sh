@@ -137,7 +137,9 @@ expect 1 "steer.yaml: line 1: steering_deg: \|-95\| degrees is not below 89 degr
 expect 1 "vehicle profile kinematic_car is for model kinematic_car, the plan's model is hovercraft" -- \
   "$BIGHA" plan --vehicle "$VEHICLES/kinematic_car.yaml" --model hovercraft
 expect 1 "missing.yaml" -- "$BIGHA" plan --vehicle "$TMP/missing.yaml"
-expect 2 "--vehicle: applies only offline" -- "$BIGHA" plan --daemon --vehicle "$VEHICLES/kinematic_car.yaml"
+expect 2 "--vehicle FILE: applies offline; with --daemon name one of the daemon's profiles with --vehicle-name" -- \
+  "$BIGHA" plan --daemon --vehicle "$VEHICLES/kinematic_car.yaml"
+expect 2 "--vehicle-name: names one of a daemon's profiles and needs --daemon" -- "$BIGHA" plan --vehicle-name kinematic_car
 "$BIGHA" plan --max-expansions 3000 --json >"$TMP/plain" 2>"$TMP/err"
 "$BIGHA" plan --max-expansions 3000 --json --vehicle "$VEHICLES/kinematic_car.yaml" >"$TMP/profiled" 2>>"$TMP/err"
 "$BIGHA" plan --max-expansions 3000 --vehicle "$VEHICLES/kinematic_car.yaml" >"$TMP/profiled.txt" 2>>"$TMP/err"

@@ -40,6 +40,23 @@ assert all(off[k] == dae[k] for k in keys), {k: (off[k], dae[k]) for k in keys}
 PY
   then pass=$((pass + 1)); else echo "FAIL: plan --daemon $words differs from offline"; cat "$TMP/err"; failures=$((failures + 1)); fi
 done
+# Vehicle profiles (issue 27): the daemon's long_wheelbase_car by name plans as its file does offline;
+# a name the daemon does not hold, or a profile of another model, is refused with its code.
+VEHICLES=$(dirname "$0")/../../configs/vehicles
+"$BIGHA" plan --max-expansions 3000 --vehicle "$VEHICLES/long_wheelbase_car.yaml" --json >"$TMP/offline" 2>"$TMP/err"
+"$BIGHA" plan --daemon --map-id city --max-expansions 3000 --vehicle-name long_wheelbase_car --json --timeout 60 \
+  >"$TMP/daemon" 2>>"$TMP/err"
+if /usr/bin/python3 - "$TMP/offline" "$TMP/daemon" <<'PY'
+import json, sys
+off, dae = ([json.loads(l) for l in open(f)][-1] for f in sys.argv[1:3])
+keys = ("status", "best_cost", "solutions", "expansions_forward", "expansions_backward")
+assert all(off[k] == dae[k] for k in keys), {k: (off[k], dae[k]) for k in keys}
+PY
+then pass=$((pass + 1)); else echo "FAIL: plan --daemon --vehicle-name differs from --vehicle offline"; cat "$TMP/err"; failures=$((failures + 1)); fi
+"$BIGHA" plan --daemon --map-id city --vehicle-name submarine --json --timeout 60 >"$TMP/ev_unknown_vehicle"
+check "plan --daemon --vehicle-name submarine" 1 $?
+"$BIGHA" plan --daemon --map-id city --vehicle-name hovercraft --model kinematic_car --json --timeout 60 >"$TMP/ev_wrong_vehicle"
+check "plan --daemon --vehicle-name hovercraft --model kinematic_car" 1 $?
 # --png through the daemon draws the search trees too: a sample of them comes with the final status.
 "$BIGHA" plan --daemon --map-id city --max-expansions 2000 --png "$TMP/daemon.png" --timeout 60 >"$TMP/out" 2>&1
 check "plan --daemon --png" 0 $?
@@ -48,7 +65,8 @@ check "plan --daemon --png" 0 $?
 "$BIGHA" plan --daemon --map-id city --max-expansions 2000 --schedule threads --timeout 60 >"$TMP/out" 2>&1
 check "plan --daemon --schedule threads" 0 $?
 if $VALIDATE "$TMP/ev_status:daemon" "$TMP/ev_plan:status,solution,done" "$TMP/ev_rejected:done" "$TMP/ev_error:error" \
-   && /usr/bin/python3 - "$TMP/ev_plan" "$TMP/ev_rejected" <<'PY'
+              "$TMP/ev_unknown_vehicle:done" "$TMP/ev_wrong_vehicle:done" \
+   && /usr/bin/python3 - "$TMP/ev_plan" "$TMP/ev_rejected" "$TMP/ev_status" "$TMP/ev_unknown_vehicle" "$TMP/ev_wrong_vehicle" <<'PY'
 import json, sys
 plan = [json.loads(l) for l in open(sys.argv[1])]
 assert plan[-1]["event"] == "done" and plan[-1]["status"] == "solved", plan[-1]
@@ -59,6 +77,15 @@ assert all("vertices_forward" not in e and "join_attempts" not in e for e in sol
 rejected = [json.loads(l) for l in open(sys.argv[2])]
 assert rejected[-1]["status"] == "rejected" and rejected[-1]["error"] == "START_OUTSIDE_MAP", rejected[-1]
 assert rejected[-1]["best_cost"] is None
+daemon = [json.loads(l) for l in open(sys.argv[3])][0]
+vehicles = {v["name"]: v for v in daemon["vehicles"]}
+assert set(vehicles) >= {"kinematic_car", "kinodynamic_car", "hovercraft", "long_wheelbase_car"}, vehicles
+assert abs(vehicles["long_wheelbase_car"]["min_turning_radius_m"] - 2 * vehicles["kinematic_car"]["min_turning_radius_m"]) < 1e-9
+assert vehicles["hovercraft"]["min_turning_radius_m"] == 0 and vehicles["long_wheelbase_car"]["footprint"]["length_m"] == 6.5
+unknown = [json.loads(l) for l in open(sys.argv[4])][-1]
+assert unknown["status"] == "rejected" and unknown["error"] == "UNKNOWN_VEHICLE" and "long_wheelbase_car" in unknown["message"], unknown
+wrong = [json.loads(l) for l in open(sys.argv[5])][-1]
+assert wrong["status"] == "rejected" and wrong["error"] == "INVALID_VEHICLE", wrong
 PY
 then pass=$((pass + 1)); else echo "FAIL: daemon events against the schema"; failures=$((failures + 1)); fi
 [ "$failures" -eq 0 ] || { for f in "$TMP"/ev_*; do echo "== $f"; cut -c1-400 "$f"; done; tail -20 "$TMP/daemon.log"; }

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "bigha/core/map_generator.hpp"
+#include "bigha/core/vehicle_profile.hpp"
 #include "daemon_process.hpp"
 
 using namespace bigha;
@@ -26,15 +27,18 @@ namespace {
 constexpr uint64_t kBudget = 1500;       // expansions per direction of every combination
 constexpr uint64_t kDaemonLimit = 3000;  // the daemon's limits.max_expansions: what a budget of 0 means there
 
-std::string parity_config() {
+std::string parity_config(uint64_t max_expansions = kDaemonLimit) {
   std::ostringstream c;
   c << "name: \"parity\"\npool: \"default\"\nslots: 1\nqueue_bound: 4\n"
-    << "limits { max_map_cells: 4194304 max_maps: 4 max_path_states: 100000 max_expansions: " << kDaemonLimit
+    << "limits { max_map_cells: 4194304 max_maps: 4 max_path_states: 100000 max_expansions: " << max_expansions
     << " max_deadline_ms: 60000 max_id_length: 64 max_requests_per_s_per_client: 1000"
     << " max_request_burst_per_client: 100 }\n"
     << "builtin_maps { id: \"city\" generated: \"city\" resolution_m: 0.1 seed: 7 }\n"
     << "builtin_maps { id: \"terrain\" generated: \"terrain\" resolution_m: 0.1 seed: 7 }\n"
     << "status_period_s: 0.5\nlog_level: \"info\"\n";
+  for (const char* v : {"kinematic_car", "kinodynamic_car", "hovercraft", "long_wheelbase_car"}) {
+    c << "vehicles { builtin: \"" << v << "\" }\n";
+  }
   return c.str();
 }
 
@@ -217,5 +221,71 @@ TEST(Parity, OfflineAndDaemonAgreeOnEveryOptionCombination) {
   // since the sound motion rule of issue 26, which refuses motions the sampled sweep let through;
   // most of the rest are one-directional searches that 1500 expansions do not carry across the city).
   EXPECT_GE(solved_rows, rows / 2);
+  EXPECT_EQ(daemon.terminate(), 0);
+}
+
+// Issue 27: a profile planned offline from its file (bigha plan --vehicle FILE) and through the
+// daemon by name (its compiled-in copy of the same file, bigha plan --daemon --vehicle-name NAME)
+// plans the same vehicle: the same status, costs, expansions and path, in lockstep. A footprint sent
+// with the name overrides the profile's on both sides.
+TEST(Parity, VehicleProfilesPlanTheSameOfflineAndThroughTheDaemon) {
+  DaemonProcess daemon(parity_config(100000));
+  Client client(test_client_options());
+  ASSERT_TRUE(wait_for_daemon(client, "parity", 30));
+  const MapSnapshotPtr city = MapSnapshot::build(generate_city_map(7), "city");
+  const MapSnapshotPtr terrain = MapSnapshot::build(generate_terrain_map(7), "terrain");
+  struct Case {
+    std::string vehicle, map_id;
+    bool own_footprint;
+    uint64_t expansions;  // per direction: enough for a first path (the hovercraft's takes about 47000)
+  };
+  int solved = 0;
+  for (const Case& c : {Case{"kinematic_car", "city", false, 3000}, Case{"long_wheelbase_car", "city", false, 5000},
+                        Case{"long_wheelbase_car", "city", true, 5000}, Case{"hovercraft", "city", false, 50000},
+                        Case{"kinodynamic_car", "terrain", false, 3000}}) {
+    SCOPED_TRACE(c.vehicle + (c.own_footprint ? " with its own footprint" : ""));
+    const VehicleProfile profile = load_vehicle_profile(std::string(BIGHA_SOURCE_DIR) + "/configs/vehicles/" + c.vehicle + ".yaml");
+    const DemoProblem demo = c.map_id == "city" ? city_demo_problem(7) : terrain_demo_problem();
+    PlanProblem offline;
+    apply_vehicle_profile(profile, offline);
+    const auto dim = static_cast<std::size_t>(model_state_dim(offline.model));
+    offline.start = demo.start, offline.goal = demo.goal;
+    offline.start.resize(dim, 0.0), offline.goal.resize(dim, 0.0);
+    if (c.own_footprint) offline.footprint = Footprint{3.0, 1.5};
+    PlanOptions options;
+    options.planner = PlannerKind::kBidirectional;
+    options.schedule = Schedule::kLockstep;
+    options.max_expansions_per_direction = c.expansions;
+    options.max_expansions_total = 2 * c.expansions;
+    const PlanResult off = plan(c.map_id == "city" ? city : terrain, offline, options);
+
+    PlanRequest request;
+    request.map_id = c.map_id;
+    request.vehicle = c.vehicle;
+    request.problem.model = "";  // the profile's
+    request.problem.start = offline.start, request.problem.goal = offline.goal;
+    request.override_footprint = c.own_footprint;
+    request.problem.footprint = Footprint{3.0, 1.5};  // sent only with override_footprint
+    request.options = options;
+    const PlanHandle handle = client.plan(request);
+    const PlanOutcome* got = handle.wait_for(std::chrono::seconds(60));
+    ASSERT_NE(got, nullptr) << "no answer from the daemon";
+    const StatusUpdate& d = got->final_status;
+    EXPECT_EQ(expected_status(off), daemon_status(d)) << d.message;
+    ASSERT_EQ(off.best.has_value(), d.solutions > 0);
+    if (off.best) {
+      ++solved;
+      EXPECT_EQ(off.best->cost, d.best_cost);
+      ASSERT_TRUE(got->best().has_value());
+      EXPECT_EQ(off.best->path.size(), got->best()->path_states_planned);
+    }
+    EXPECT_EQ(off.expansions_forward, d.expansions_forward);
+    EXPECT_EQ(off.expansions_backward, d.expansions_backward);
+    EXPECT_EQ(off.solutions, d.solutions);
+    std::printf("vehicle %-20s %-8s offline %s %s, daemon %s %s\n", (c.vehicle + (c.own_footprint ? "*" : "")).c_str(),
+                c.map_id.c_str(), expected_status(off).c_str(), cost_text(off.best.has_value(), off.best ? off.best->cost : 0).c_str(),
+                daemon_status(d).c_str(), cost_text(d.solutions > 0, d.best_cost).c_str());
+  }
+  EXPECT_EQ(solved, 5) << "too few of the profiles found a path for the comparison to mean much";
   EXPECT_EQ(daemon.terminate(), 0);
 }

@@ -83,7 +83,7 @@ std::vector<uint8_t> RawRequest::encode() const {
   CdrBuilder b;
   b.string(request_id).string(target_daemon).string(model).doubles(start).doubles(goal);
   b.f64(1.0).f64(0.5).f64(0.3).f64(1e9);  // tolerance
-  b.f64(0).f64(0);                         // footprint: default
+  b.f64(0).f64(0).u32(0);                  // footprint: default (no polygon)
   b.string(map_id).u64(0);                 // map, min version
   b.u64(max_expansions_per_direction).u64(0).f64(0);  // budget
   // options: planner BIDIRECTIONAL, schedule DAEMON_CHOICE, variant IGHA, fixed_level 2, levels 0 (default),
@@ -91,6 +91,7 @@ std::vector<uint8_t> RawRequest::encode() const {
   b.u32(2).u32(0).u32(0).u32(2).u32(0).u32(static_cast<uint32_t>(-1)).doubles({}).u32(0).u32(0).u64(1).u32(0);
   b.string(replaces);
   b.f64(0).f64(0).f64(0).f64(0);  // start_tolerance: the start itself
+  b.string("");                   // vehicle: the model's defaults
   return b.bytes();
 }
 
@@ -112,6 +113,7 @@ std::vector<uint8_t> raw_daemon_status(const std::string& name, const std::strin
   b.u64(0).u64(0).u64(0).u64(0).u64(0);
   b.u32(0);                 // refusals
   b.u64(4194304);
+  b.u32(0);                 // vehicles
   return b.bytes();
 }
 

@@ -32,6 +32,7 @@ TEST(ErrorCodes, NamesMatch) {
   EXPECT_EQ(to_wire(PlanErrorCode::kInvalidTolerance), wire::INVALID_TOLERANCE);
   EXPECT_EQ(to_wire(PlanErrorCode::kInvalidFootprint), wire::INVALID_FOOTPRINT);
   EXPECT_EQ(to_wire(PlanErrorCode::kInvalidOption), wire::INVALID_OPTION);
+  EXPECT_EQ(to_wire(PlanErrorCode::kInvalidVehicle), wire::INVALID_VEHICLE);
 }
 
 }  // namespace

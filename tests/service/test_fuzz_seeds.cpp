@@ -13,6 +13,7 @@
 #include <iterator>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "bigha/wire/bighaPubSubTypes.h"
@@ -40,6 +41,12 @@ wire::PlanRequest request_sample() {
   r.map_id("city");
   r.budget().max_expansions_per_direction(20000);
   r.options().lcr({1.0, 1.0, 0.4});
+  for (const auto& [x, y] : {std::pair{1.3, 0.0}, {0.9, 0.8}, {-1.3, 0.8}, {-1.3, -0.8}, {0.9, -0.8}}) {
+    wire::FootprintVertex v;
+    v.x_m(x), v.y_m(y);
+    r.footprint().polygon().push_back(v);
+  }
+  r.vehicle("long_wheelbase_car");
   return r;
 }
 
@@ -113,6 +120,14 @@ wire::DaemonStatus daemon_sample() {
   r.reason("a sample beyond a bound");
   d.refusals().push_back(r);
   d.max_map_cells(4194304);
+  wire::VehicleInfo car;
+  car.name("kinematic_car");
+  car.model("kinematic_car");
+  car.footprint().length_m(2.6);
+  car.footprint().width_m(1.6);
+  car.min_turning_radius_m(5.58);
+  car.max_speed_mps(5.0);
+  d.vehicles().push_back(car);
   return d;
 }
 

@@ -18,6 +18,7 @@ namespace {
 struct Fixture {
   DaemonConfig config = parse_config(default_config_text(), "<embedded>");
   MapStore maps{MapStoreLimits{}};
+  VehicleProfiles vehicles{config, "", "<embedded>"};
   Fixture() { maps.install(MapSnapshot::build(generate_city_map(7), "city")); }
 };
 
@@ -44,7 +45,7 @@ const ValidatedRequest& accepted(const std::variant<ValidatedRequest, Rejection>
 
 TEST(RequestValidation, AllZeroOptionsKeepTheirOldMeaningAndBudgetsOfZeroGetTheLimits) {
   Fixture f;
-  const auto v = validate_request(city_request(), f.maps, f.config);
+  const auto v = validate_request(city_request(), f.maps, f.vehicles, f.config);
   const PlanOptions& o = accepted(v).options;
   EXPECT_EQ(o.planner, PlannerKind::kForward);
   EXPECT_EQ(o.schedule, Schedule::kThreads);  // SCHEDULE_DAEMON_CHOICE
@@ -73,7 +74,7 @@ TEST(RequestValidation, EveryOptionReachesThePlanner) {
   r.budget().max_expansions_per_direction(1234);
   r.budget().max_expansions_total(2345);
   r.budget().deadline_ms(456);
-  const auto v = validate_request(r, f.maps, f.config);
+  const auto v = validate_request(r, f.maps, f.vehicles, f.config);
   const PlanOptions& o = accepted(v).options;
   EXPECT_EQ(o.planner, PlannerKind::kBackward);
   EXPECT_EQ(o.schedule, Schedule::kLockstep);
@@ -95,7 +96,7 @@ TEST(RequestValidation, WhatTheDaemonCannotHonourIsRefusedByName) {
   auto refusal = [&](const std::function<void(wire::PlanRequest&)>& spoil) {
     wire::PlanRequest r = city_request();
     spoil(r);
-    const auto v = validate_request(r, f.maps, f.config);
+    const auto v = validate_request(r, f.maps, f.vehicles, f.config);
     const auto* bad = std::get_if<Rejection>(&v);
     return bad ? *bad : Rejection{wire::ERROR_NONE, "accepted"};
   };
@@ -133,6 +134,67 @@ TEST(RequestValidation, WhatTheDaemonCannotHonourIsRefusedByName) {
   EXPECT_NE(e.message.find(" m "), std::string::npos) << "units: " << e.message;
   e = refusal([](wire::PlanRequest& r) { r.model("submarine"); });
   EXPECT_EQ(e.code, wire::UNKNOWN_MODEL);
+}
+
+// A request names one of the daemon's profiles: it plans with the profile's model, footprint and
+// parameters; a footprint of its own overrides the profile's; an unknown name and a profile of
+// another model are refused with their own codes, naming the profile.
+TEST(RequestValidation, AVehicleProfileGivesItsModelFootprintAndParameters) {
+  Fixture f;
+  wire::PlanRequest r = city_request();
+  r.vehicle("long_wheelbase_car");
+  const auto checked = validate_request(r, f.maps, f.vehicles, f.config);
+  const ValidatedRequest& v = accepted(checked);
+  const VehicleProfile* profile = f.vehicles.find("long_wheelbase_car");
+  ASSERT_NE(profile, nullptr);
+  EXPECT_EQ(v.problem.model, "kinematic_car");
+  EXPECT_EQ(v.problem.footprint.length_m, 6.5);
+  EXPECT_EQ(v.problem.footprint.width_m, 2.2);
+  ASSERT_TRUE(v.problem.vehicle.has_value());
+  EXPECT_EQ(std::get<KinematicCarParams>(*v.problem.vehicle).wheelbase_m, 5.2);
+  EXPECT_TRUE(*v.problem.vehicle == profile->params);
+
+  r.model("");  // empty: the profile's model
+  const auto empty_model = validate_request(r, f.maps, f.vehicles, f.config);
+  EXPECT_EQ(accepted(empty_model).problem.model, "kinematic_car");
+  wire::VehicleFootprint fp;
+  fp.length_m(3.0), fp.width_m(1.5);
+  r.footprint(fp);
+  const auto own_checked = validate_request(r, f.maps, f.vehicles, f.config);
+  const ValidatedRequest& own = accepted(own_checked);
+  EXPECT_EQ(own.problem.footprint.length_m, 3.0);
+  EXPECT_EQ(own.problem.footprint.width_m, 1.5);
+  EXPECT_EQ(std::get<KinematicCarParams>(*own.problem.vehicle).wheelbase_m, 5.2);
+
+  // Without a vehicle nothing changes: the model's defaults.
+  const auto plain_checked = validate_request(city_request(), f.maps, f.vehicles, f.config);
+  const ValidatedRequest& plain = accepted(plain_checked);
+  EXPECT_FALSE(plain.problem.vehicle.has_value());
+  EXPECT_EQ(plain.problem.footprint.length_m, Footprint{}.length_m);
+}
+
+TEST(RequestValidation, UnknownOrMismatchedVehicleProfilesAreRefusedWithTheirCodes) {
+  Fixture f;
+  wire::PlanRequest r = city_request();
+  r.vehicle("submarine");
+  auto v = validate_request(r, f.maps, f.vehicles, f.config);
+  ASSERT_TRUE(std::holds_alternative<Rejection>(v));
+  EXPECT_EQ(std::get<Rejection>(v).code, wire::UNKNOWN_VEHICLE);
+  EXPECT_NE(std::get<Rejection>(v).message.find("no vehicle profile 'submarine' (it has: hovercraft, kinematic_car"),
+            std::string::npos)
+      << std::get<Rejection>(v).message;
+  r.vehicle("hovercraft");  // a hovercraft profile for a kinematic car request
+  v = validate_request(r, f.maps, f.vehicles, f.config);
+  ASSERT_TRUE(std::holds_alternative<Rejection>(v));
+  EXPECT_EQ(std::get<Rejection>(v).code, wire::INVALID_VEHICLE);
+  EXPECT_NE(std::get<Rejection>(v).message.find("'hovercraft' is a hovercraft profile, the request's model is kinematic_car"),
+            std::string::npos)
+      << std::get<Rejection>(v).message;
+  f.config.mutable_limits()->set_max_id_length(16);  // the wire holds 64: a configuration may lower it
+  r.vehicle(std::string(17, 'v'));
+  v = validate_request(r, f.maps, f.vehicles, f.config);
+  ASSERT_TRUE(std::holds_alternative<Rejection>(v));
+  EXPECT_EQ(std::get<Rejection>(v).code, wire::INVALID_REQUEST);
 }
 
 }  // namespace

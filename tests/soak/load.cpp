@@ -54,6 +54,8 @@ std::vector<InvalidKind> invalid_kinds(const MovingMap& m) {
       {"state_size", wire::INVALID_STATE, [](PlanRequest& r) { r.problem.start.push_back(1.0); }},
       {"tolerance", wire::INVALID_TOLERANCE, [](PlanRequest& r) { r.problem.tolerance.along_track_m = -1; }},
       {"footprint", wire::INVALID_FOOTPRINT, [](PlanRequest& r) { r.problem.footprint = Footprint{500, 2}; }},
+      {"unknown_vehicle", wire::UNKNOWN_VEHICLE, [](PlanRequest& r) { r.vehicle = "submarine"; }},
+      {"vehicle_model", wire::INVALID_VEHICLE, [](PlanRequest& r) { r.vehicle = "hovercraft"; }},
       {"hysteresis", wire::INVALID_OPTION, [](PlanRequest& r) { r.options.hysteresis = -7; }},
       {"lcr_size", wire::INVALID_OPTION, [](PlanRequest& r) { r.options.lcr = {0.1, 0.1}; }},
       {"lcr_value", wire::INVALID_OPTION, [](PlanRequest& r) { r.options.lcr = {0.1, -0.1, 0.1}; }},

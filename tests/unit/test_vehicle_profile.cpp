@@ -144,11 +144,11 @@ TEST(VehicleProfile, ModelMismatchIsRefused) {
   p.goal = {15, 15, 0, 0, 0, 0};
   p.vehicle = KinematicCarParams{};
   const PlanError e = validate_problem(*map, p, PlanOptions{});
-  EXPECT_EQ(e.code, PlanErrorCode::kInvalidOption);
+  EXPECT_EQ(e.code, PlanErrorCode::kInvalidVehicle);
   EXPECT_THAT(e.message, HasSubstr("vehicle parameters are for kinematic_car, the problem's model is hovercraft"));
   const PlanResult r = plan(map, p, PlanOptions{});
   EXPECT_EQ(r.status, PlanStatus::kInvalidInput);
-  EXPECT_EQ(r.error, PlanErrorCode::kInvalidOption);
+  EXPECT_EQ(r.error, PlanErrorCode::kInvalidVehicle);
 }
 
 TEST(VehicleProfile, PlannerRefusesInvalidParametersNamingTheKey) {
@@ -161,7 +161,7 @@ TEST(VehicleProfile, PlannerRefusesInvalidParametersNamingTheKey) {
   p.vehicle = bad;
   const PlanResult r = plan(map, p, PlanOptions{});
   EXPECT_EQ(r.status, PlanStatus::kInvalidInput);
-  EXPECT_EQ(r.error, PlanErrorCode::kInvalidOption);
+  EXPECT_EQ(r.error, PlanErrorCode::kInvalidVehicle);
   EXPECT_THAT(r.message, HasSubstr("vehicle steering_deg: |-95| degrees is not below 89"));
 }
 

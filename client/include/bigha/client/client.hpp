@@ -57,13 +57,15 @@ enum class RequestStatus : uint8_t { kAccepted, kExecuting, kSucceeded, kCancele
 std::string_view to_string(RequestStatus s);
 inline bool is_terminal(RequestStatus s) { return s != RequestStatus::kAccepted && s != RequestStatus::kExecuting; }
 
-// The wire's error codes (bigha.idl ErrorCode), in the same order. The last four (issue 14) are the
-// core's PlanErrorCode refusals the daemon reports one to one (validate_problem, planner.hpp);
-// kInvalidRequest is what only the daemon checks (ids, budgets against its limits, enum values).
+// The wire's error codes (bigha.idl ErrorCode), in the same order. kInvalidState to kInvalidOption
+// (issue 14) and kInvalidVehicle are the core's PlanErrorCode refusals the daemon reports one to one
+// (validate_problem, planner.hpp); kInvalidRequest is what only the daemon checks (ids, budgets
+// against its limits, enum values); kUnknownVehicle: the request names a vehicle profile the daemon
+// does not hold; kInvalidVehicle: the profile is for another model than the request's.
 enum class ErrorCode : uint8_t {
   kNone, kStartOutsideMap, kGoalOutsideMap, kStartInCollision, kGoalInCollision, kUnknownMap, kStaleMap,
   kUnknownModel, kInvalidRequest, kOverCapacity, kNoPathInBudget, kInternal,
-  kInvalidState, kInvalidTolerance, kInvalidFootprint, kInvalidOption
+  kInvalidState, kInvalidTolerance, kInvalidFootprint, kInvalidOption, kUnknownVehicle, kInvalidVehicle
 };
 std::string_view to_string(ErrorCode c);  // e.g. "START_OUTSIDE_MAP"
 
@@ -85,6 +87,13 @@ struct PlanRequest {
   // vertices; 0 = none. The daemon caps it at its limits.max_debug_tree_vertices (0: no trees).
   uint32_t debug_tree_max_vertices = 0;
   std::string replaces;           // this client's previous request that this one supersedes
+  // A vehicle profile of the daemon's configuration (DaemonInfo::vehicles lists them): the daemon
+  // plans with its model parameters and footprint. problem.model may then be empty (the profile's
+  // model) or must be the profile's; problem.vehicle must be empty (parameters do not travel: the
+  // daemon's profile holds them); problem.footprint is sent only with override_footprint and then
+  // replaces the profile's. Empty: the model's defaults and problem.footprint, as before.
+  std::string vehicle;
+  bool override_footprint = false;
 };
 
 struct Solution {
@@ -187,6 +196,13 @@ struct DaemonInfo {
   uint64_t memory_budget_bytes = 0, memory_charged_bytes = 0, maps_charged_bytes = 0;
   uint64_t samples_refused = 0, solutions_dropped = 0;
   uint64_t max_map_cells = 0;  // the largest map it takes
+  struct Vehicle {  // a vehicle profile requests may name (PlanRequest::vehicle)
+    std::string name, model;
+    Footprint footprint;
+    double min_turning_radius_m = 0;  // 0: turns on the spot
+    double max_speed_mps = 0;
+  };
+  std::vector<Vehicle> vehicles;
   double age_s = 0;  // since its last status arrived
 };
 

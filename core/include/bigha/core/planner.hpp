@@ -117,9 +117,9 @@ enum class PlanErrorCode : uint8_t {
   kGoalInCollision,
   kInvalidTolerance,   // goal or start tolerance out of range
   kInvalidFootprint,   // footprint out of range
-  kInvalidOption,      // a PlanOptions field out of range, a combination the planner does not run, or
-                       // PlanProblem::vehicle out of range or for another model
-  kLast = kInvalidOption
+  kInvalidOption,      // a PlanOptions field out of range, or a combination the planner does not run
+  kInvalidVehicle,     // PlanProblem::vehicle out of range or for another model than PlanProblem::model
+  kLast = kInvalidVehicle
 };
 std::string_view to_string(PlanErrorCode c);  // e.g. "start_outside_map"
 

@@ -34,6 +34,13 @@ std::string_view vehicle_model(const VehicleParams& params);
 // A model's default parameters by name; nullopt for a model without any (point2d) or an unknown name.
 std::optional<VehicleParams> default_vehicle_params(std::string_view model);
 
+// The vehicle's smallest turning radius, metres: wheelbase / tan(largest |steering|) for the cars
+// (infinity for a control set that only drives straight), 0 for the hovercraft (it turns on the spot).
+double min_turning_radius_m(const VehicleParams& params);
+// The largest speed the vehicle may reach, m/s: the kinematic car's largest |speed| of its control
+// set, the others' max_speed_mps.
+double top_speed_mps(const VehicleParams& params);
+
 // A refused parameter: the profile key (e.g. "steering_deg", "footprint.length_m") and why, with units.
 struct VehicleParamError {
   std::string field;

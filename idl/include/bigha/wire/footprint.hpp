@@ -1,0 +1,16 @@
+#pragma once
+// The wire's VehicleFootprint and the core's Footprint, both ways: the one conversion the client (a
+// request) and the daemon (a request, its status's vehicles) share. Values are copied, never checked
+// here: validate_problem checks them, with the same messages offline and on the wire.
+#include <optional>
+
+#include "bigha/core/collision.hpp"
+#include "bigha/wire/bigha.h"
+
+namespace bigha::wire {
+
+VehicleFootprint to_wire(const Footprint& footprint);
+// nullopt for the all-zero footprint (bigha.idl: the vehicle profile's, else the model's default).
+std::optional<Footprint> from_wire(const VehicleFootprint& footprint);
+
+}  // namespace bigha::wire
