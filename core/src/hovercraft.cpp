@@ -18,7 +18,16 @@ Hovercraft::Hovercraft(MapSnapshotPtr map, Footprint footprint, State start, Sta
         "hovercraft: dt, steps, max speed and yaw rate must be positive; thrust, torque, damping and the "
         "speed tolerance >= 0");
   }
-  if (params_.level0_cell[5] <= 0) params_.level0_cell[5] = 2.0 * p.max_yaw_rate_radps;
+  // The defaults that depend on the limits follow them; at the default limits they are the paper's
+  // values exactly (the ratios are 1).
+  level0_cell_ = p.level0_cell;
+  for (int i : {3, 4})
+    if (level0_cell_[i] <= 0) level0_cell_[i] = 2.0 * p.max_speed_mps;
+  if (level0_cell_[5] <= 0) level0_cell_[5] = 2.0 * p.max_yaw_rate_radps;
+  const HovercraftParams defaults;
+  default_lcr_ = kDefaultLcr;
+  for (int i : {3, 4}) default_lcr_[i] = kDefaultLcr[i] * (p.max_speed_mps / defaults.max_speed_mps);
+  default_lcr_[5] = kDefaultLcr[5] * (p.max_yaw_rate_radps / defaults.max_yaw_rate_radps);
   start_[2] = wrap_angle(start_[2]);
   goal_[2] = wrap_angle(goal_[2]);
   for (double thrust : {-p.thrust_mps2, 0.0, p.thrust_mps2}) {

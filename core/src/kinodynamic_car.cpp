@@ -26,6 +26,12 @@ KinodynamicCar::KinodynamicCar(MapSnapshotPtr map, Footprint footprint, State st
   if (!(footprint.length_m > 0) || !(footprint.width_m > 0)) {
     throw std::invalid_argument("kinodynamic_car: footprint length and width must be positive");
   }
+  // The defaults that depend on the top speed follow it; at the default top speed they are the
+  // paper's values exactly (the ratio is 1).
+  level0_cell_ = p.level0_cell;
+  if (level0_cell_[3] <= 0) level0_cell_[3] = p.max_speed_mps;
+  default_lcr_ = kDefaultLcr;
+  default_lcr_[3] = kDefaultLcr[3] * (p.max_speed_mps / KinodynamicCarParams{}.max_speed_mps);
   start_[2] = wrap_angle(start_[2]);
   goal_[2] = wrap_angle(goal_[2]);
   double max_curvature = 0, max_accel = 0;

@@ -2,7 +2,6 @@
 #include "bigha/core/planner.hpp"
 
 #include <cmath>
-#include <span>
 #include <sstream>
 #include <stdexcept>
 
@@ -452,11 +451,12 @@ PlanResult plan(const MapSnapshotPtr& map, const PlanProblem& problem, const Pla
   };
   if (!map) return invalid(err(E::kNoMap, "no map"));
   if (PlanError e = validate_without_model(*map, problem, options); !e.ok()) return invalid(std::move(e));
-  const std::span<const double> model_lcr = find_model(problem.model)->default_lcr;
-  const std::vector<double> lcr = options.lcr.empty() ? std::vector<double>(model_lcr.begin(), model_lcr.end()) : options.lcr;
   try {
     return with_model(map, problem, [&](const auto& model) {
       if (PlanError e = check_model_limits(model, problem); !e.ok()) return invalid(std::move(e));
+      // Without an LCR in the options, the built model's: derived from the vehicle's parameters.
+      const auto model_lcr = model_default_lcr(model);
+      const std::vector<double> lcr = options.lcr.empty() ? std::vector<double>(model_lcr.begin(), model_lcr.end()) : options.lcr;
       return run_search(model, map, options, on_solution, stop, lcr);
     });
   } catch (const ModelParamsError& e) {

@@ -65,7 +65,8 @@ class Hovercraft {
   static constexpr std::string_view kName = "hovercraft";
   static constexpr std::array<bool, 6> kPeriodic = {false, false, true, false, false, false};
   // Registry facts (models/registry.hpp): state names and units, cost unit, the default
-  // near-meet radius per dimension (the paper's base LCR, state units), footprint use.
+  // near-meet radius per dimension (the paper's base LCR, state units, for the default parameters:
+  // default_lcr() derives it for the model's own), footprint use.
   static constexpr std::array<std::string_view, 6> kStateNames = {"x", "y", "theta", "vx", "vy", "omega"};
   static constexpr std::array<std::string_view, 6> kStateUnits = {"m", "m", "rad", "m/s", "m/s", "rad/s"};
   static constexpr std::string_view kCostUnit = "s";
@@ -201,7 +202,14 @@ class Hovercraft {
 
   const State& start() const { return start_; }
   const State& goal() const { return goal_; }
-  std::array<double, 6> level0_cell() const { return params_.level0_cell; }
+  // The level-0 cell: params().level0_cell with entries <= 0 past the heading derived: vx and vy
+  // 2 * max_speed_mps, omega 2 * max_yaw_rate_radps (one cell spans the whole range; 10 m/s and
+  // 3 rad/s for the defaults).
+  std::array<double, 6> level0_cell() const { return level0_cell_; }
+  // The near-meet radius a plan uses when its options give none (planner.cpp): kDefaultLcr with vx
+  // and vy in proportion to the top speed (2.5 m/s at the default 5 m/s) and omega in proportion to
+  // the largest yaw rate (pi/2 rad/s at the default 1.5 rad/s).
+  std::array<double, 6> default_lcr() const { return default_lcr_; }
 
   // The largest |value| of each dimension past x and y (those are bounded by the map; 0 here).
   State abs_limits() const {
@@ -277,6 +285,7 @@ class Hovercraft {
   FastCollisionChecker checker_;
   State start_, goal_;
   HovercraftParams params_;
+  std::array<double, 6> level0_cell_{}, default_lcr_{};  // derived from params_ (level0_cell(), default_lcr())
   std::vector<Control> controls_;
   double edge_time_s_ = 0, max_speed2_ = 0, circumscribed_m_ = 0, undamp_half_ = 1;
   double dt_[2] = {0, 0}, damp_[2] = {1, 1}, damp_w_[2] = {1, 1};  // signed step and damping factors per direction

@@ -202,6 +202,9 @@ class KinematicCar {
   const State& start() const { return start_; }
   const State& goal() const { return goal_; }
   std::array<double, 3> level0_cell() const { return params_.level0_cell; }
+  // The near-meet radius a plan uses when its options give none: the paper's, whatever the
+  // parameters (no entry is a speed; docs/VEHICLES.md says why positions and heading stay).
+  std::array<double, 3> default_lcr() const { return kDefaultLcr; }
 
   // The largest |value| of each dimension past x and y (those are bounded by the map; 0 here).
   State abs_limits() const { return {0.0, 0.0, kPi}; }

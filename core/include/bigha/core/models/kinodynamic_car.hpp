@@ -76,7 +76,8 @@ class KinodynamicCar {
   static constexpr std::string_view kName = "kinodynamic_car";
   static constexpr std::array<bool, 4> kPeriodic = {false, false, true, false};
   // Registry facts (models/registry.hpp): state names and units, cost unit, the default
-  // near-meet radius per dimension (the paper's base LCR, state units), footprint use.
+  // near-meet radius per dimension (the paper's base LCR, state units, for the default parameters:
+  // default_lcr() derives it for the model's own), footprint use.
   static constexpr std::array<std::string_view, 4> kStateNames = {"x", "y", "theta", "v"};
   static constexpr std::array<std::string_view, 4> kStateUnits = {"m", "m", "rad", "m/s"};
   static constexpr std::string_view kCostUnit = "s";
@@ -227,7 +228,12 @@ class KinodynamicCar {
 
   const State& start() const { return start_; }
   const State& goal() const { return goal_; }
-  std::array<double, 4> level0_cell() const { return params_.level0_cell; }
+  // The level-0 cell: params().level0_cell with a speed entry <= 0 derived as max_speed_mps (so a
+  // level-0 cell spans half the speed range, 10 m/s for the default top speed, as in the paper).
+  std::array<double, 4> level0_cell() const { return level0_cell_; }
+  // The near-meet radius a plan uses when its options give none (planner.cpp): kDefaultLcr with the
+  // speed entry in proportion to the top speed, 2.5 m/s at the default 10 m/s (a quarter of it).
+  std::array<double, 4> default_lcr() const { return default_lcr_; }
 
   // The largest |value| of each dimension past x and y (those are bounded by the map; 0 here).
   State abs_limits() const { return {0.0, 0.0, kPi, params_.max_speed_mps}; }
@@ -417,6 +423,7 @@ class KinodynamicCar {
   FastCollisionChecker checker_;
   State start_, goal_;
   KinodynamicCarParams params_;
+  std::array<double, 4> level0_cell_{}, default_lcr_{};  // derived from params_ (level0_cell(), default_lcr())
   std::vector<Control> controls_;
   double min_curvature_ = kInf, max_curvature_ = -kInf;  // ranges of the control set (connections stay inside)
   double min_accel_ = kInf, max_accel_ = -kInf;

@@ -14,7 +14,9 @@ struct ModelInfo {
   std::span<const std::string_view> state_names; // per dimension, e.g. x, y, theta (JSON keys)
   std::span<const std::string_view> state_units; // per dimension: m, rad, m/s, rad/s
   std::string_view cost_unit;                    // "m" (path length) or "s" (time)
-  std::span<const double> default_lcr;           // near-meet radius per dimension, state units
+  // Near-meet radius per dimension, state units, for the default parameters; a plan without an LCR
+  // in its options takes the built model's, derived from its parameters (model_default_lcr).
+  std::span<const double> default_lcr;
   bool uses_footprint = true;                    // false: a point robot (start/goal checked as points)
   // Memory one stored vertex costs a plan (the daemon's vertex cap, service/memory_budget.cpp): peak
   // RSS growth over stored vertices of one bidirectional plan run to a 1,000,000-expansion budget

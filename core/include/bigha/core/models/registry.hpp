@@ -120,6 +120,18 @@ typename M::State to_model_state(const std::vector<double>& v) {
   return s;
 }
 
+// The near-meet radius a plan uses when its options give none: the built model's default_lcr(),
+// derived from its parameters (e.g. the kinodynamic car's speed entry follows its top speed), for a
+// model that has one; else its kDefaultLcr.
+template <RegisteredModel M>
+std::array<double, M::kDim> model_default_lcr(const M& model) {
+  if constexpr (requires { { model.default_lcr() } -> std::convertible_to<std::array<double, M::kDim>>; }) {
+    return model.default_lcr();
+  } else {
+    return M::kDefaultLcr;
+  }
+}
+
 // The state space of a model on a map: x, y over the map, the others within +-abs_limits().
 template <RegisteredModel M>
 void state_bounds(const M& model, const GridMap& g, typename M::State& lo, typename M::State& hi) {

@@ -45,7 +45,9 @@ struct KinodynamicCarParams {
   double max_vertical_accel_dev_mps2 = 3.0;  // |a_z - g|
   double gravity_mps2 = 9.81;
   double reversal_penalty_s = 1.0;  // added when the speed changes sign within an edge
-  std::array<double, 4> level0_cell = {4.0, 4.0, kTwoPi, 10.0};  // m, m, rad, m/s
+  // m, m, rad, m/s; a speed entry <= 0 means derived: 10 m/s (the paper's) scaled with max_speed_mps
+  // (10 m/s for the default top speed; kinodynamic_car.hpp, level0_cell()).
+  std::array<double, 4> level0_cell = {4.0, 4.0, kTwoPi, 0.0};
   bool operator==(const KinodynamicCarParams&) const = default;
 };
 
@@ -59,8 +61,9 @@ struct HovercraftParams {
   double max_yaw_rate_radps = 1.5;
   double dt_s = 0.05;
   int steps_per_edge = 10;
-  // m, m, rad, m/s, m/s, rad/s; a last entry <= 0 means 2 * max_yaw_rate_radps.
-  std::array<double, 6> level0_cell = {4.0, 4.0, kTwoPi, 10.0, 10.0, 0.0};
+  // m, m, rad, m/s, m/s, rad/s; entries <= 0 past the heading mean derived (hovercraft.hpp,
+  // level0_cell()): vx and vy 2 * max_speed_mps (10 m/s by default), omega 2 * max_yaw_rate_radps.
+  std::array<double, 6> level0_cell = {4.0, 4.0, kTwoPi, 0.0, 0.0, 0.0};
   bool operator==(const HovercraftParams&) const = default;
 };
 
