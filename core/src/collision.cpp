@@ -4,10 +4,9 @@
 #include <bit>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 namespace bigha {
-
-double Footprint::circumscribed_radius_m() const { return 0.5 * std::hypot(length_m, width_m); }
 
 // A pose being checked, with what the separating-axis tests of its cells share.
 struct FastCollisionChecker::Pose {
@@ -40,6 +39,55 @@ struct FastCollisionChecker::Pose {
   }
 };
 
+// A pose of a polygon footprint: the same tests as Pose, with the polygon's extents on the world
+// axes and its edge normals in place of the rectangle's two axes (the edge normals and the cell's
+// two axes are all the separating axes of a convex polygon and a square).
+struct FastCollisionChecker::PolygonPose {
+  double x, y, c, s;
+  double x_lo, x_hi, y_lo, y_hi;  // the polygon's extent on the world axes, relative to (x, y)
+  double half_cell;
+  int vertices;
+  const FastCollisionChecker* checker;
+  std::array<double, kMaxFootprintVertices> cell_n;  // half a cell projected on each edge normal
+  int col0, col1, row0, row1;
+
+  PolygonPose(const FastCollisionChecker& k, double px, double py, double pc, double ps)
+      : x(px), y(py), c(pc), s(ps), vertices(k.vertices_), checker(&k) {
+    const GridMap& g = *k.grid_;
+    x_lo = y_lo = std::numeric_limits<double>::infinity();
+    x_hi = y_hi = -x_lo;
+    for (int i = 0; i < vertices; ++i) {
+      const double wx = c * k.vu_[i] - s * k.vv_[i], wy = s * k.vu_[i] + c * k.vv_[i];
+      x_lo = std::min(x_lo, wx), x_hi = std::max(x_hi, wx);
+      y_lo = std::min(y_lo, wy), y_hi = std::max(y_hi, wy);
+    }
+    half_cell = 0.5 * g.resolution_m;
+    for (int i = 0; i < vertices; ++i) {
+      const double nx = c * k.nu_[i] - s * k.nv_[i], ny = s * k.nu_[i] + c * k.nv_[i];
+      cell_n[i] = half_cell * (std::abs(nx) + std::abs(ny));
+    }
+    const double inv_res = k.inv_resolution_;
+    col0 = static_cast<int>(std::floor((x + x_lo - g.origin_x_m) * inv_res));
+    col1 = static_cast<int>(std::floor((x + x_hi - g.origin_x_m) * inv_res));
+    row0 = static_cast<int>(std::floor((y + y_lo - g.origin_y_m) * inv_res));
+    row1 = static_cast<int>(std::floor((y + y_hi - g.origin_y_m) * inv_res));
+  }
+  // Whether an interval [centre - half, centre + half] and [lo, hi] are apart (touching is apart).
+  static bool apart(double centre, double half, double lo, double hi) { return centre - half >= hi || centre + half <= lo; }
+  bool overlaps(const GridMap& g, int col, int row) const {
+    const double dx = g.x_of(col) - x;
+    const double dy = g.y_of(row) - y;
+    if (apart(dx, half_cell, x_lo, x_hi) || apart(dy, half_cell, y_lo, y_hi)) return false;
+    const double du = c * dx + s * dy;
+    const double dv = -s * dx + c * dy;
+    const FastCollisionChecker& k = *checker;
+    for (int i = 0; i < vertices; ++i) {
+      if (apart(du * k.nu_[i] + dv * k.nv_[i], cell_n[i], k.normal_lo_[i], k.normal_hi_[i])) return false;
+    }
+    return true;
+  }
+};
+
 // A motion being checked (motion_free): its two poses and, once cells have to be tested, the grown
 // footprints' corners and bounding box, and their convex hull H. Cells are tested a row at a time:
 // the cells of a row whose interiors meet H are those whose x-range meets the x-extent of H within
@@ -48,36 +96,51 @@ struct FastCollisionChecker::Pose {
 // meeting it (a refusal of something that only touches: on the safe side, and of measure zero).
 struct FastCollisionChecker::Sweep {
   static constexpr int kMaxRows = 128;  // rows of H whose columns are kept
+  // Points whose hull is H: per pose a rectangle's 4 grown corners, or a polygon's vertices each
+  // moved by (+-bend, +-bend) in the footprint frame (4 per vertex).
+  static constexpr int kMaxPoints = 2 * 4 * kMaxFootprintVertices;
   PlanarPose a, b;
   double bend;
-  const Footprint* footprint;
+  const FastCollisionChecker* checker;
   bool framed = false;         // corners and bounding box computed (frame())
-  double px[8], py[8];         // corners of the grown footprints at a and b
+  int points = 0;
+  double px[kMaxPoints], py[kMaxPoints];  // corners of the grown footprints at a and b
   double y0 = 0, y1 = 0;       // H's extent in y, metres
   int col0 = 0, col1 = -1, row0 = 0, row1 = -1;  // cells that H's bounding box overlaps
   int vertices = -1;           // H, counter-clockwise (-1: not built yet)
-  double hx[8], hy[8];
+  double hx[kMaxPoints], hy[kMaxPoints];
   uint64_t cached[kMaxRows / 64] = {};  // which rows' columns are known
   int lo[kMaxRows], hi[kMaxRows];        // per row from row0: columns meeting H (lo > hi: none)
 
-  Sweep(const PlanarPose& pa, const PlanarPose& pb, double bend_m, const Footprint& f)
-      : a(pa), b(pb), bend(bend_m), footprint(&f) {}
+  Sweep(const PlanarPose& pa, const PlanarPose& pb, double bend_m, const FastCollisionChecker& k)
+      : a(pa), b(pb), bend(bend_m), checker(&k) {}
 
+  void add_point(const PlanarPose& p, double u, double v) {
+    px[points] = p.x + p.c * u - p.s * v;
+    py[points] = p.y + p.s * u + p.c * v;
+    ++points;
+  }
   // The corners and their bounding box, for the first cell test (most motions need none).
   void frame(const GridMap& g, double inv_res) {
     framed = true;
-    const double hl = 0.5 * footprint->length_m + bend, hw = 0.5 * footprint->width_m + bend;
-    int k = 0;
-    for (const PlanarPose* p : {&a, &b}) {
-      for (const auto& [u, v] : {std::pair{hl, hw}, {-hl, hw}, {-hl, -hw}, {hl, -hw}}) {
-        px[k] = p->x + p->c * u - p->s * v;
-        py[k] = p->y + p->s * u + p->c * v;
-        ++k;
+    const FastCollisionChecker& k = *checker;
+    if (k.vertices_ == 0) {
+      const double hl = 0.5 * k.footprint_.length_m + bend, hw = 0.5 * k.footprint_.width_m + bend;
+      for (const PlanarPose* p : {&a, &b}) {
+        for (const auto& [u, v] : {std::pair{hl, hw}, {-hl, hw}, {-hl, -hw}, {hl, -hw}}) add_point(*p, u, v);
+      }
+    } else {
+      for (const PlanarPose* p : {&a, &b}) {
+        for (int i = 0; i < k.vertices_; ++i) {
+          for (const auto& [du, dv] : {std::pair{bend, bend}, {-bend, bend}, {-bend, -bend}, {bend, -bend}}) {
+            add_point(*p, k.vu_[i] + du, k.vv_[i] + dv);
+          }
+        }
       }
     }
     double x0 = px[0], x1 = px[0];
     y0 = y1 = py[0];
-    for (int i = 1; i < 8; ++i) {
+    for (int i = 1; i < points; ++i) {
       x0 = std::min(x0, px[i]), x1 = std::max(x1, px[i]);
       y0 = std::min(y0, py[i]), y1 = std::max(y1, py[i]);
     }
@@ -88,18 +151,19 @@ struct FastCollisionChecker::Sweep {
   }
 
   // H by Andrew's monotone chain over the corners (collinear and repeated corners dropped, so a == b
-  // gives the rectangle), for the first row that holds an obstacle.
+  // gives the footprint), for the first row that holds an obstacle.
   void build_hull() {
-    int order[8] = {0, 1, 2, 3, 4, 5, 6, 7};
-    std::sort(order, order + 8, [&](int i, int j) { return px[i] < px[j] || (px[i] == px[j] && py[i] < py[j]); });
-    int hull[17];
+    int order[kMaxPoints];
+    for (int i = 0; i < points; ++i) order[i] = i;
+    std::sort(order, order + points, [&](int i, int j) { return px[i] < px[j] || (px[i] == px[j] && py[i] < py[j]); });
+    int hull[2 * kMaxPoints + 1];
     int m = 0;
     auto cross = [&](int o, int p, int q) { return (px[p] - px[o]) * (py[q] - py[o]) - (py[p] - py[o]) * (px[q] - px[o]); };
-    for (int i = 0; i < 8; ++i) {
+    for (int i = 0; i < points; ++i) {
       while (m >= 2 && cross(hull[m - 2], hull[m - 1], order[i]) <= 0) --m;
       hull[m++] = order[i];
     }
-    for (int i = 6, lower = m + 1; i >= 0; --i) {
+    for (int i = points - 2, lower = m + 1; i >= 0; --i) {
       while (m >= lower && cross(hull[m - 2], hull[m - 1], order[i]) <= 0) --m;
       hull[m++] = order[i];
     }
@@ -164,6 +228,33 @@ FastCollisionChecker::FastCollisionChecker(MapSnapshotPtr map, Footprint footpri
       mask_(&map_->obstacles),
       footprint_(footprint),
       circumscribed_m_(footprint.circumscribed_radius_m()) {
+  if (footprint_.is_polygon()) {
+    if (const auto e = normalize_footprint(footprint_)) {
+      throw std::invalid_argument("FastCollisionChecker: footprint " + e->text());
+    }
+    vertices_ = static_cast<int>(footprint_.polygon_m.size());
+    for (int i = 0; i < vertices_; ++i) vu_[i] = footprint_.polygon_m[i][0], vv_[i] = footprint_.polygon_m[i][1];
+    for (int i = 0; i < vertices_; ++i) {
+      // Counter-clockwise: the outward normal of edge i -> i + 1 is its direction turned clockwise.
+      const int j = i + 1 == vertices_ ? 0 : i + 1;
+      const double eu = vu_[j] - vu_[i], ev = vv_[j] - vv_[i], len = std::hypot(eu, ev);
+      nu_[i] = ev / len, nv_[i] = -eu / len;
+      normal_lo_[i] = std::numeric_limits<double>::infinity(), normal_hi_[i] = -normal_lo_[i];
+      for (int q = 0; q < vertices_; ++q) {
+        const double t = vu_[q] * nu_[i] + vv_[q] * nv_[i];
+        normal_lo_[i] = std::min(normal_lo_[i], t), normal_hi_[i] = std::max(normal_hi_[i], t);
+      }
+    }
+  }
+  const FootprintBox box = footprint_.bounding_box_m();
+  box_u_ = 0.5 * (box.u_min_m + box.u_max_m);
+  box_v_ = 0.5 * (box.v_min_m + box.v_max_m);
+  box_half_u_ = 0.5 * footprint_.length_m;  // a polygon's length_m and width_m: its box's extents
+  box_half_v_ = 0.5 * footprint_.width_m;
+  box_u_lo_ = box_u_ - box_half_u_;
+  // The farthest point of the box from the origin: pieces of the box lie within it.
+  const double box_reach = std::hypot(std::max(std::abs(box.u_min_m), std::abs(box.u_max_m)),
+                                      std::max(std::abs(box.v_min_m), std::abs(box.v_max_m)));
   const GridMap& g = *grid_;
   x_lo_ = g.origin_x_m;
   y_lo_ = g.origin_y_m;
@@ -174,7 +265,7 @@ FastCollisionChecker::FastCollisionChecker(MapSnapshotPtr map, Footprint footpri
   // the longer side of a piece per depth down to the leaf size (or kMaxDepth).
   pieces_ = std::max(1, static_cast<int>(std::lround(footprint_.length_m / footprint_.width_m)));
   auto build_levels = [&](double leaf_size_m) {
-    double half_u = 0.5 * footprint_.length_m / pieces_, half_v = 0.5 * footprint_.width_m;
+    double half_u = box_half_u_ / pieces_, half_v = box_half_v_;
     leaf_depth_ = kMaxDepth;
     for (int d = 0; d <= kMaxDepth; ++d) {
       Level& l = levels_[d];
@@ -190,10 +281,11 @@ FastCollisionChecker::FastCollisionChecker(MapSnapshotPtr map, Footprint footpri
     }
   };
   build_levels(kMaskLeafCells * g.resolution_m);
-  // Leaves reach at most circumscribed + leaf reach from a centre inside the map: the mask must hold
-  // those cells (with cells to spare for rounding) and a leaf's row must fit one mask query.
+  // Leaves reach at most the box's reach + leaf reach from a centre inside the map (the rectangle:
+  // its circumscribed radius): the mask must hold those cells (with cells to spare for rounding) and
+  // a leaf's row must fit one mask query.
   const double leaf_reach = levels_[leaf_depth_].reach;
-  use_mask_ = !mask_->empty() && (circumscribed_m_ + leaf_reach) * inv_resolution_ + 2 <= ObstacleMask::kPad &&
+  use_mask_ = !mask_->empty() && (box_reach + leaf_reach) * inv_resolution_ + 2 <= ObstacleMask::kPad &&
               2 * leaf_reach * inv_resolution_ + 3 <= ObstacleMask::kMaxRun;
   if (!use_mask_) build_levels(g.resolution_m);
 }
@@ -202,35 +294,44 @@ bool FastCollisionChecker::is_free(double x_m, double y_m, double theta_rad) con
   if (!contains(x_m, y_m) || !std::isfinite(theta_rad)) return false;
   const double clearance = field_->clearance_m(x_m, y_m);
   if (clearance >= circumscribed_m_) return true;
-  return pieces_free(Pose(*grid_, inv_resolution_, x_m, y_m, std::cos(theta_rad), std::sin(theta_rad), footprint_));
+  return pose_free(x_m, y_m, std::cos(theta_rad), std::sin(theta_rad));
 }
 
 bool FastCollisionChecker::is_free(double x_m, double y_m, double cos_theta, double sin_theta) const {
   if (!contains(x_m, y_m) || !std::isfinite(cos_theta) || !std::isfinite(sin_theta)) return false;
   const double clearance = field_->clearance_m(x_m, y_m);
   if (clearance >= circumscribed_m_) return true;
-  return pieces_free(Pose(*grid_, inv_resolution_, x_m, y_m, cos_theta, sin_theta, footprint_));
+  return pose_free(x_m, y_m, cos_theta, sin_theta);
 }
 
 bool FastCollisionChecker::is_free_with_clearance(double x_m, double y_m, double cos_theta, double sin_theta,
                                                   double clearance_m) const {
   if (!contains(x_m, y_m) || !std::isfinite(cos_theta) || !std::isfinite(sin_theta)) return false;
   if (clearance_m >= circumscribed_m_) return true;
-  return pieces_free(Pose(*grid_, inv_resolution_, x_m, y_m, cos_theta, sin_theta, footprint_));
+  return pose_free(x_m, y_m, cos_theta, sin_theta);
+}
+
+// The pieces hierarchy for the footprint's shape (the rectangle keeps its own two-axis test).
+bool FastCollisionChecker::pose_free(double x_m, double y_m, double cos_theta, double sin_theta) const {
+  if (vertices_ == 0) return pieces_free(Pose(*grid_, inv_resolution_, x_m, y_m, cos_theta, sin_theta, footprint_));
+  return pieces_free(PolygonPose(*this, x_m, y_m, cos_theta, sin_theta));
 }
 
 // A piece is proven free by the clearance at its centre, or split in two, or, at the leaf depth,
 // checked cell by cell. (cu, cv): piece centre in the footprint's frame (u along the heading, v
-// across).
-bool FastCollisionChecker::pieces_free(const Pose& pose) const {
+// across). The pieces tile the footprint's bounding box: a piece proven free proves the part of the
+// footprint inside it free, and a leaf's cells are tested against the whole footprint.
+template <class P>
+bool FastCollisionChecker::pieces_free(const P& pose) const {
   const double piece_half_u = levels_[0].half_u;
   for (int i = 0; i < pieces_; ++i) {
-    if (!piece_free(pose, -pose.half_len + (2 * i + 1) * piece_half_u, 0.0, 0)) return false;
+    if (!piece_free(pose, box_u_lo_ + (2 * i + 1) * piece_half_u, box_v_, 0)) return false;
   }
   return true;
 }
 
-bool FastCollisionChecker::piece_free(const Pose& pose, double cu, double cv, int depth) const {
+template <class P>
+bool FastCollisionChecker::piece_free(const P& pose, double cu, double cv, int depth) const {
   const Level& l = levels_[depth];
   const double px = pose.x + pose.c * cu - pose.s * cv;
   const double py = pose.y + pose.s * cu + pose.c * cv;
@@ -244,8 +345,9 @@ bool FastCollisionChecker::piece_free(const Pose& pose, double cu, double cv, in
 }
 
 // Every obstacle cell (outside the map included) within `reach` of (px, py) is tested against the
-// whole footprint rectangle with the separating-axis theorem.
-bool FastCollisionChecker::cells_free(const Pose& pose, double px, double py, double reach) const {
+// whole footprint with the separating-axis theorem.
+template <class P>
+bool FastCollisionChecker::cells_free(const P& pose, double px, double py, double reach) const {
   const GridMap& g = *grid_;
   const int c0 = g.col_of(px - reach), c1 = g.col_of(px + reach);
   const int r0 = g.row_of(py - reach), r1 = g.row_of(py + reach);
@@ -259,7 +361,8 @@ bool FastCollisionChecker::cells_free(const Pose& pose, double px, double py, do
 }
 
 // cells_free with the obstacle mask: free cells are skipped a row at a time.
-bool FastCollisionChecker::masked_cells_free(const Pose& pose, double px, double py, double reach) const {
+template <class P>
+bool FastCollisionChecker::masked_cells_free(const P& pose, double px, double py, double reach) const {
   const GridMap& g = *grid_;
   // The piece's neighbourhood, clipped to the footprint's bounding box (no other cell can overlap).
   const int c0 = std::max(pose.col0, static_cast<int>(std::floor((px - reach - g.origin_x_m) * inv_resolution_)));
@@ -290,16 +393,21 @@ bool FastCollisionChecker::motion_free(const PlanarPose& a, const PlanarPose& b,
   const double dx = b.x - a.x, dy = b.y - a.y;
   const double half_move = 0.5 * std::sqrt(dx * dx + dy * dy);
   if (field_->clearance_m(0.5 * (a.x + b.x), 0.5 * (a.y + b.y)) >= circumscribed_m_ + half_move + bend_m) return true;
-  if (axis_cover_free(a, b, bend_m)) return true;
-  Sweep sweep(a, b, bend_m, footprint_);
+  // A polygon's bounding box is a rectangle centred off the origin: the box test runs on its centres.
+  auto box_pose = [&](const PlanarPose& p) {
+    return PlanarPose{p.x + p.c * box_u_ - p.s * box_v_, p.y + p.s * box_u_ + p.c * box_v_, p.c, p.s};
+  };
+  if (vertices_ == 0 ? axis_cover_free(a, b, bend_m) : axis_cover_free(box_pose(a), box_pose(b), bend_m)) return true;
+  Sweep sweep(a, b, bend_m, *this);
   const double piece_half_u = levels_[0].half_u;
   for (int i = 0; i < pieces_; ++i) {
-    if (!sweep_piece_free(sweep, -0.5 * footprint_.length_m + (2 * i + 1) * piece_half_u, 0.0, 0)) return false;
+    if (!sweep_piece_free(sweep, box_u_lo_ + (2 * i + 1) * piece_half_u, box_v_, 0)) return false;
   }
   return true;
 }
 
-// H lies in the box B aligned with the mean heading of a and b that holds both grown footprints.
+// H lies in the box B aligned with the mean heading of a and b that holds both grown footprints
+// (a and b: the centres of the footprint's bounding box, which holds a polygon).
 // Discs of clearance centred on B's long axis prove B free where they cover its whole width: a disc
 // of radius c at the axis covers the slice of B within sqrt(c^2 - w^2) of it along the axis (w: B's
 // half width). Walks the axis from one end, each look-up placed so that its disc, if the clearance
@@ -313,7 +421,7 @@ bool FastCollisionChecker::axis_cover_free(const PlanarPose& a, const PlanarPose
   mc /= norm, ms /= norm;
   // Each footprint is turned by +-delta from the mean heading: its extents along and across it.
   const double cos_d = a.c * mc + a.s * ms, sin_d = std::abs(a.s * mc - a.c * ms);
-  const double hl = 0.5 * footprint_.length_m + bend_m, hw = 0.5 * footprint_.width_m + bend_m;
+  const double hl = box_half_u_ + bend_m, hw = box_half_v_ + bend_m;
   const double eu = hl * cos_d + hw * sin_d, ev = hl * sin_d + hw * cos_d;
   const double ua = a.x * mc + a.y * ms, va = -a.x * ms + a.y * mc;
   const double ub = b.x * mc + b.y * ms, vb = -b.x * ms + b.y * mc;

@@ -23,7 +23,9 @@ KinodynamicCar::KinodynamicCar(MapSnapshotPtr map, Footprint footprint, State st
   if (!(p.reversal_penalty_s >= 0) || !(tolerance.speed_mps >= 0) || !(start_tolerance.speed_mps >= 0)) {
     throw std::invalid_argument("kinodynamic_car: reversal penalty and speed tolerance must be >= 0");
   }
-  if (!(footprint.length_m > 0) || !(footprint.width_m > 0)) {
+  // The checker's footprint: a polygon's normalised, its length_m and width_m its bounding box's.
+  const Footprint& fp = checker_.footprint();
+  if (!(fp.length_m > 0) || !(fp.width_m > 0)) {
     throw std::invalid_argument("kinodynamic_car: footprint length and width must be positive");
   }
   start_[2] = wrap_angle(start_[2]);
@@ -49,8 +51,8 @@ KinodynamicCar::KinodynamicCar(MapSnapshotPtr map, Footprint footprint, State st
   const double max_yaw_rate = p.max_speed_mps * max_curvature;
   inv_max_yaw_rate_ = max_yaw_rate > 0 ? 1.0 / max_yaw_rate : kInf;
   circumscribed_m_ = footprint.circumscribed_radius_m();
-  inv_length_ = 1.0 / footprint.length_m;
-  inv_width_ = 1.0 / footprint.width_m;
+  inv_length_ = 1.0 / fp.length_m;
+  inv_width_ = 1.0 / fp.width_m;
   inv_half_length2_ = 4.0 * inv_length_ * inv_length_;
   const GridMap& grid = checker_.map().grid;
   if (grid.has_elevation()) elevation_ = grid.elevation_m.data();
@@ -61,8 +63,8 @@ KinodynamicCar::KinodynamicCar(MapSnapshotPtr map, Footprint footprint, State st
   height_ = grid.height;
   max_col_ = grid.width - 1;
   max_row_ = grid.height - 1;
-  half_length_ = 0.5 * footprint.length_m;
-  half_width_ = 0.5 * footprint.width_m;
+  half_length_ = 0.5 * fp.length_m;
+  half_width_ = 0.5 * fp.width_m;
   // A centre this many cells (the corner distance plus a hundredth of a cell for rounding) inside
   // the elevation samples' span puts every corner inside it too.
   const double corner_cells = std::hypot(half_length_, half_width_) * inv_res_ + 0.01;

@@ -309,10 +309,11 @@ PlanError check_tolerances(const PlanProblem& p) {
   if (st.along_track_m > 1e4 || st.cross_track_m > 1e4)
     return err(E::kInvalidTolerance, "start position tolerances (along_track_m, cross_track_m) must be at most 10000 m");
   if (st.heading_rad > kTwoPi) return err(E::kInvalidTolerance, "start heading tolerance (heading_rad) must be at most 2 pi rad");
-  const Footprint& f = p.footprint;
-  if (!(f.length_m >= 0.01 && f.length_m <= 100 && f.width_m >= 0.01 && f.width_m <= 100) ||
-      f.length_m > 100 * f.width_m || f.width_m > 100 * f.length_m) {
-    return err(E::kInvalidFootprint, "footprint length_m and width_m must be 0.01..100 m, neither more than 100 times the other");
+  // The one footprint check (collision.hpp), as for vehicle profiles and the service.
+  if (const auto e = footprint_problem(p.footprint)) {
+    std::string m = "footprint ";
+    m += e->text();
+    return err(E::kInvalidFootprint, std::move(m));
   }
   return {};
 }

@@ -61,10 +61,20 @@ double scale_bar_length_m(double px_per_m, double max_px) {
 void draw_footprint(RgbImage& img, double x_m, double y_m, double theta_rad, const Footprint& f, Rgb colour,
                     double width_px) {
   const MapToPixel& m = img.map_to_pixel();
-  img.draw_polygon(box_px(m, x_m, y_m, theta_rad, 0.5 * f.length_m, 0.5 * f.width_m), colour, width_px);
-  // Heading tick from the centre to the front.
-  const double hl = 0.5 * f.length_m;
-  img.draw_line(m.x_px(x_m), m.y_px(y_m), m.x_px(x_m + std::cos(theta_rad) * hl), m.y_px(y_m + std::sin(theta_rad) * hl),
+  const double c = std::cos(theta_rad), s = std::sin(theta_rad);
+  if (f.is_polygon()) {
+    std::vector<double> xy;
+    for (const auto& [u, v] : f.polygon_m) {
+      xy.push_back(m.x_px(x_m + c * u - s * v));
+      xy.push_back(m.y_px(y_m + s * u + c * v));
+    }
+    img.draw_polygon(xy, colour, width_px);
+  } else {
+    img.draw_polygon(box_px(m, x_m, y_m, theta_rad, 0.5 * f.length_m, 0.5 * f.width_m), colour, width_px);
+  }
+  // Heading tick from the state's origin to the front (of the bounding box, for a polygon).
+  const double hl = f.bounding_box_m().u_max_m;
+  img.draw_line(m.x_px(x_m), m.y_px(y_m), m.x_px(x_m + c * hl), m.y_px(y_m + s * hl),
                 colour, width_px);
 }
 

@@ -290,16 +290,39 @@ P read_params(Reader& r, const YAML::Node& doc) {
   return params;
 }
 
+// `footprint: {length_m, width_m}` (a rectangle) or `footprint: {polygon_m: [[u, v], ...]}` (a
+// convex polygon in the vehicle's frame), never both; checked and normalised by
+// normalize_footprint, whose refusals name their key (footprint.polygon_m[2], ...).
 Footprint read_footprint(Reader& r, const YAML::Node& node) {
-  if (!node.IsMap()) r.fail("footprint", std::string("expected a mapping {length_m: ..., width_m: ...}, got ") + kind(node));
+  if (!node.IsMap())
+    r.fail("footprint", std::string("expected a mapping {length_m: ..., width_m: ...} or {polygon_m: [[u, v], ...]}, got ") + kind(node));
   Footprint f;
+  const char* box_key = nullptr;  // the first of length_m and width_m given
+  bool polygon = false;
   for (const auto& item : node) {
     const std::string key = "footprint." + item.first.Scalar();
     r.seen(key, item.first);
-    if (key == "footprint.length_m") f.length_m = r.number(key, item.second);
-    else if (key == "footprint.width_m") f.width_m = r.number(key, item.second);
-    else r.fail(key, "unknown key (known: length_m, width_m)");
+    if (key == "footprint.length_m" || key == "footprint.width_m") {
+      (key == "footprint.length_m" ? f.length_m : f.width_m) = r.number(key, item.second);
+      if (!box_key) box_key = key == "footprint.length_m" ? "footprint.length_m" : "footprint.width_m";
+    } else if (key == "footprint.polygon_m") {
+      polygon = true;
+      if (!item.second.IsSequence()) r.fail(key, std::string("expected a list of [u, v] vertices in metres, got ") + kind(item.second));
+      for (const YAML::Node& vertex : item.second) {
+        r.seen(key + "[" + std::to_string(f.polygon_m.size()) + "]", vertex);  // the line of each vertex, for refusals
+        const std::vector<double> uv = r.numbers(key, vertex);
+        if (uv.size() != 2)
+          r.fail(key, "vertex " + std::to_string(f.polygon_m.size()) + " has " + std::to_string(uv.size()) +
+                          " numbers; each vertex is [u, v] in metres (u along the heading, v to the left)");
+        f.polygon_m.push_back({uv[0], uv[1]});
+      }
+      if (f.polygon_m.empty()) r.fail(key, "is empty: list 3 to 16 [u, v] vertices, or give length_m and width_m instead");
+    } else {
+      r.fail(key, "unknown key (known: length_m, width_m, polygon_m)");
+    }
   }
+  if (polygon && box_key) r.fail("footprint.polygon_m", std::string("and ") + box_key + " are both given: a footprint is either a polygon or a length_m x width_m rectangle");
+  if (const auto e = normalize_footprint(f)) r.fail("footprint." + e->field, e->message);
   return f;
 }
 
@@ -330,10 +353,7 @@ std::optional<VehicleParamError> check_vehicle_params(const VehicleParams& param
 }
 
 std::optional<VehicleParamError> check_vehicle_profile(const VehicleProfile& profile) {
-  Check c;
-  c.positive("footprint.length_m", profile.footprint.length_m, "metres") &&
-      c.positive("footprint.width_m", profile.footprint.width_m, "metres");
-  if (c.error()) return c.error();
+  if (const auto e = footprint_problem(profile.footprint)) return VehicleParamError{"footprint." + e->field, e->message};
   if (vehicle_model(profile.params) != profile.model)
     return VehicleParamError{"model", "is " + profile.model + " but the parameters are " + std::string(vehicle_model(profile.params)) + "'s"};
   return check_vehicle_params(profile.params);

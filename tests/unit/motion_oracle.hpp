@@ -2,10 +2,12 @@
 // An independent check of motions for the tests (issue 26): does the footprint enter an obstacle
 // cell anywhere along a motion, and how deep? It shares no code with the planner's collision checks
 // (no clearance field, no obstacle mask, no hull): poses are placed densely along the motion, at most
-// kSpacingM of footprint motion apart, and each pose's rectangle is tested exactly against every
+// kSpacingM of footprint motion apart, and each pose's footprint is tested exactly against every
 // obstacle cell near the motion with the separating-axis theorem, which also gives the depth of an
-// overlap (the smallest overlap over the four axes of a rectangle and a square). The area outside
-// the map counts as obstacle: a corner outside the map overlaps by its distance past the border.
+// overlap (the smallest overlap over the four axes of a rectangle and a square; for a convex polygon
+// footprint, over the two world axes and the polygon's edge normals, the vertices taken as given, in
+// either order). The area outside the map counts as obstacle: a corner outside the map overlaps by
+// its distance past the border.
 //
 // The motion inside one step of a path follows the model's definition (DESIGN.md section 3): the
 // cars drive a constant-curvature arc, which the kinodynamic car, where its speed changes sign inside
@@ -13,7 +15,9 @@
 // straight line while the heading turns at a constant rate.
 #include <algorithm>
 #include <cmath>
+#include <array>
 #include <functional>
+#include <limits>
 #include <vector>
 
 #include "bigha/core/angles.hpp"
@@ -32,8 +36,31 @@ class MotionOracle {
   // The pose at fraction f in [0, 1] of a motion.
   using PoseAt = std::function<Pose(double)>;
 
-  MotionOracle(const GridMap& grid, Footprint footprint)
-      : grid_(grid), hl_(0.5 * footprint.length_m), hw_(0.5 * footprint.width_m), reach_(footprint.circumscribed_radius_m()) {}
+  MotionOracle(const GridMap& grid, const Footprint& footprint)
+      : grid_(grid), hl_(0.5 * footprint.length_m), hw_(0.5 * footprint.width_m), reach_(footprint.circumscribed_radius_m()),
+        outline_(footprint.polygon_m) {
+    if (outline_.empty()) return;
+    // A polygon: its reach, edge normals (unit) and its extent along each, from the vertices alone.
+    reach_ = 0;
+    for (const auto& [u, v] : outline_) reach_ = std::max(reach_, std::hypot(u, v));
+    for (std::size_t i = 0; i < outline_.size(); ++i) {
+      const auto& a = outline_[i];
+      const auto& b = outline_[(i + 1) % outline_.size()];
+      const double len = std::hypot(b[0] - a[0], b[1] - a[1]);
+      Axis axis{(b[1] - a[1]) / len, -(b[0] - a[0]) / len, std::numeric_limits<double>::infinity(),
+                -std::numeric_limits<double>::infinity()};
+      for (const auto& [u, v] : outline_) {
+        axis.lo = std::min(axis.lo, u * axis.nu + v * axis.nv), axis.hi = std::max(axis.hi, u * axis.nu + v * axis.nv);
+      }
+      axes_.push_back(axis);
+    }
+  }
+
+  // The deepest overlap (metres; <= 0: free, touching included) of the footprint at one pose.
+  double pose_depth_at(const Pose& p) {
+    collect_cells(p.x, p.y, reach_ + grid_.resolution_m);
+    return pose_depth(p);
+  }
 
   // The deepest overlap (metres; <= 0: free, touching included) of the footprint with an obstacle
   // along a motion whose centre stays within `centre_path_m` of pose_at(0) and whose footprint
@@ -100,6 +127,7 @@ class MotionOracle {
     }
   }
   double pose_depth(const Pose& p) const {
+    if (!outline_.empty()) return polygon_depth(p);
     const double c = std::cos(p.theta), s = std::sin(p.theta);
     double deepest = -1.0;
     // The map's border: how far a corner lies outside.
@@ -123,8 +151,42 @@ class MotionOracle {
     return deepest;
   }
 
+  // A polygon footprint: the overlap of two intervals is the shorter of their two crossings.
+  static double overlap(double lo_a, double hi_a, double lo_b, double hi_b) { return std::min(hi_a, hi_b) - std::max(lo_a, lo_b); }
+  double polygon_depth(const Pose& p) const {
+    const double c = std::cos(p.theta), s = std::sin(p.theta);
+    const double inf = std::numeric_limits<double>::infinity();
+    double x_lo = inf, x_hi = -inf, y_lo = inf, y_hi = -inf;
+    for (const auto& [u, v] : outline_) {
+      const double x = p.x + c * u - s * v, y = p.y + s * u + c * v;
+      x_lo = std::min(x_lo, x), x_hi = std::max(x_hi, x), y_lo = std::min(y_lo, y), y_hi = std::max(y_hi, y);
+    }
+    double deepest = std::max({-1.0, grid_.origin_x_m - x_lo, grid_.origin_y_m - y_lo, x_hi - (grid_.origin_x_m + grid_.width_m()),
+                               y_hi - (grid_.origin_y_m + grid_.height_m())});
+    const double h = 0.5 * grid_.resolution_m;
+    for (const auto& [cx, cy] : cells_) {
+      double d = std::min(overlap(x_lo, x_hi, cx - h, cx + h), overlap(y_lo, y_hi, cy - h, cy + h));
+      // On an edge normal (turned into the world): the polygon's extent moves with the pose's
+      // origin, the cell's is its centre's projection plus half a cell on both world axes.
+      const double du = c * (cx - p.x) + s * (cy - p.y), dv = -s * (cx - p.x) + c * (cy - p.y);
+      for (const Axis& a : axes_) {
+        if (d <= -1.0) break;
+        const double t = du * a.nu + dv * a.nv;
+        const double half = h * (std::abs(c * a.nu - s * a.nv) + std::abs(s * a.nu + c * a.nv));
+        d = std::min(d, overlap(a.lo, a.hi, t - half, t + half));
+      }
+      deepest = std::max(deepest, d);
+    }
+    return deepest;
+  }
+
+  struct Axis {
+    double nu, nv, lo, hi;  // a unit edge normal in the footprint frame and the polygon's extent along it
+  };
   const GridMap& grid_;
   double hl_, hw_, reach_;
+  std::vector<std::array<double, 2>> outline_;  // a polygon footprint's vertices (empty: the rectangle)
+  std::vector<Axis> axes_;
   std::vector<std::pair<double, double>> cells_;
   long motions_ = 0, poses_ = 0;
 };

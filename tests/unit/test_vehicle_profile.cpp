@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 
@@ -68,7 +69,7 @@ TEST(VehicleProfile, InvalidProfilesAreRefusedNamingTheKey) {
   const Case cases[] = {
       {"wheelbase_m: 2.6\nwheelbse_m: 3\n", "test.yaml: line 2: wheelbse_m: unknown key for model kinematic_car (known: name, model, footprint, wheelbase_m"},
       {"model: kinodynamic_car\nspeeds_mps: [1]\n", "speeds_mps: unknown key for model kinodynamic_car"},
-      {"footprint: {length_m: 3, wdth_m: 2}\n", "line 1: footprint.wdth_m: unknown key (known: length_m, width_m)"},
+      {"footprint: {length_m: 3, wdth_m: 2}\n", "line 1: footprint.wdth_m: unknown key (known: length_m, width_m, polygon_m)"},
       {"model: submarine\n", "line 1: model: 'submarine' has no vehicle profile"},
       {"model: point2d\n", "model: 'point2d' has no vehicle profile"},
       {"steering_deg: [-95, 0, 95]\n", "line 1: steering_deg: |-95| degrees is not below 89 degrees"},
@@ -87,9 +88,18 @@ TEST(VehicleProfile, InvalidProfilesAreRefusedNamingTheKey) {
       {"steps_per_edge: 0\n", "steps_per_edge: must be a count >= 1"},
       {"steps_per_edge: 2.5\n", "steps_per_edge: expected a whole number"},
       {"reverse_penalty: 0.5\n", "reverse_penalty: must be a finite number >= 1"},
-      {"footprint: {length_m: 0}\n", "footprint.length_m: must be a positive finite number of metres"},
-      {"footprint: {width_m: -1}\n", "footprint.width_m: must be a positive finite number of metres"},
+      {"footprint: {length_m: 0}\n", "footprint.length_m: must be 0.01..100 m, got 0 m"},
+      {"footprint: {width_m: -1}\n", "footprint.width_m: must be 0.01..100 m, got -1 m"},
       {"footprint: 2.6\n", "footprint: expected a mapping"},
+      // Polygon footprints: the one footprint check (collision.hpp), its refusals at the vertex's line.
+      {"footprint: {polygon_m: [[0, 0], [1, 0]]}\n", "line 1: footprint.polygon_m: has 2 vertices; a footprint polygon needs 3 to 16"},
+      {"footprint: {polygon_m: [[-1, -1], [1, -1], [1, 1]], length_m: 2}\n",
+       "footprint.polygon_m: and footprint.length_m are both given"},
+      {"footprint:\n  polygon_m:\n    - [0, 0]\n    - [2, 0]\n    - [1, 0.3]\n    - [2, 1]\n    - [0, 1]\n",
+       "line 5: footprint.polygon_m[2]: (1, 0.3) m makes the outline non-convex"},
+      {"footprint: {polygon_m: [[0, 0], [1, 0, 2], [0, 1]]}\n", "footprint.polygon_m: vertex 1 has 3 numbers"},
+      {"footprint: {polygon_m: 3}\n", "footprint.polygon_m: expected a list of [u, v] vertices"},
+      {"footprint: {polygon_m: [[0, 0], [.nan, 0], [0, 1]]}\n", "footprint.polygon_m: '.nan' is not a finite number"},
       {"wheelbase_m: 2\nwheelbase_m: 3\n", "wheelbase_m: given twice (lines 1 and 2)"},
       {"[1, 2]\n", "test.yaml: expected a mapping of keys"},
       {"wheelbase_m: [1\n", "test.yaml: line 2, column 1: not valid YAML"},
@@ -215,27 +225,64 @@ TEST(VehicleProfile, TwiceTheWheelbaseTwiceTheTurningRadiusAndHeuristic) {
   EXPECT_GE(turning_dominated, 4);  // where turning matters, the long car's heuristic is far larger
 }
 
+// 20 m x 20 m, a wall at y 9..10 with a gap at x 8.9..11.1, and a plan heading up (+y) through it
+// from (10, start_y) to (10, goal_y) for the vehicle of a profile.
+const MapSnapshotPtr& gap_map() {
+  static const MapSnapshotPtr map = make_map(20, 20, 0.1, {{0, 9, 8.9, 10}, {11.1, 9, 20, 10}});
+  return map;
+}
+PlanProblem gap_problem(const VehicleProfile& profile, double start_y, double goal_y) {
+  PlanProblem p;
+  apply_vehicle_profile(profile, p);
+  p.start = {10, start_y, kPi / 2};
+  p.goal = {10, goal_y, kPi / 2};
+  p.tolerance = GoalTolerance{1, 1, 0.3};
+  return p;
+}
+PlanOptions gap_options() {
+  PlanOptions o;
+  o.num_levels = 3;
+  o.max_expansions_per_direction = 200000;
+  return o;
+}
+
 // The profile's footprint is the one planned with: a van (5 m x 2.4 m) cannot pass a 2.2 m gap in a
 // wall that the default car (2.6 m x 1.6 m) drives through; its search space runs out.
 TEST(VehicleProfile, LargerFootprintCannotPassTheGapTheDefaultPasses) {
-  // 20 m x 20 m, a wall at y 9..10 with a gap at x 8.9..11.1.
-  const auto map = make_map(20, 20, 0.1, {{0, 9, 8.9, 10}, {11.1, 9, 20, 10}});
   auto solve = [&](const std::string& yaml) {
-    PlanProblem p;
-    apply_vehicle_profile(parse_vehicle_profile(yaml, "gap.yaml"), p);
-    p.start = {10, 4, kPi / 2};
-    p.goal = {10, 15.5, kPi / 2};
-    p.tolerance = GoalTolerance{1, 1, 0.3};
-    PlanOptions o;
-    o.num_levels = 3;
-    o.max_expansions_per_direction = 200000;
-    EXPECT_TRUE(validate_problem(*map, p, o).ok()) << validate_problem(*map, p, o).message;
-    return plan(map, p, o);
+    const PlanProblem p = gap_problem(parse_vehicle_profile(yaml, "gap.yaml"), 4, 15.5);
+    EXPECT_TRUE(validate_problem(*gap_map(), p, gap_options()).ok()) << validate_problem(*gap_map(), p, gap_options()).message;
+    return plan(gap_map(), p, gap_options());
   };
   EXPECT_EQ(solve("").status, PlanStatus::kSolved);
   const PlanResult van = solve("footprint: {length_m: 5.0, width_m: 2.4}\n");
   EXPECT_FALSE(van.best.has_value());
   EXPECT_EQ(van.status, PlanStatus::kExhausted) << van.message;
+}
+
+// A profile with a polygon footprint (a car drawn from its rear axle with a tapered nose, listed
+// clockwise) plans through the gap, and every path it emits passes the validator (exact start,
+// every step reproduced, FCL's prism at every state, the motion rule on every step).
+TEST(VehicleProfile, APolygonFootprintPlansAValidPath) {
+  const VehicleProfile profile = parse_vehicle_profile(
+      "name: tapered\nmodel: kinematic_car\nfootprint:\n  polygon_m: [[-1.0, 0.85], [2.7, 0.85], [3.4, 0.4], [3.4, -0.4], "
+      "[2.7, -0.85], [-1.0, -0.85]]\nwheelbase_m: 2.7\n",
+      "tapered.yaml");
+  ASSERT_EQ(profile.footprint.polygon_m.size(), 6u);
+  EXPECT_EQ(profile.footprint.polygon_m[0], (std::array<double, 2>{-1.0, -0.85})) << "normalised counter-clockwise";
+  EXPECT_DOUBLE_EQ(profile.footprint.length_m, 4.4);
+  EXPECT_DOUBLE_EQ(profile.footprint.width_m, 1.7);
+  const PlanProblem p = gap_problem(profile, 3, 14.5);
+  ASSERT_TRUE(validate_problem(*gap_map(), p, gap_options()).ok()) << validate_problem(*gap_map(), p, gap_options()).message;
+  std::vector<PlanSolutionEvent> solutions;
+  std::mutex mu;
+  const PlanResult r = plan(gap_map(), p, gap_options(), [&](const PlanSolutionEvent& e) {
+    std::lock_guard<std::mutex> lock(mu);
+    solutions.push_back(e);
+  });
+  ASSERT_EQ(r.status, PlanStatus::kSolved) << r.message;
+  ASSERT_FALSE(solutions.empty());
+  for (const PlanSolutionEvent& e : solutions) EXPECT_EQ(validate_solution(gap_map(), p, e), "") << "solution " << e.sequence;
 }
 
 }  // namespace

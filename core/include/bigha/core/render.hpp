@@ -28,8 +28,9 @@ inline constexpr Rgb kMapUnknownColour{125, 140, 185};
 // is marked with x and y arrows. The result's map_to_pixel() converts world metres to its pixels.
 RgbImage render_map(const GridMap& map, int max_side_px = 1024);
 
-// The outline of a footprint centred at (x, y) metres with heading theta (radians), plus a tick from
-// the centre to the front, drawn through img.map_to_pixel().
+// The outline of a footprint (the rectangle, or the polygon) at the state (x, y) metres with heading
+// theta (radians), plus a tick from the state to the front (of a polygon's bounding box), drawn
+// through img.map_to_pixel().
 void draw_footprint(RgbImage& img, double x_m, double y_m, double theta_rad, const Footprint& footprint, Rgb colour,
                     double width_px = 2.0);
 // The goal region of a car (a box along_track_m x cross_track_m each side of the goal, turned by its

@@ -6,7 +6,7 @@
 // lists every key with its unit and default.
 //
 //   model: kinematic_car           # kinematic_car (default) | kinodynamic_car | hovercraft
-//   footprint: {length_m: 4.8, width_m: 1.9}
+//   footprint: {length_m: 4.8, width_m: 1.9}   # or {polygon_m: [[-1, -0.9], [3.6, -0.9], [4.1, 0], ...]}
 //   wheelbase_m: 4.0
 //   steering_deg: [-25, -10, 0, 10, 25]
 //
@@ -25,7 +25,7 @@ namespace bigha {
 struct VehicleProfile {
   std::string name;                    // `name`; default: the file's name without its extension
   std::string model = "kinematic_car"; // `model`; the alternative held by params
-  Footprint footprint;                 // `footprint: {length_m, width_m}`, metres
+  Footprint footprint;                 // `footprint: {length_m, width_m}` or `{polygon_m: [[u, v], ...]}`, metres
   VehicleParams params;                // the model's parameters
 };
 
@@ -44,7 +44,8 @@ struct VehicleParamError {
 // 90 the curvature tan(steer) / wheelbase is infinite); a top speed that one edge of the control set
 // from standstill stays within (else the vehicle could never start moving). nullopt when fine.
 std::optional<VehicleParamError> check_vehicle_params(const VehicleParams& params);
-// The same for a whole profile: its footprint (finite, positive), then its parameters.
+// The same for a whole profile: its footprint (footprint_problem, collision.hpp; the field named
+// footprint.length_m, footprint.polygon_m[2], ...), then its parameters.
 std::optional<VehicleParamError> check_vehicle_profile(const VehicleProfile& profile);
 
 // Parses and checks a profile given as YAML text; `source` names it in error messages and is the

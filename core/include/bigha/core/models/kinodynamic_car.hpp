@@ -16,7 +16,8 @@
 //     of states far from obstacles certified by the clearance field (edge_collision.hpp; the same
 //     answer as checking each state);
 //   - |v| < max_speed_mps;
-//   - attitude from the footprint corners' elevations (GridMap::elevation_at): pitch from the front
+//   - attitude from the footprint corners' elevations (GridMap::elevation_at; a polygon footprint's
+//     corners: +-length_m / 2, +-width_m / 2 about the state, its bounding box's extents): pitch from the front
 //     and rear edge midpoints, roll from the left and right ones; |pitch| <= max_pitch and
 //     |roll| <= max_roll;
 //   - vertical load a_z = g cos(pitch) cos(roll) + a_v with a_v = v^2 * kz, where kz is the curvature
