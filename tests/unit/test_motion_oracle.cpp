@@ -7,6 +7,8 @@
 //   - Random edges from states near obstacles: every edge the models accept is free by the oracle;
 //     the edges they refuse that the oracle calls free (false refusals) are counted and bounded.
 //   - The case that overlapped by 1.67 mm before the motion rule (issue 26's report).
+//   - The same for a polygon footprint (issue 27): paths of the kinematic and kinodynamic cars,
+//     the kinematic car's edges.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -116,15 +118,16 @@ void check_paths(const MapSnapshotPtr& map, const PlanProblem& p, const PlanOpti
 // Problems whose start and goal lie near obstacles (centre clearance below R + 1 m), where paths
 // pass close to them.
 std::vector<PlanProblem> problems(const MapSnapshotPtr& map, const std::string& model, int count, uint64_t seed,
-                                  double min_m, double max_m) {
+                                  double min_m, double max_m, const Footprint& footprint) {
   std::mt19937_64 rng(seed);
-  const FastCollisionChecker fast(map, Footprint{});
-  const double near_m = Footprint{}.circumscribed_radius_m() + 1.0;
+  const FastCollisionChecker fast(map, footprint);
+  const double near_m = footprint.circumscribed_radius_m() + 1.0;
   auto near = [&](const std::vector<double>& s) { return map->clearance.clearance_m(s[0], s[1]) <= near_m; };
   std::vector<PlanProblem> out;
   while (static_cast<int>(out.size()) < count) {
     PlanProblem p;
     p.model = model;
+    p.footprint = footprint;
     p.start = bench::sample_free_state(rng, fast, model, near);
     p.goal = bench::sample_free_state(rng, fast, model, near);
     if (model == "kinodynamic_car") p.tolerance.speed_mps = 1.0;
@@ -136,10 +139,10 @@ std::vector<PlanProblem> problems(const MapSnapshotPtr& map, const std::string& 
 }
 
 void paths_are_free(const char* name, const MapSnapshotPtr& map, const std::string& model, uint64_t seed, double min_m,
-                    double max_m, uint64_t budget) {
-  MotionOracle oracle(map->grid, Footprint{});
+                    double max_m, uint64_t budget, const Footprint& footprint = {}) {
+  MotionOracle oracle(map->grid, footprint);
   Tally t;
-  for (const PlanProblem& p : problems(map, model, 4, seed, min_m, max_m)) {
+  for (const PlanProblem& p : problems(map, model, 4, seed, min_m, max_m, footprint)) {
     for (const auto& [planner, mode] : {std::pair{PlannerKind::kBidirectional, NearMeetMode::kExact},
                                         {PlannerKind::kBidirectional, NearMeetMode::kPaper},
                                         {PlannerKind::kForward, NearMeetMode::kExact}}) {
@@ -182,16 +185,17 @@ TEST(MotionOracle, TheReportedNearMeetCaseIsFree) {
 // oracle calls free (every step) with every state within the model's other limits.
 template <class M, class Limits>
 void edges_against_oracle(const char* name, const M& model, const MapSnapshotPtr& map, Limits&& within_limits,
-                          double max_false_share) {
-  MotionOracle oracle(map->grid, Footprint{});
+                          double max_false_share, int states = kEdgeStates) {
+  const Footprint& footprint = model.checker().footprint();
+  MotionOracle oracle(map->grid, footprint);
   std::mt19937_64 rng(31);
-  const FastCollisionChecker fast(map, Footprint{});
-  const double near_m = Footprint{}.circumscribed_radius_m() + 1.0;
+  const FastCollisionChecker fast(map, footprint);
+  const double near_m = footprint.circumscribed_radius_m() + 1.0;
   long accepted = 0, refused = 0, false_refusals = 0, overlaps = 0;
   int unreproduced = 0;
   std::vector<typename M::State> samples;
   const std::string model_name(M::kName);
-  for (int n = 0; n < kEdgeStates;) {
+  for (int n = 0; n < states;) {
     const std::vector<double> v = bench::sample_free_state(rng, fast, model_name);
     if (map->clearance.clearance_m(v[0], v[1]) > near_m) continue;
     ++n;
@@ -243,9 +247,28 @@ std::vector<double> free_state(const MapSnapshotPtr& map, const std::string& mod
   std::mt19937_64 rng(5);
   return bench::sample_free_state(rng, FastCollisionChecker(map, Footprint{}), model);
 }
-KinematicCar car_on(const MapSnapshotPtr& map) {
+KinematicCar car_on(const MapSnapshotPtr& map, const Footprint& footprint = {}) {
   const std::vector<double> s = free_state(map, "kinematic_car");
-  return KinematicCar(map, Footprint{}, {s[0], s[1], s[2]}, {s[0], s[1], s[2]}, GoalTolerance{});
+  return KinematicCar(map, footprint, {s[0], s[1], s[2]}, {s[0], s[1], s[2]}, GoalTolerance{});
+}
+
+// Polygon footprints (issue 27): a car drawn from its rear axle with a tapered nose, so the
+// footprint's box is off the state's origin and its edge normals are not the heading's axes.
+Footprint tapered_car() {
+  Footprint f;
+  f.polygon_m = {{-1.0, -0.85}, {2.7, -0.85}, {3.4, -0.4}, {3.4, 0.4}, {2.7, 0.85}, {-1.0, 0.85}};
+  return f;
+}
+TEST(MotionOracle, BerlinKinematicCarPolygonPathsNeverOverlap) {
+  paths_are_free("Berlin_0_1024, tapered polygon", berlin(), "kinematic_car", 25, 15, 40, 2000, tapered_car());
+}
+TEST(MotionOracle, Race2KinodynamicCarPolygonPathsNeverOverlap) {
+  paths_are_free("race-2, tapered polygon", testing::race2(), "kinodynamic_car", 26, 10, 25, 3000, tapered_car());
+}
+TEST(MotionOracle, KinematicCarPolygonEdgesNearObstacles) {
+  auto any = [](const KinematicCar::State&) { return true; };
+  edges_against_oracle("kinematic car, tapered polygon, Berlin_0_1024", car_on(berlin(), tapered_car()), berlin(), any, 0.05,
+                       kEdgeStates / 4);
 }
 
 TEST(MotionOracle, KinematicCarEdgesNearObstacles) {

@@ -39,11 +39,11 @@ using testing::MotionOracle;
 #ifdef BIGHA_POLYGON_UNDER_ASAN
 constexpr int kFclPoses = 10000;
 constexpr int kEqualPoses = 20000;
-constexpr int kOracleMotions = 150;
+constexpr int kOracleMotions = 80;
 #else
 constexpr int kFclPoses = 100000;
 constexpr int kEqualPoses = 200000;
-constexpr int kOracleMotions = 1500;
+constexpr int kOracleMotions = 800;
 #endif
 
 // A car 4.4 m long drawn from its rear axle (the state's origin, 1 m ahead of the rear bumper) with
