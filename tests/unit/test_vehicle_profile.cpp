@@ -272,6 +272,10 @@ TEST(VehicleProfile, APolygonFootprintPlansAValidPath) {
   EXPECT_EQ(profile.footprint.polygon_m[0], (std::array<double, 2>{-1.0, -0.85})) << "normalised counter-clockwise";
   EXPECT_DOUBLE_EQ(profile.footprint.length_m, 4.4);
   EXPECT_DOUBLE_EQ(profile.footprint.width_m, 1.7);
+  // The shipped example is the same car.
+  const VehicleProfile shipped = load_vehicle_profile((kVehicles / "tapered_nose_car.yaml").string());
+  EXPECT_EQ(shipped.footprint.polygon_m, profile.footprint.polygon_m);
+  EXPECT_EQ(shipped.name, "tapered_nose_car");
   const PlanProblem p = gap_problem(profile, 3, 14.5);
   ASSERT_TRUE(validate_problem(*gap_map(), p, gap_options()).ok()) << validate_problem(*gap_map(), p, gap_options()).message;
   std::vector<PlanSolutionEvent> solutions;
