@@ -166,11 +166,11 @@ class MotionOracle {
     const double h = 0.5 * grid_.resolution_m;
     for (const auto& [cx, cy] : cells_) {
       double d = std::min(overlap(x_lo, x_hi, cx - h, cx + h), overlap(y_lo, y_hi, cy - h, cy + h));
+      if (d <= deepest) continue;  // the other axes can only lower it
       // On an edge normal (turned into the world): the polygon's extent moves with the pose's
       // origin, the cell's is its centre's projection plus half a cell on both world axes.
       const double du = c * (cx - p.x) + s * (cy - p.y), dv = -s * (cx - p.x) + c * (cy - p.y);
       for (const Axis& a : axes_) {
-        if (d <= -1.0) break;
         const double t = du * a.nu + dv * a.nv;
         const double half = h * (std::abs(c * a.nu - s * a.nv) + std::abs(s * a.nu + c * a.nv));
         d = std::min(d, overlap(a.lo, a.hi, t - half, t + half));

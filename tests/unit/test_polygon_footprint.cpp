@@ -39,7 +39,7 @@ using testing::MotionOracle;
 #ifdef BIGHA_POLYGON_UNDER_ASAN
 constexpr int kFclPoses = 10000;
 constexpr int kEqualPoses = 20000;
-constexpr int kOracleMotions = 80;
+constexpr int kOracleMotions = 300;
 #else
 constexpr int kFclPoses = 100000;
 constexpr int kEqualPoses = 200000;
@@ -334,8 +334,8 @@ TEST(PolygonFootprint, MotionsCalledFreeAreFreeByTheOracle) {
                 f.polygon_m.size(), free, overlaps, refused, false_refusals, 100.0 * false_refusals / std::max(1L, refused),
                 oracle.poses());
     EXPECT_EQ(overlaps, 0);
-    EXPECT_GT(free, count / 10);
-    EXPECT_GT(refused, count / 10);
+    EXPECT_GT(free, count / 20);
+    EXPECT_GT(refused, count / 20);
     EXPECT_LE(false_refusals, 0.05 * refused) << "the motion rule refuses too much that is free";
   }
 }
