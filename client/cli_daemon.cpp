@@ -208,8 +208,9 @@ int run_status(const StatusArgs& args) {
       j["vehicles"] = Json::array();
       for (const auto& v : d.vehicles) {
         Json radius = std::isfinite(v.min_turning_radius_m) ? Json(v.min_turning_radius_m) : Json(nullptr);
-        j["vehicles"].push_back({{"name", v.name}, {"model", v.model},
-                                 {"footprint", {{"length_m", v.footprint.length_m}, {"width_m", v.footprint.width_m}}},
+        Json footprint = {{"length_m", v.footprint.length_m}, {"width_m", v.footprint.width_m}};
+        if (v.footprint.is_polygon()) footprint["polygon_m"] = v.footprint.polygon_m;
+        j["vehicles"].push_back({{"name", v.name}, {"model", v.model}, {"footprint", footprint},
                                  {"min_turning_radius_m", radius}, {"max_speed_mps", v.max_speed_mps}});
       }
       emit(j);
@@ -230,8 +231,9 @@ int run_status(const StatusArgs& args) {
                                   : std::isfinite(v.min_turning_radius_m)
                                       ? "turning radius " + std::to_string(v.min_turning_radius_m).substr(0, 5) + " m"
                                       : std::string("drives only straight");
-        std::printf("  vehicle %-20s %s, footprint %.2f x %.2f m, %s, up to %.1f m/s\n", v.name.c_str(), v.model.c_str(),
-                    v.footprint.length_m, v.footprint.width_m, turns.c_str(), v.max_speed_mps);
+        const std::string outline = v.footprint.is_polygon() ? std::to_string(v.footprint.polygon_m.size()) + "-gon in " : "";
+        std::printf("  vehicle %-20s %s, footprint %s%.2f x %.2f m, %s, up to %.1f m/s\n", v.name.c_str(), v.model.c_str(),
+                    outline.c_str(), v.footprint.length_m, v.footprint.width_m, turns.c_str(), v.max_speed_mps);
       }
     }
   }

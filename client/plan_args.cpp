@@ -159,8 +159,7 @@ void finish_plan_args(PlanArgs& a) {
   if (!t.footprint.empty()) {
     const auto f = cli_support::numbers(t.footprint);
     if (f[0] <= 0 || f[1] <= 0) throw UsageError("--footprint: takes LENGTH_M,WIDTH_M, both > 0 metres");
-    a.problem.footprint.length_m = f[0];
-    a.problem.footprint.width_m = f[1];
+    a.problem.footprint = Footprint{f[0], f[1]};  // a rectangle, also in place of a profile's polygon
   }
   if (!t.planner.empty()) a.options.planner = *parse_planner_kind(t.planner);
   if (!t.schedule.empty()) a.options.schedule = *parse_schedule(t.schedule);

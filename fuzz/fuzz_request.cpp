@@ -21,6 +21,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include "bigha/core/collision.hpp"
 #include "bigha/core/map_snapshot.hpp"
 #include "bigha/core/planner.hpp"
 #include "config_loader.hpp"
@@ -192,6 +193,16 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, std::size_t size) {
   wire::VehicleFootprint fp;
   fp.length_m(pick_double(in, 0, 5));
   fp.width_m(pick_double(in, 0, 3));
+  if (in.ConsumeBool()) {  // a polygon: of any size the wire holds, any numbers, with or without length and width
+    const int vertices = in.ConsumeIntegralInRange<int>(0, BIGHA_MAX_FOOTPRINT_VERTICES);
+    for (int i = 0; i < vertices; ++i) {
+      wire::FootprintVertex v;
+      v.x_m(pick_double(in, -3, 3));
+      v.y_m(pick_double(in, -2, 2));
+      fp.polygon().push_back(v);
+    }
+    if (in.ConsumeBool()) fp.length_m(0), fp.width_m(0);
+  }
   r.footprint(fp);
   wire::PlanBudget budget;
   budget.max_expansions_per_direction(pick_count(in, limits.max_expansions()));
@@ -238,6 +249,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, std::size_t size) {
       }
     }
     if (!ok->map || ok->map->id != r.map_id()) bug("accepted request without its map");
+    if (const auto problem = footprint_problem(ok->problem.footprint)) bug("accepted a bad footprint: " + problem->text());
     if (!ok->map->grid.contains(ok->problem.start[0], ok->problem.start[1]) ||
         !ok->map->grid.contains(ok->problem.goal[0], ok->problem.goal[1])) {
       bug("accepted a start or goal outside the map");

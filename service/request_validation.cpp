@@ -125,7 +125,12 @@ std::variant<ValidatedRequest, Rejection> validate_request(const wire::PlanReque
     }
     apply_vehicle_profile(*profile, p);  // its model, footprint and parameters
   }
-  if (auto footprint = wire::from_wire(r.footprint())) p.footprint = *footprint;  // all zero: the profile's or the model's
+  const wire::VehicleFootprint& fp = r.footprint();
+  if (!fp.polygon().empty() && (fp.length_m() != 0 || fp.width_m() != 0)) {
+    return reject(wire::INVALID_FOOTPRINT, "footprint: a polygon and length_m, width_m both given; send one (a polygon "
+                                           "with length_m = width_m = 0)");
+  }
+  if (auto footprint = wire::from_wire(fp)) p.footprint = *footprint;  // all zero: the profile's or the model's
 
   PlanOptions& o = out.options;
   if (auto bad = convert_options(r.options(), o)) return *bad;

@@ -28,7 +28,7 @@ run() {
 run 0 "Exit status: 0" EMPTY -- "$BIGHAD" --help
 run 0 "^bighad [0-9]+\.[0-9]+\.[0-9]+ \(git [0-9a-f]{7,}" EMPTY -- "$BIGHAD" --version
 run 0 "configuration OK; 2 built-in map\(s\) built: city \(600 x 600 cells\) terrain" "" -- "$BIGHAD" --check-config
-run 0 "4 vehicle profile\(s\): hovercraft \(hovercraft\) kinematic_car \(kinematic_car\) kinodynamic_car \(kinodynamic_car\) long_wheelbase_car" "" -- "$BIGHAD" --check-config
+run 0 "5 vehicle profile\(s\): hovercraft \(hovercraft\) kinematic_car \(kinematic_car\) kinodynamic_car \(kinodynamic_car\) long_wheelbase_car \(kinematic_car\) tapered_nose_car" "" -- "$BIGHAD" --check-config
 run 2 EMPTY "--log-level: 'loud' is not one of" -- "$BIGHAD" --log-level loud
 run 2 EMPTY "--domain-id: '300' is not a DDS domain id" -- "$BIGHAD" --domain-id 300
 run 2 EMPTY "not expected: --frobnicate" -- "$BIGHAD" --frobnicate

@@ -82,6 +82,8 @@ vehicles = {v["name"]: v for v in daemon["vehicles"]}
 assert set(vehicles) >= {"kinematic_car", "kinodynamic_car", "hovercraft", "long_wheelbase_car"}, vehicles
 assert abs(vehicles["long_wheelbase_car"]["min_turning_radius_m"] - 2 * vehicles["kinematic_car"]["min_turning_radius_m"]) < 1e-9
 assert vehicles["hovercraft"]["min_turning_radius_m"] == 0 and vehicles["long_wheelbase_car"]["footprint"]["length_m"] == 6.5
+assert len(vehicles["tapered_nose_car"]["footprint"]["polygon_m"]) == 6, vehicles["tapered_nose_car"]
+assert abs(vehicles["tapered_nose_car"]["footprint"]["length_m"] - 4.4) < 1e-9, vehicles["tapered_nose_car"]
 unknown = [json.loads(l) for l in open(sys.argv[4])][-1]
 assert unknown["status"] == "rejected" and unknown["error"] == "UNKNOWN_VEHICLE" and "long_wheelbase_car" in unknown["message"], unknown
 wrong = [json.loads(l) for l in open(sys.argv[5])][-1]

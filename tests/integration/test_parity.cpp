@@ -36,7 +36,7 @@ std::string parity_config(uint64_t max_expansions = kDaemonLimit) {
     << "builtin_maps { id: \"city\" generated: \"city\" resolution_m: 0.1 seed: 7 }\n"
     << "builtin_maps { id: \"terrain\" generated: \"terrain\" resolution_m: 0.1 seed: 7 }\n"
     << "status_period_s: 0.5\nlog_level: \"info\"\n";
-  for (const char* v : {"kinematic_car", "kinodynamic_car", "hovercraft", "long_wheelbase_car"}) {
+  for (const char* v : {"kinematic_car", "kinodynamic_car", "hovercraft", "long_wheelbase_car", "tapered_nose_car"}) {
     c << "vehicles { builtin: \"" << v << "\" }\n";
   }
   return c.str();
@@ -227,7 +227,8 @@ TEST(Parity, OfflineAndDaemonAgreeOnEveryOptionCombination) {
 // Issue 27: a profile planned offline from its file (bigha plan --vehicle FILE) and through the
 // daemon by name (its compiled-in copy of the same file, bigha plan --daemon --vehicle-name NAME)
 // plans the same vehicle: the same status, costs, expansions and path, in lockstep. A footprint sent
-// with the name overrides the profile's on both sides.
+// with the name overrides the profile's on both sides; a polygon travels (the tapered car's profile
+// by name, and its outline sent as the default car's own footprint).
 TEST(Parity, VehicleProfilesPlanTheSameOfflineAndThroughTheDaemon) {
   DaemonProcess daemon(parity_config(100000));
   Client client(test_client_options());
@@ -238,12 +239,17 @@ TEST(Parity, VehicleProfilesPlanTheSameOfflineAndThroughTheDaemon) {
     std::string vehicle, map_id;
     bool own_footprint;
     uint64_t expansions;  // per direction: enough for a first path (the hovercraft's takes about 47000)
+    bool polygon = false;  // own_footprint: the tapered car's polygon instead of a 3 x 1.5 m rectangle
   };
+  const VehicleProfile tapered = load_vehicle_profile(std::string(BIGHA_SOURCE_DIR) + "/configs/vehicles/tapered_nose_car.yaml");
+  ASSERT_TRUE(tapered.footprint.is_polygon());
   int solved = 0;
   for (const Case& c : {Case{"kinematic_car", "city", false, 3000}, Case{"long_wheelbase_car", "city", false, 5000},
                         Case{"long_wheelbase_car", "city", true, 5000}, Case{"hovercraft", "city", false, 50000},
-                        Case{"kinodynamic_car", "terrain", false, 3000}}) {
-    SCOPED_TRACE(c.vehicle + (c.own_footprint ? " with its own footprint" : ""));
+                        Case{"kinodynamic_car", "terrain", false, 3000}, Case{"tapered_nose_car", "city", false, 5000},
+                        Case{"kinematic_car", "city", true, 5000, true}}) {
+    SCOPED_TRACE(c.vehicle + (c.own_footprint ? " with its own footprint" : "") + (c.polygon ? " (a polygon)" : ""));
+    const Footprint own = c.polygon ? tapered.footprint : Footprint{3.0, 1.5};
     const VehicleProfile profile = load_vehicle_profile(std::string(BIGHA_SOURCE_DIR) + "/configs/vehicles/" + c.vehicle + ".yaml");
     const DemoProblem demo = c.map_id == "city" ? city_demo_problem(7) : terrain_demo_problem();
     PlanProblem offline;
@@ -251,7 +257,7 @@ TEST(Parity, VehicleProfilesPlanTheSameOfflineAndThroughTheDaemon) {
     const auto dim = static_cast<std::size_t>(model_state_dim(offline.model));
     offline.start = demo.start, offline.goal = demo.goal;
     offline.start.resize(dim, 0.0), offline.goal.resize(dim, 0.0);
-    if (c.own_footprint) offline.footprint = Footprint{3.0, 1.5};
+    if (c.own_footprint) offline.footprint = own;
     PlanOptions options;
     options.planner = PlannerKind::kBidirectional;
     options.schedule = Schedule::kLockstep;
@@ -265,7 +271,7 @@ TEST(Parity, VehicleProfilesPlanTheSameOfflineAndThroughTheDaemon) {
     request.problem.model = "";  // the profile's
     request.problem.start = offline.start, request.problem.goal = offline.goal;
     request.override_footprint = c.own_footprint;
-    request.problem.footprint = Footprint{3.0, 1.5};  // sent only with override_footprint
+    request.problem.footprint = own;  // sent only with override_footprint
     request.options = options;
     const PlanHandle handle = client.plan(request);
     const PlanOutcome* got = handle.wait_for(std::chrono::seconds(60));
@@ -282,10 +288,10 @@ TEST(Parity, VehicleProfilesPlanTheSameOfflineAndThroughTheDaemon) {
     EXPECT_EQ(off.expansions_forward, d.expansions_forward);
     EXPECT_EQ(off.expansions_backward, d.expansions_backward);
     EXPECT_EQ(off.solutions, d.solutions);
-    std::printf("vehicle %-20s %-8s offline %s %s, daemon %s %s\n", (c.vehicle + (c.own_footprint ? "*" : "")).c_str(),
+    std::printf("vehicle %-20s %-8s offline %s %s, daemon %s %s\n", (c.vehicle + (c.own_footprint ? (c.polygon ? "+polygon" : "*") : "")).c_str(),
                 c.map_id.c_str(), expected_status(off).c_str(), cost_text(off.best.has_value(), off.best ? off.best->cost : 0).c_str(),
                 daemon_status(d).c_str(), cost_text(d.solutions > 0, d.best_cost).c_str());
   }
-  EXPECT_EQ(solved, 5) << "too few of the profiles found a path for the comparison to mean much";
+  EXPECT_EQ(solved, 7) << "too few of the profiles found a path for the comparison to mean much";
   EXPECT_EQ(daemon.terminate(), 0);
 }

@@ -173,6 +173,53 @@ TEST(RequestValidation, AVehicleProfileGivesItsModelFootprintAndParameters) {
   EXPECT_EQ(plain.problem.footprint.length_m, Footprint{}.length_m);
 }
 
+// A polygon footprint travels as its vertices (either order); with length_m or width_m as well, or
+// not convex, it is refused naming the field.
+TEST(RequestValidation, APolygonFootprintTravelsAndABadOneIsRefused) {
+  Fixture f;
+  auto with_polygon = [](std::vector<std::pair<double, double>> vertices) {
+    wire::PlanRequest r = city_request();
+    for (const auto& [x, y] : vertices) {
+      wire::FootprintVertex v;
+      v.x_m(x), v.y_m(y);
+      r.footprint().polygon().push_back(v);
+    }
+    return r;
+  };
+  // Clockwise: normalised to counter-clockwise, with its bounding box's extents.
+  const auto checked = validate_request(with_polygon({{-1.0, 0.8}, {2.0, 0.8}, {2.6, 0.0}, {2.0, -0.8}, {-1.0, -0.8}}),
+                                        f.maps, f.vehicles, f.config);
+  const Footprint& fp = accepted(checked).problem.footprint;
+  ASSERT_EQ(fp.polygon_m.size(), 5u);
+  EXPECT_DOUBLE_EQ(fp.length_m, 3.6);
+  EXPECT_DOUBLE_EQ(fp.width_m, 1.6);
+  double area2 = 0;  // twice the signed area: positive for counter-clockwise
+  for (std::size_t i = 0; i < fp.polygon_m.size(); ++i) {
+    const auto& a = fp.polygon_m[i];
+    const auto& b = fp.polygon_m[(i + 1) % fp.polygon_m.size()];
+    area2 += a[0] * b[1] - a[1] * b[0];
+  }
+  EXPECT_GT(area2, 0);
+
+  auto refusal = [&](const wire::PlanRequest& r) {
+    const auto v = validate_request(r, f.maps, f.vehicles, f.config);
+    const auto* bad = std::get_if<Rejection>(&v);
+    return bad ? *bad : Rejection{wire::ERROR_NONE, "accepted"};
+  };
+  wire::PlanRequest both = with_polygon({{-1, -1}, {1, -1}, {0, 1}});
+  both.footprint().length_m(2.0);
+  Rejection e = refusal(both);
+  EXPECT_EQ(e.code, wire::INVALID_FOOTPRINT);
+  EXPECT_NE(e.message.find("a polygon and length_m, width_m both given"), std::string::npos) << e.message;
+  e = refusal(with_polygon({{-1, -1}, {1, -1}, {0, -0.5}, {1, 1}, {-1, 1}}));  // a notch: not convex
+  EXPECT_EQ(e.code, wire::INVALID_FOOTPRINT);
+  EXPECT_NE(e.message.find("polygon_m"), std::string::npos) << e.message;
+  e = refusal(with_polygon({{-1, -1}, {1, -1}}));
+  EXPECT_EQ(e.code, wire::INVALID_FOOTPRINT);
+  e = refusal(with_polygon({{-1, -1}, {std::nan(""), -1}, {0, 1}}));
+  EXPECT_EQ(e.code, wire::INVALID_FOOTPRINT);
+}
+
 TEST(RequestValidation, UnknownOrMismatchedVehicleProfilesAreRefusedWithTheirCodes) {
   Fixture f;
   wire::PlanRequest r = city_request();

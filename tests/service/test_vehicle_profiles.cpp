@@ -41,15 +41,19 @@ DaemonConfig with_vehicles(const std::string& vehicles) {
 }
 
 TEST(VehicleProfiles, EveryShippedProfileIsBuiltInAndTheDefaultConfigurationHoldsThem) {
-  ASSERT_GE(builtin_vehicle_texts().size(), 4u);
+  ASSERT_GE(builtin_vehicle_texts().size(), 5u);
   for (const auto& [name, text] : builtin_vehicle_texts()) {
     const VehicleProfile p = parse_vehicle_profile(text, std::string(name));
     EXPECT_EQ(p.name, name) << "a shipped profile's name is its file's";
   }
   const VehicleProfiles v(parse_config(default_config_text(), "<embedded>"), "", "<embedded>");
-  for (const char* name : {"kinematic_car", "kinodynamic_car", "hovercraft", "long_wheelbase_car"}) {
+  for (const char* name : {"kinematic_car", "kinodynamic_car", "hovercraft", "long_wheelbase_car", "tapered_nose_car"}) {
     EXPECT_NE(v.find(name), nullptr) << name;
   }
+  // A polygon profile is listed with its outline.
+  const wire::VehicleInfo tapered = to_wire_vehicle_info("tapered_nose_car", *v.find("tapered_nose_car"));
+  EXPECT_EQ(tapered.footprint().polygon().size(), 6u);
+  EXPECT_EQ(tapered.footprint().length_m(), 0.0);  // a polygon travels as its vertices alone
   EXPECT_EQ(v.find("submarine"), nullptr);
 }
 
@@ -104,7 +108,7 @@ TEST(VehicleProfiles, TheConfigurationBoundsTheirNumberAndNeedsASource) {
         try {
           parse_config(text + many, "test.pbtxt");
         } catch (const ConfigError& e) {
-          EXPECT_THAT(e.what(), HasSubstr("field 'vehicles': holds 37 profiles, more than the 32"));
+          EXPECT_THAT(e.what(), HasSubstr("field 'vehicles': holds 38 profiles, more than the 32"));
           throw;
         }
       },
@@ -114,7 +118,7 @@ TEST(VehicleProfiles, TheConfigurationBoundsTheirNumberAndNeedsASource) {
         try {
           parse_config(text + "vehicles { name: \"empty\" }", "test.pbtxt");
         } catch (const ConfigError& e) {
-          EXPECT_THAT(e.what(), HasSubstr("field 'vehicles[4]': needs a path or builtin"));
+          EXPECT_THAT(e.what(), HasSubstr("field 'vehicles[5]': needs a path or builtin"));
           throw;
         }
       },

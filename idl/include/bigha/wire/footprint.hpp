@@ -9,8 +9,11 @@
 
 namespace bigha::wire {
 
+// A polygon travels as its vertices alone (length_m and width_m 0), a rectangle as its two sides.
 VehicleFootprint to_wire(const Footprint& footprint);
-// nullopt for the all-zero footprint (bigha.idl: the vehicle profile's, else the model's default).
+// nullopt for the all-zero footprint (bigha.idl: the vehicle profile's, else the model's default). A
+// valid polygon comes back normalised (normalize_footprint: counter-clockwise, its bounding box's
+// extents in length_m and width_m).
 std::optional<Footprint> from_wire(const VehicleFootprint& footprint);
 
 }  // namespace bigha::wire
