@@ -56,6 +56,10 @@ std::vector<InvalidKind> invalid_kinds(const MovingMap& m) {
       {"footprint", wire::INVALID_FOOTPRINT, [](PlanRequest& r) { r.problem.footprint = Footprint{500, 2}; }},
       {"unknown_vehicle", wire::UNKNOWN_VEHICLE, [](PlanRequest& r) { r.vehicle = "submarine"; }},
       {"vehicle_model", wire::INVALID_VEHICLE, [](PlanRequest& r) { r.vehicle = "hovercraft"; }},
+      {"polygon_not_convex", wire::INVALID_FOOTPRINT, [](PlanRequest& r) {
+         r.problem.footprint = Footprint{};
+         r.problem.footprint.polygon_m = {{-1, -1}, {1, -1}, {0, -0.5}, {1, 1}, {-1, 1}};  // a notch
+       }},
       {"hysteresis", wire::INVALID_OPTION, [](PlanRequest& r) { r.options.hysteresis = -7; }},
       {"lcr_size", wire::INVALID_OPTION, [](PlanRequest& r) { r.options.lcr = {0.1, 0.1}; }},
       {"lcr_value", wire::INVALID_OPTION, [](PlanRequest& r) { r.options.lcr = {0.1, -0.1, 0.1}; }},
