@@ -8,6 +8,7 @@
 #include "bigha/core/models/registry.hpp"
 #include "bigha/core/search/bi_igha.hpp"
 #include "bigha/core/search/path_validator.hpp"
+#include "bigha/core/search/warm_start.hpp"
 #include "bigha/core/vehicle_profile.hpp"
 
 namespace bigha {
@@ -143,8 +144,15 @@ std::string check_path(const M& model, const MapSnapshotPtr& map, const PlannedP
   return v.ok ? std::string() : v.message;
 }
 
+// "0.05" rather than "0.050000": the margin and costs in warm-start texts.
+std::string short_number(double v) {
+  std::ostringstream o;
+  o << v;
+  return o.str();
+}
+
 template <class M>
-PlanResult run_search(const M& model, const MapSnapshotPtr& map, const PlanOptions& o,
+PlanResult run_search(const M& model, const MapSnapshotPtr& map, const PlanOptions& o, const std::optional<PreviousPath>& previous,
                       const std::function<void(const PlanSolutionEvent&)>& on_solution, const std::atomic<bool>* stop,
                       const std::vector<double>& lcr) {
   BiIghaConfig<M> cfg;
@@ -192,6 +200,28 @@ PlanResult run_search(const M& model, const MapSnapshotPtr& map, const PlanOptio
     e.elapsed_ms = ev.elapsed_ms;
     on_solution(e);
   });
+  // Warm start: the previous path, joined and validated on this map, is solution 0; the searches
+  // prune with the replacement bound (1 - margin) x its cost from the first expansion on.
+  std::string warm;
+  double warm_bound = 0;
+  bool warm_emitted = false;
+  const auto warm_t0 = std::chrono::steady_clock::now();
+  if (previous) {
+    WarmStartJoin<M> w = join_previous_path(model, map, previous->states, previous->times_s, kWarmStartOnPathTolerance,
+                                            kWarmStartJoinCandidates);
+    warm = std::move(w.what);
+    if (w.path) {
+      warm_bound = w.path->cost * (1.0 - o.warm_start_margin);
+      std::string head = "emitted as solution 0 (cost ";
+      head += short_number(w.path->cost);
+      head += "; ";
+      warm.insert(0, head);
+      warm += ")";
+      bi.set_previous(std::move(*w.path), warm_bound);
+      warm_emitted = true;
+    }
+  }
+  const double warm_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - warm_t0).count();
   const bool solved = bi.run();
 
   PlanResult r;
@@ -244,6 +274,26 @@ PlanResult run_search(const M& model, const MapSnapshotPtr& map, const PlanOptio
     r.status = exhausted ? PlanStatus::kExhausted : PlanStatus::kNoPathInBudget;
     r.message = exhausted ? "the search space was exhausted: no path exists at the finest resolution"
                           : "no path found within the expansion or time budget";
+  }
+  if (previous) {
+    r.warm_start = std::move(warm);
+    r.warm_start_emitted = warm_emitted;
+    r.warm_start_ms = warm_ms;
+    if (r.warm_start_emitted && r.best) {
+      if (r.best->source == SolutionSource::kPrevious) {
+        r.warm_start += "; kept: no solution below ";
+        r.warm_start += short_number(warm_bound);
+      } else {
+        r.warm_start += "; replaced: the best is solution ";
+        r.warm_start += std::to_string(r.best->sequence);
+        r.warm_start += " (cost ";
+        r.warm_start += short_number(r.best->cost);
+        r.warm_start += ")";
+      }
+      r.warm_start += " (margin ";
+      r.warm_start += short_number(o.warm_start_margin);
+      r.warm_start += ")";
+    }
   }
   if (o.record_tree) {
     // Every step-th vertex of both trees together: at most record_tree_max_vertices, none copied twice.
@@ -352,6 +402,8 @@ PlanError check_options(const PlanOptions& o, const std::string& model, std::siz
   if (!(o.join_work_share >= 0) || !std::isfinite(o.join_work_share) || !(o.join_work_base_expansions >= 0) ||
       !std::isfinite(o.join_work_base_expansions))
     return err(E::kInvalidOption, "join_work_share and join_work_base_expansions must be finite numbers >= 0");
+  if (!(o.warm_start_margin >= 0 && o.warm_start_margin < 1))
+    return err(E::kInvalidOption, "warm_start_margin must be in [0, 1) (a fraction of the previous path's cost)");
   if (o.goal_samples < 0 || o.goal_samples > 254)
     return err(E::kInvalidOption, "goal_samples must be in 0..254, got " + std::to_string(o.goal_samples));
   return {};
@@ -459,7 +511,7 @@ PlanResult plan(const MapSnapshotPtr& map, const PlanProblem& problem, const Pla
       // Without an LCR in the options, the built model's: derived from the vehicle's parameters.
       const auto model_lcr = model_default_lcr(model);
       const std::vector<double> lcr = options.lcr.empty() ? std::vector<double>(model_lcr.begin(), model_lcr.end()) : options.lcr;
-      return run_search(model, map, options, on_solution, stop, lcr);
+      return run_search(model, map, options, problem.previous, on_solution, stop, lcr);
     });
   } catch (const ModelParamsError& e) {
     return invalid(err(E::kInvalidVehicle, std::string("vehicle: ") + e.what()));

@@ -11,6 +11,7 @@
 #include "../../bench/problem_sampler.hpp"
 #include "bigha/core/map_io.hpp"
 #include "bigha/core/planner.hpp"
+#include "collect_solutions.hpp"
 #include "real_maps.hpp"
 
 namespace bigha {
@@ -33,20 +34,8 @@ PlanProblem berlin_case(int i) {
   return p;
 }
 
-struct Collected {
-  std::vector<PlanSolutionEvent> events;
-  PlanResult result;
-};
-
-Collected solve(const MapSnapshotPtr& map, const PlanProblem& p, const PlanOptions& o) {
-  Collected c;
-  std::mutex mu;
-  c.result = plan(map, p, o, [&](const PlanSolutionEvent& e) {
-    std::lock_guard<std::mutex> lock(mu);
-    c.events.push_back(e);
-  });
-  return c;
-}
+using testing::Collected;
+using testing::solve;
 
 // Every state collision free by FCL; consecutive integration samples no farther apart than the
 // model's speed allows; starts at the start; costs fall; times increase.

@@ -43,6 +43,24 @@ int model_state_dim(std::string_view model);
 // (at 1e300 rad the remainder is rounding). Positions are bounded by the map, speeds by the model.
 inline constexpr double kMaxStateAngleRad = 1e3;
 
+// A warm start's previous path: the states and time stamps of an earlier solution (a
+// PlanSolutionEvent's path and times_s, the --path-out document's states), in the model's state units
+// and the map's frame. No pieces are needed: plan() recovers every motion from the states themselves
+// (each step one of the model's edges or one step of an exact connection, reproduced to 1e-6), so a
+// path that lost its pieces (the wire's PathState form) warm-starts too.
+struct PreviousPath {
+  std::vector<std::vector<double>> states;
+  std::vector<double> times_s;  // seconds, one per state, non-decreasing (any origin: only differences count)
+};
+
+// How close the start must be to a state of the previous path to join it there without a
+// connection, per dimension (m, rad, m/s, rad/s): a bitwise-equal state up to rounding of a
+// conversion. The joined path begins at the exact start either way.
+inline constexpr double kWarmStartOnPathTolerance = 1e-9;
+// A start off the previous path tries the model's exact connection to this many of its states,
+// the nearest by the model's cost lower bound first, and keeps the cheapest drivable result.
+inline constexpr int kWarmStartJoinCandidates = 8;
+
 struct PlanProblem {
   std::string model = "kinematic_car";
   std::vector<double> start;  // model state: point2d (x, y); cars (x, y, theta[, v]); hovercraft (x, y, theta, vx, vy, omega)
@@ -55,6 +73,12 @@ struct PlanProblem {
   // The vehicle's model parameters (a vehicle profile's, vehicle_profile.hpp); empty = the model's
   // defaults. When set, its alternative must be `model`'s (point2d has none).
   std::optional<VehicleParams> vehicle;
+  // A warm start (DESIGN.md, "Warm start"): the path the vehicle is driving. plan() joins the start
+  // to it (the start is one of its states, or an exact connection of the model reaches one), keeps
+  // the rest, validates the whole on this map (validate_path) and, if it is drivable and ends in the
+  // goal region, emits it as solution 0 (SolutionSource::kPrevious) before any expansion; else it is
+  // ignored and PlanResult::warm_start says why.
+  std::optional<PreviousPath> previous;
 };
 
 struct PlanOptions {
@@ -84,6 +108,11 @@ struct PlanOptions {
   bool validate_solutions = false;           // check every emitted path (PlanResult::validations), after the search
   int goal_samples = 0;                      // extra Backward roots sampled in the goal region
   uint64_t seed = 1;
+  // The replacement rule of a warm start: a search solution replaces the previous path only when it
+  // costs less than (1 - warm_start_margin) times the previous path's cost, so a vehicle does not
+  // switch routes for a small gain. The searches prune with that bound from the start, so every
+  // solution after solution 0 is a replacement; in [0, 1), 0 = any cheaper path replaces it.
+  double warm_start_margin = 0.05;
   bool record_tree = false;                  // keep vertices for rendering (PlanResult::tree)
   uint64_t record_tree_max_vertices = 0;     // with record_tree: at most this many, evenly spread; 0 = all
 };
@@ -160,6 +189,14 @@ struct PlanResult {
     std::string message;
   };
   std::vector<Validation> validations;
+  // Warm start (PlanProblem::previous): empty without a previous path; else what became of it, e.g.
+  // "emitted as solution 0 (cost 61.2, the start is its state 40); kept: nothing found below 58.1
+  // (margin 0.05)" or "not used: blocked at state 28 (the edge to state 33 collides or breaks a
+  // limit on this map)". `best` is the path to drive: the previous one (source kPrevious) until a
+  // search solution replaced it.
+  std::string warm_start;
+  bool warm_start_emitted = false;           // the previous path was solution 0
+  double warm_start_ms = 0;                  // joining and validating it, before the search (not in elapsed_ms)
 };
 
 // Checks a problem before planning: known model, state sizes, finite numbers, start and goal inside

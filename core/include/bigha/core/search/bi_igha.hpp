@@ -124,9 +124,21 @@ class BiIgha {
 
   void set_solution_callback(SolutionCallback cb) { on_solution_ = std::move(cb); }
 
+  // A warm start: `path` (a drivable path from the start into the goal region, already validated by
+  // the caller) becomes solution 0 when run() begins, before any expansion, and the incumbent's
+  // cost, which both directions prune with, becomes `bound` (at most path.cost): from then on only
+  // paths cheaper than `bound` are emitted (the replacement rule, planner.hpp). The path keeps its
+  // own cost; best() returns it until a search path beats the bound.
+  void set_previous(Path path, double bound) {
+    previous_ = std::move(path);
+    previous_bound_ = std::min(bound, previous_->cost);
+  }
+
   // Plans to the end (budget, deadline, stop or exhaustion). Returns whether a solution exists.
   bool run() {
     t0_ = std::chrono::steady_clock::now();
+    if (previous_) offer(std::move(*previous_), previous_bound_);
+    previous_.reset();
     add_roots();
     if (cfg_.schedule == Schedule::kLockstep || !forward_ || !backward_) {
       while (running(forward_.get()) || running(backward_.get())) {
@@ -340,8 +352,12 @@ class BiIgha {
     }
   }
 
+  // Offers a path to the incumbent at its own cost, or (a warm start) at a lower pruning bound.
   bool offer(Path&& path) {
     const double cost = path.cost;
+    return offer(std::move(path), cost);
+  }
+  bool offer(Path&& path, double cost) {
     return incumbent_.offer(cost, std::move(path), [this](double, const Path& accepted) {
       const uint32_t seq = sequence_++;
       if (!on_solution_) return;
@@ -470,6 +486,8 @@ class BiIgha {
   std::vector<State> backward_roots_;
   double steps_per_expansion_ = 1;
   SolutionCallback on_solution_;
+  std::optional<Path> previous_;  // set_previous(): offered when run() begins
+  double previous_bound_ = 0;
   uint32_t sequence_ = 0;  // changed under the incumbent's lock only
   std::chrono::steady_clock::time_point t0_;
   double elapsed_ms_ = 0;

@@ -20,7 +20,8 @@ class Incumbent {
 
   // Installs (cost, path) if cost is strictly lower than the current best; then calls
   // on_accept(cost, path) under the lock, so accepted solutions are reported in decreasing cost.
-  // Returns whether it was accepted.
+  // Returns whether it was accepted. `cost` is what the searches prune with: normally the path's own
+  // cost; for a warm start's previous path a lower bound (BiIgha::set_previous, the replacement rule).
   template <class OnAccept>
   bool offer(double cost, Path&& path, OnAccept&& on_accept) {
     if (!(cost < this->cost())) return false;

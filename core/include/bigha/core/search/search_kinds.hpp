@@ -15,7 +15,8 @@ enum class Schedule : uint8_t { kLockstep, kThreads };
 enum class SolutionSource : uint8_t {
   kForwardGoal,   // the Forward search reached the goal region
   kBackwardGoal,  // a Backward branch joined to the start
-  kNearMeet       // a Forward and a Backward branch joined where they met
+  kNearMeet,      // a Forward and a Backward branch joined where they met
+  kPrevious       // a warm start: the request's previous path, joined to its start (planner.hpp)
 };
 
 inline constexpr std::string_view to_string(PlannerKind k) {
@@ -45,6 +46,7 @@ inline constexpr std::string_view to_string(SolutionSource s) {
     case SolutionSource::kForwardGoal: return "forward";
     case SolutionSource::kBackwardGoal: return "backward";
     case SolutionSource::kNearMeet: return "near-meet";
+    case SolutionSource::kPrevious: return "previous";
   }
   return "?";
 }
