@@ -47,6 +47,12 @@ Json done_event(const PlanResult& r) {
   j["join_successes"] = r.joins.successes;
   j["elapsed_ms"] = r.elapsed_ms;
   j["message"] = r.message;
+  if (r.best) j["best_source"] = to_string(r.best->source);  // "previous": the warm start is still the path to drive
+  if (!r.warm_start.empty()) {
+    j["warm_start"] = r.warm_start;
+    j["warm_start_emitted"] = r.warm_start_emitted;
+    j["warm_start_ms"] = r.warm_start_ms;
+  }
   return j;
 }
 

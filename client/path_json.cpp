@@ -3,6 +3,7 @@
 #include <cerrno>
 #include <cstring>
 #include <fstream>
+#include <sstream>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
@@ -50,6 +51,57 @@ void write_path_json(const std::string& file, const std::string& model, const Pl
   out << path_json(model, path);
   out.close();
   if (!out) throw std::runtime_error("--path-out " + file + ": write failed: " + std::strerror(errno));
+}
+
+PreviousPath read_path_json(const std::string& file, const std::string& model) {
+  std::string where = "--warm-start ";
+  where += file;
+  where += ": ";
+  auto bad = [&](const std::string& field, const std::string& what) {
+    std::string m = where;
+    m += field;
+    m += ": ";
+    m += what;
+    return std::invalid_argument(m);
+  };
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw std::invalid_argument(where + "cannot read: " + std::strerror(errno));
+  std::ostringstream text;
+  text << in.rdbuf();
+  nlohmann::json doc;
+  try {
+    doc = nlohmann::json::parse(text.str());
+  } catch (const nlohmann::json::parse_error& e) {
+    throw std::invalid_argument(where + "not a JSON document (" + e.what() + ")");
+  }
+  if (!doc.is_object()) throw std::invalid_argument(where + "not a --path-out document (a JSON object)");
+  if (!doc.contains("model") || !doc["model"].is_string()) throw bad("model", "missing or not a string");
+  const std::string file_model = doc["model"].get<std::string>();
+  if (file_model != model) throw bad("model", file_model + ", the plan's model is " + model);
+  if (doc.contains("frame") && doc["frame"] != kPathFrame) throw bad("frame", "must be \"map\"");
+  if (!doc.contains("states") || !doc["states"].is_array() || doc["states"].empty())
+    throw bad("states", "missing, not an array or empty");
+  const std::vector<std::string> keys = state_keys(model);
+  PreviousPath p;
+  const auto& states = doc["states"];
+  for (std::size_t i = 0; i < states.size(); ++i) {
+    std::string at = "states[";
+    at += std::to_string(i);
+    at += "]";
+    const auto& s = states[i];
+    if (!s.is_object()) throw bad(at, "not an object");
+    auto number = [&](const std::string& key) {
+      const std::string field = at + "." + key;
+      if (!s.contains(key)) throw bad(field, "missing");
+      if (!s[key].is_number()) throw bad(field, "not a number");
+      return s[key].get<double>();
+    };
+    p.times_s.push_back(number("t"));
+    std::vector<double> state;
+    for (const std::string& k : keys) state.push_back(number(k));
+    p.states.push_back(std::move(state));
+  }
+  return p;
 }
 
 }  // namespace bigha::cli

@@ -32,4 +32,11 @@ std::string path_json(const std::string& model, const PlanSolutionEvent& path);
 // Writes it to `file`; throws std::runtime_error naming the file when that fails.
 void write_path_json(const std::string& file, const std::string& model, const PlanSolutionEvent& path);
 
+// `bigha plan --warm-start FILE`: reads such a document back as a warm start's previous path for a plan
+// of `model` (the states with their time stamps; cost and executable are recomputed by the planner).
+// Throws std::invalid_argument naming the flag, the file and the field, e.g.
+// "--warm-start p.json: states[3].theta: missing" or "--warm-start p.json: model: kinodynamic_car, the
+// plan's model is kinematic_car".
+PreviousPath read_path_json(const std::string& file, const std::string& model);
+
 }  // namespace bigha::cli

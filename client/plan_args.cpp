@@ -9,6 +9,7 @@
 #include <cstdlib>
 
 #include "bigha/cli_support/app.hpp"
+#include "path_json.hpp"
 #include "bigha/core/vehicle_profile.hpp"
 
 namespace bigha::cli {
@@ -39,7 +40,10 @@ const char* const kPlanFooter =
     "--path-out FILE writes the best path as JSON: model, cost, cost_unit, executable and its states with\n"
     "the model's own keys (t, x, y[, theta][, v][, vx, vy, omega]; s, m, rad, m/s, rad/s). --json prints\n"
     "one event per line (docs/EVENTS.md, docs/events.schema.json), errors included; --json-path adds the\n"
-    "path to every solution event. --security DIR plans through a daemon in secure mode (DDS Security)\n"
+    "path to every solution event. --warm-start FILE (a --path-out document of the same model) joins the\n"
+    "start to that path and, if it is still drivable on the map and ends in the goal region, reports it as\n"
+    "solution 0 (source previous) before searching; later solutions must be cheaper than (1 - M) times its\n"
+    "cost, M = --warm-start-margin (default 0.05). --security DIR plans through a daemon in secure mode (DDS Security)\n"
     "with the certificate, key, CAs and signed governance and permissions in DIR.\n";
 
 void set_region(const std::string& text, auto& region) {
@@ -103,6 +107,11 @@ void add_plan_options(CLI::App& cmd, PlanArgs& a) {
   cmd.add_flag("--json", a.json, "one JSON event per line on stdout (docs/EVENTS.md)");
   cmd.add_flag("--json-path", a.json_path, "solution events carry the path (with --json)");
   cmd.add_option("--path-out", a.path_out, "write the best path as JSON to FILE");
+  cmd.add_option("--warm-start", a.warm_start, "a previous path (a --path-out FILE) to start from")
+      ->check(cs::non_empty("a file written by --path-out"));
+  cmd.add_option("--warm-start-margin", a.options.warm_start_margin,
+                 "fraction by which a new path must be cheaper than the warm start's to replace it")
+      ->check(cs::non_negative("(a fraction of the cost, below 1)"))->capture_default_str();
   // Through the daemon.
   cmd.add_flag("--daemon", a.daemon, "plan through a running bighad instead of in-process");
   cmd.add_option("--map-id", a.map_id, "the daemon's map (with --daemon)");
@@ -174,6 +183,11 @@ void finish_plan_args(PlanArgs& a) {
   if (!a.security_dir.empty() && !a.daemon)
     throw UsageError("--security: applies only with --daemon (offline planning uses no DDS)");
   if (a.json_path && !a.json) throw UsageError("--json-path: applies only with --json");
+  if (!(a.options.warm_start_margin < 1)) throw UsageError("--warm-start-margin: a fraction of the cost in [0, 1)");
+  if (!a.warm_start.empty()) {
+    if (a.daemon) throw UsageError("--warm-start: offline only for now (the daemon takes no previous path yet)");
+    a.problem.previous = read_path_json(a.warm_start, a.problem.model);  // std::invalid_argument: exit status 1
+  }
   check_writable("--path-out", a.path_out);
   check_writable("--png", a.png_path);
 }

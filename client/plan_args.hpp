@@ -38,6 +38,7 @@ struct PlanArgs {
   PlanOptions options;            // --planner, --schedule, --near-meet, --max-expansions, --deadline-ms, --lcr, ...
   std::string png_path;           // --png FILE
   std::string path_out;           // --path-out FILE: the best path as JSON (path_json.hpp)
+  std::string warm_start;         // --warm-start FILE: a --path-out document, the previous path (problem.previous)
   bool json = false;              // --json: one JSON event per line (docs/EVENTS.md)
   bool json_path = false;         // --json-path: solution events carry the path
   bool have_start = false, have_goal = false;

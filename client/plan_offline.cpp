@@ -92,6 +92,7 @@ int run_offline_plan(PlanArgs a) {
   const PlanResult r =
       plan(map, a.problem, a.options, [&](const PlanSolutionEvent& e) { print_solution(e, model, json, with_path); });
   print_done(r, a.json);
+  if (!a.json && !r.warm_start.empty()) std::printf("warm start: %s (%.2f ms)\n", r.warm_start.c_str(), r.warm_start_ms);
   if (!a.path_out.empty()) {
     if (!r.best) {
       fail(a.json, kExitNoPath, "--path-out " + a.path_out + ": no path to write (" + std::string(to_string(r.status)) + ")");

@@ -197,6 +197,42 @@ then pass=$((pass + 1)); else echo "FAIL: event schema (offline) rc $usage_rc $i
 if [ $? -eq 1 ] && [ ! -s "$TMP/err" ] && $VALIDATE "$TMP/ev_bytes:error" \
    && /usr/bin/python3 -c 'import json,sys; e=json.loads(open(sys.argv[1], encoding="utf-8").read()); assert "bad\ufffdname" in e["message"], e' "$TMP/ev_bytes"
 then pass=$((pass + 1)); else echo "FAIL: non-UTF-8 text in an error event"; cat "$TMP/ev_bytes" "$TMP/err"; failures=$((failures + 1)); fi
+# --warm-start: the best path of one plan, given back, is solution 0 ("previous", no expansion yet) of
+# the next, and the plan never ends above it; a file of another model or a broken one exits 1 naming
+# the file and the field.
+"$BIGHA" plan --max-expansions 3000 --path-out "$TMP/warm.json" >"$TMP/out" 2>"$TMP/err"
+"$BIGHA" plan --max-expansions 3000 --warm-start "$TMP/warm.json" --json --json-path >"$TMP/ev_warm" 2>>"$TMP/err"
+if [ $? -eq 0 ] && $VALIDATE "$TMP/ev_warm:solution,done" && python3 - "$TMP/ev_warm" "$TMP/warm.json" <<'PY'
+import json, sys
+events = [json.loads(l) for l in open(sys.argv[1])]
+prev = json.load(open(sys.argv[2]))
+sol = [e for e in events if e["event"] == "solution"]
+done = events[-1]
+assert sol[0]["source"] == "previous" and sol[0]["sequence"] == 0 and sol[0]["expansions"] == 0, sol[0]
+assert abs(sol[0]["cost"] - prev["cost"]) <= 1e-6 * prev["cost"], (sol[0]["cost"], prev["cost"])
+got, want = sol[0]["path"]["states"], prev["states"]
+assert len(got) == len(want) and all(abs(a[k] - b[k]) <= 1e-6 for a, b in zip(got, want) for k in ("x", "y", "theta"))
+assert all(e["source"] != "previous" and e["cost"] < 0.95 * sol[0]["cost"] for e in sol[1:]), sol
+assert done["status"] == "solved" and done["best_cost"] <= sol[0]["cost"], done
+assert done["warm_start_emitted"] is True and done["warm_start"].startswith("emitted as solution 0"), done
+assert done["best_source"] == ("previous" if len(sol) == 1 else sol[-1]["source"]), done
+PY
+then pass=$((pass + 1)); else echo "FAIL: --warm-start"; cat "$TMP/err" "$TMP/ev_warm"; failures=$((failures + 1)); fi
+"$BIGHA" plan --max-expansions 3000 --warm-start "$TMP/warm.json" >"$TMP/out" 2>"$TMP/err"
+if grep -q '^solution 1: .* via previous' "$TMP/out" && grep -q '^warm start: emitted as solution 0' "$TMP/out"; then
+  pass=$((pass + 1)); else echo "FAIL: --warm-start (text)"; cat "$TMP/out" "$TMP/err"; failures=$((failures + 1)); fi
+expect 1 "warm.json: model: kinematic_car, the plan's model is point2d" -- "$BIGHA" plan --model point2d --warm-start "$TMP/warm.json"
+python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); del d["states"][2]["theta"]; json.dump(d, open(sys.argv[2], "w"))' \
+  "$TMP/warm.json" "$TMP/warm_broken.json"
+expect 1 "warm_broken.json: states\[2\].theta: missing" -- "$BIGHA" plan --warm-start "$TMP/warm_broken.json"
+echo '{"model": "kinematic_car", "states": [' >"$TMP/warm_trunc.json"
+expect 1 "warm_trunc.json: not a JSON document" -- "$BIGHA" plan --warm-start "$TMP/warm_trunc.json"
+expect 1 "warm_missing.json: cannot read" -- "$BIGHA" plan --warm-start "$TMP/warm_missing.json"
+"$BIGHA" plan --model point2d --warm-start "$TMP/warm.json" --json >"$TMP/ev_warm_err" 2>"$TMP/err"
+if [ $? -eq 1 ] && [ ! -s "$TMP/err" ] && $VALIDATE "$TMP/ev_warm_err:error"; then pass=$((pass + 1));
+else echo "FAIL: --warm-start error event"; cat "$TMP/ev_warm_err" "$TMP/err"; failures=$((failures + 1)); fi
+expect 2 "--warm-start-margin: a fraction" -- "$BIGHA" plan --warm-start "$TMP/warm.json" --warm-start-margin 1
+
 # Secure mode with an incomplete folder fails before joining any DDS domain (builds with the client).
 if ! "$BIGHA" status --help 2>&1 | grep -q "no DDS client"; then
   expect 4 "identity_ca.pem is missing" -- "$BIGHA" status --security "$TMP" --domain-id 232 --timeout 1
