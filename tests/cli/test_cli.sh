@@ -231,6 +231,7 @@ expect 1 "warm_missing.json: cannot read" -- "$BIGHA" plan --warm-start "$TMP/wa
 "$BIGHA" plan --model point2d --warm-start "$TMP/warm.json" --json >"$TMP/ev_warm_err" 2>"$TMP/err"
 if [ $? -eq 1 ] && [ ! -s "$TMP/err" ] && $VALIDATE "$TMP/ev_warm_err:error"; then pass=$((pass + 1));
 else echo "FAIL: --warm-start error event"; cat "$TMP/ev_warm_err" "$TMP/err"; failures=$((failures + 1)); fi
+expect 2 "--warm-start: offline only" -- "$BIGHA" plan --daemon --map-id city --warm-start "$TMP/warm.json"
 expect 2 "--warm-start-margin: a fraction" -- "$BIGHA" plan --warm-start "$TMP/warm.json" --warm-start-margin 1
 
 # Secure mode with an incomplete folder fails before joining any DDS domain (builds with the client).

@@ -11,6 +11,7 @@
 #include "bigha/core/planner.hpp"
 #include "bigha/core/search/path_validator.hpp"
 #include "collect_solutions.hpp"
+#include "real_maps.hpp"
 
 namespace bigha {
 namespace {
@@ -204,6 +205,38 @@ TEST(WarmStart, StartOffThePathJoinsByAnExactConnection) {
   bool has_connection = false;
   for (const PathPiece& piece : c.events[0].pieces) has_connection |= piece.kind == PieceKind::kConnection;
   EXPECT_TRUE(has_connection);
+}
+
+// The kinodynamic car (a time cost, speed in the state) on race-2: its path, and its remainder from a
+// later state, are solution 0 again.
+TEST(WarmStart, KinodynamicCarOnRace2) {
+  PlanProblem p;
+  p.model = "kinodynamic_car";
+  p.start = {5.6, 42.3, -1.584, 4.94};
+  p.goal = {21.1, 5.1, -0.608, 4.52};
+  p.tolerance.speed_mps = 1;
+  const PlanOptions o = options();
+  const Collected base = solve(testing::race2(), p, o);
+  ASSERT_EQ(base.result.status, PlanStatus::kSolved) << base.result.message;
+  const PlanSolutionEvent& best = *base.result.best;
+  ASSERT_GT(best.path.size(), 40u);
+  for (std::size_t from : {std::size_t{0}, std::size_t{30}}) {
+    SCOPED_TRACE(from);
+    PlanProblem again = p;
+    again.start = best.path[from];
+    again.previous = previous_of(best);
+    for (PlannerKind planner : {PlannerKind::kForward, PlannerKind::kBidirectional}) {
+      const Collected c = solve(testing::race2(), again, options(planner));
+      ASSERT_TRUE(c.result.warm_start_emitted) << c.result.warm_start;
+      const PlanSolutionEvent& e0 = c.events.at(0);
+      EXPECT_EQ(e0.source, SolutionSource::kPrevious);
+      EXPECT_EQ(e0.expansions_forward + e0.expansions_backward, 0u);
+      EXPECT_EQ(e0.path.size(), best.path.size() - from);
+      EXPECT_NEAR(e0.cost, best.cost - best.times_s[from], 1e-6);  // seconds: the cost is the time left
+      EXPECT_EQ(validate_solution(testing::race2(), again, e0), "");
+      EXPECT_LE(c.result.best->cost, e0.cost);
+    }
+  }
 }
 
 // point2d in a corridor split by a wall along y = 3 m from x = 2 m to 18 m: its connection is the
