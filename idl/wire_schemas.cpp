@@ -85,7 +85,8 @@ const WireSchema& plan_request_schema() {
                              nested("tolerance", goal_tolerance()), nested("footprint", vehicle_footprint()),
                              str("map_id", BIGHA_MAX_ID_LENGTH), u64("min_map_version"), nested("budget", plan_budget()),
                              nested("options", plan_request_options()), str("replaces", BIGHA_MAX_ID_LENGTH),
-                             nested("start_tolerance", goal_tolerance()), str("vehicle", BIGHA_MAX_ID_LENGTH)}};
+                             nested("start_tolerance", goal_tolerance()), str("vehicle", BIGHA_MAX_ID_LENGTH),
+                             {"warm_start", K::kBool}}};
   return s;
 }
 

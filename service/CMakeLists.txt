@@ -38,6 +38,7 @@ add_library(bigha_service STATIC
   memory_budget.cpp
   peer_registry.cpp
   pool_membership.cpp
+  recent_paths.cpp
   reply_outbox.cpp
   request_validation.cpp
   session_pool.cpp

@@ -208,6 +208,7 @@ struct Daemon::Impl : SessionSink, ReplyWriters {
     PoolJob job;
     job.route = std::move(*route);
     job.replaces = r.replaces().to_string();
+    job.warm_start = r.warm_start();
     job.request = std::move(std::get<ValidatedRequest>(checked));
     job.request.options.max_vertices = vertex_cap(memory, job.request.problem.model);
     job.received = received;

@@ -1,5 +1,7 @@
 #include "memory_budget.hpp"
 
+#include "recent_paths.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -82,7 +84,8 @@ MemoryBudget plan_memory(const DaemonConfig& c, bool secure) {
                                     uint64_t(wire::writer_max_samples(wire::TopicKind::kPlanStatus, secure)) *
                                         wire::max_payload_bytes(wire::plan_status_schema_within(l.max_debug_tree_vertices())));
   const uint64_t outboxes = uint64_t{b.slots} * kOutboxSolutions * solution;
-  b.reserve_bytes = kProcessBytes + readers + writers + outboxes;
+  // The kept solutions warm starts begin from (session_pool.hpp, recent_paths.hpp), at their bound.
+  b.reserve_bytes = kProcessBytes + readers + writers + outboxes + RecentPaths::kMaxBytes;
 
   // The map reader keeps one sample per map id it may hold (topics.cpp: max_maps + 2 instances).
   b.intake_queue_bytes = kIntakeQueueMaps * largest_map_sample;

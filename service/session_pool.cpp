@@ -97,6 +97,16 @@ void SessionPool::reject(const ReplyRoute& route, wire::ErrorCode code, std::str
 bool SessionPool::submit(PoolJob job) {
   auto session = std::make_shared<Session>();
   session->job = std::move(job);
+  // A warm start: the replaced request's newest solution (running or ended), which plan() joins,
+  // re-validates on this request's map and emits as solution 0 when it is still drivable.
+  std::string warm_note;
+  if (PoolJob& j = session->job; j.warm_start && !j.replaces.empty()) {
+    if (auto previous = recent_.find(j.route.identity, j.replaces, j.request.problem.model)) {
+      j.request.problem.previous = std::move(*previous);
+    } else {
+      warm_note = "warm_start: no solution of request '" + j.replaces + "' of yours is kept; planned from scratch";
+    }
+  }
   const ReplyRoute& route = session->job.route;
   const std::string& id = route.request_id;
   const std::string& client = route.identity;   // owns the request id
@@ -156,6 +166,7 @@ bool SessionPool::submit(PoolJob job) {
       queue_.push_back(session);
     }
     // ACCEPTED goes out before a worker can publish EXECUTING.
+    if (!warm_note.empty()) accepted_note += (accepted_note.empty() ? "" : "; ") + warm_note;
     publish_status(*session, wire::ACCEPTED, accepted_note);
   }
   if (replaced) {
@@ -333,6 +344,7 @@ void SessionPool::run(const std::shared_ptr<Session>& session) {
     std::lock_guard lock(s.mutex);
     if (s.terminal) return;
     s.best_cost = event.cost;
+    recent_.remember(s.job.route.identity, s.job.route.request_id, s.job.request.problem.model, event);
     sink_.on_solution(s.job.route, s.published, map_version, event);
     ++s.published;
   };

@@ -20,6 +20,7 @@
 #include "bigha/core/planner.hpp"
 #include "bigha/wire/bigha.h"
 #include "reply_route.hpp"
+#include "recent_paths.hpp"
 #include "request_validation.hpp"
 
 namespace bigha::service {
@@ -58,6 +59,7 @@ using PlanFunction = std::function<PlanResult(const MapSnapshotPtr&, const PlanP
 struct PoolJob {
   ReplyRoute route;      // request id and requester; requests are keyed by (route.identity, route.request_id)
   std::string replaces;  // a request of the same identity
+  bool warm_start = false;  // with replaces: plan from the replaced request's newest solution (recent_paths.hpp)
   ValidatedRequest request;
   std::chrono::steady_clock::time_point received;
 };
@@ -152,6 +154,7 @@ class SessionPool {
   uint64_t requests_total_ = 0;
   uint64_t duplicates_ = 0;
   std::atomic<uint64_t> expansions_total_{0};
+  RecentPaths recent_;  // every request's newest solution, for warm starts (its own lock)
   bool stopping_ = false;
   std::vector<std::thread> workers_;
 };

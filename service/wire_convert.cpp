@@ -58,8 +58,7 @@ wire::PlanSolution to_wire_solution(const std::string& daemon, const ReplyRoute&
     case SolutionSource::kForwardGoal: s.source(wire::SOURCE_FORWARD); break;
     case SolutionSource::kBackwardGoal: s.source(wire::SOURCE_BACKWARD); break;
     case SolutionSource::kNearMeet: s.source(wire::SOURCE_NEAR_MEET); break;
-    // No wire value yet (the daemon takes no previous path): the nearest, a path driven from the start.
-    case SolutionSource::kPrevious: s.source(wire::SOURCE_FORWARD); break;
+    case SolutionSource::kPrevious: s.source(wire::SOURCE_PREVIOUS); break;
   }
   s.level_forward(e.level_forward);
   s.level_backward(e.level_backward);

@@ -30,6 +30,7 @@ std::string option_the_wire_cannot_carry(const PlanRequest& r) {
   if (o.join_work_share != d.join_work_share) return "join_work_share";
   if (o.join_work_base_expansions != d.join_work_base_expansions) return "join_work_base_expansions";
   if (o.max_vertices != 0) return "max_vertices (the daemon's memory budget sets it)";
+  if (r.problem.previous) return "problem.previous (a warm start travels as warm_start with replaces: the daemon keeps the path)";
   if (r.problem.vehicle) return "problem.vehicle (vehicle parameters do not travel: name one of the daemon's profiles in vehicle)";
   if (r.problem.start.size() > BIGHA_MAX_STATE_DIM || r.problem.goal.size() > BIGHA_MAX_STATE_DIM ||
       o.lcr.size() > BIGHA_MAX_STATE_DIM) {
@@ -47,6 +48,7 @@ wire::PlanRequest to_wire_request(const PlanRequest& r, const std::string& targe
   w.goal(r.problem.goal);
   w.tolerance(to_wire_tolerance(r.problem.tolerance));
   w.vehicle(r.vehicle);
+  w.warm_start(r.warm_start);
   if (r.vehicle.empty() || r.override_footprint) w.footprint(wire::to_wire(r.problem.footprint));  // else all zero: the profile's
   w.map_id(r.map_id);
   w.min_map_version(r.min_map_version);
@@ -127,6 +129,7 @@ Solution from_wire(const wire::PlanSolution& s) {
     case wire::SOURCE_FORWARD: out.source = SolutionSource::kForwardGoal; break;
     case wire::SOURCE_BACKWARD: out.source = SolutionSource::kBackwardGoal; break;
     case wire::SOURCE_NEAR_MEET: out.source = SolutionSource::kNearMeet; break;
+    case wire::SOURCE_PREVIOUS: out.source = SolutionSource::kPrevious; break;
   }
   out.level_forward = s.level_forward();
   out.level_backward = s.level_backward();

@@ -123,3 +123,47 @@ TEST_F(CancelReplace, ReplacingAnotherClientsRequestDoesNotStopIt) {
   other.cancel(theirs.request_id());
   EXPECT_EQ(theirs.wait().final_status.status, RequestStatus::kCanceled);
 }
+
+// Issue 24: a request that replaces one with warm_start begins from the replaced request's newest
+// solution, also after that request ended: solution 0 is that path (kPrevious) at its cost before
+// any expansion, and the plan never ends above it. Without warm_start, or replacing a request of
+// which nothing is kept, it plans from scratch.
+TEST_F(CancelReplace, AWarmStartReplacementBeginsFromTheReplacedRequestsPath) {
+  PlanRequest first = city_request();
+  first.options.planner = PlannerKind::kBidirectional;
+  first.options.schedule = Schedule::kLockstep;
+  first.options.max_expansions_per_direction = 20000;  // enough for a good path in a second
+  const PlanOutcome a = client_->plan(first).wait();
+  ASSERT_EQ(a.final_status.status, RequestStatus::kSucceeded) << a.final_status.message;
+  const std::optional<Solution> best = a.best();
+  ASSERT_TRUE(best.has_value());
+
+  PlanRequest warm = first;
+  warm.request_id.clear();
+  warm.replaces = a.final_status.request_id;
+  warm.warm_start = true;
+  const PlanOutcome b = client_->plan(warm).wait();
+  ASSERT_EQ(b.final_status.status, RequestStatus::kSucceeded) << b.final_status.message;
+  ASSERT_FALSE(b.solutions.empty());
+  EXPECT_EQ(b.solutions[0].source, SolutionSource::kPrevious);
+  EXPECT_NEAR(b.solutions[0].cost, best->cost, 1e-6 * best->cost);
+  EXPECT_EQ(b.solutions[0].expansions_forward + b.solutions[0].expansions_backward, 0u);
+  EXPECT_LE(b.final_status.best_cost, best->cost + 1e-9);
+  for (std::size_t i = 1; i < b.solutions.size(); ++i) EXPECT_NE(b.solutions[i].source, SolutionSource::kPrevious);
+
+  PlanRequest cold = first;
+  cold.request_id.clear();
+  cold.replaces = b.final_status.request_id;  // warm_start left false
+  const PlanOutcome c = client_->plan(cold).wait();
+  ASSERT_FALSE(c.solutions.empty());
+  EXPECT_NE(c.solutions[0].source, SolutionSource::kPrevious);
+
+  PlanRequest unknown = warm;
+  unknown.request_id.clear();
+  unknown.replaces = "never-sent";
+  const PlanOutcome d = client_->plan(unknown).wait();
+  ASSERT_FALSE(d.solutions.empty());
+  EXPECT_NE(d.solutions[0].source, SolutionSource::kPrevious);
+  std::printf("FIGURE warm start through the daemon: solution 0 cost %.3f (the replaced request's best %.3f), final %.3f\n",
+              b.solutions[0].cost, best->cost, b.final_status.best_cost);
+}

@@ -92,6 +92,7 @@ std::vector<uint8_t> RawRequest::encode() const {
   b.string(replaces);
   b.f64(0).f64(0).f64(0).f64(0);  // start_tolerance: the start itself
   b.string("");                   // vehicle: the model's defaults
+  b.u8(0);                        // warm_start: no
   return b.bytes();
 }
 

@@ -47,6 +47,7 @@ wire::PlanRequest request_sample() {
     r.footprint().polygon().push_back(v);
   }
   r.vehicle("long_wheelbase_car");
+  r.warm_start(true);
   return r;
 }
 

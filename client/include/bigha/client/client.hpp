@@ -94,6 +94,10 @@ struct PlanRequest {
   // replaces the profile's. Empty: the model's defaults and problem.footprint, as before.
   std::string vehicle;
   bool override_footprint = false;
+  // With `replaces`: the daemon starts from the replaced request's newest solution (it keeps each
+  // identity's last 2, also after they ended), re-validated on its current map: solution 0 is that
+  // path (SolutionSource::kPrevious) when it is still drivable. problem.previous does not travel.
+  bool warm_start = false;
 };
 
 struct Solution {

@@ -1,0 +1,66 @@
+// The kept solutions warm starts begin from (service/recent_paths.hpp): the newest per request,
+// the last two requests per identity, and the global bounds, oldest out first.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "recent_paths.hpp"
+
+namespace bigha::service {
+namespace {
+
+// Built in place: GCC 12 warns falsely (-Wstringop-overflow) on "guid:" + std::to_string(i) inlined.
+std::string id(const char* prefix, std::size_t i) {
+  std::string s(prefix);
+  s += std::to_string(i);
+  return s;
+}
+
+PlanSolutionEvent solution(std::size_t states, double x) {
+  PlanSolutionEvent e;
+  for (std::size_t i = 0; i < states; ++i) {
+    e.path.push_back({x + static_cast<double>(i), 0.0, 0.0});
+    e.times_s.push_back(0.1 * static_cast<double>(i));
+  }
+  return e;
+}
+
+TEST(RecentPaths, TheNewestSolutionOfARequestIsKeptForItsIdentityAndModel) {
+  RecentPaths r;
+  r.remember("guid:a", "r1", "kinematic_car", solution(3, 0));
+  r.remember("guid:a", "r1", "kinematic_car", solution(4, 10));  // replaces the earlier one
+  const auto p = r.find("guid:a", "r1", "kinematic_car");
+  ASSERT_TRUE(p.has_value());
+  EXPECT_EQ(p->states.size(), 4u);
+  EXPECT_EQ(p->states[0][0], 10.0);
+  EXPECT_EQ(p->times_s.size(), 4u);
+  EXPECT_FALSE(r.find("guid:b", "r1", "kinematic_car").has_value()) << "another identity's request of the same id";
+  EXPECT_FALSE(r.find("guid:a", "r1", "hovercraft").has_value()) << "another model";
+  EXPECT_EQ(r.paths(), 1u);
+  EXPECT_EQ(r.numbers(), 4u * 3u + 4u);
+}
+
+TEST(RecentPaths, EachIdentityKeepsItsLastTwoRequestsAndTheTotalsAreBounded) {
+  RecentPaths r;
+  for (int i = 0; i < 5; ++i) r.remember("guid:a", id("r", static_cast<std::size_t>(i)), "kinematic_car", solution(2, i));
+  r.remember("guid:b", "x", "kinematic_car", solution(2, 0));
+  EXPECT_FALSE(r.find("guid:a", "r2", "kinematic_car").has_value());
+  EXPECT_TRUE(r.find("guid:a", "r3", "kinematic_car").has_value());
+  EXPECT_TRUE(r.find("guid:a", "r4", "kinematic_car").has_value());
+  EXPECT_TRUE(r.find("guid:b", "x", "kinematic_car").has_value()) << "one identity's requests never push out another's";
+  EXPECT_EQ(r.paths(), 3u);
+  // Many identities: at most kMaxPaths paths, the oldest out first.
+  for (std::size_t i = 0; i < RecentPaths::kMaxPaths + 10; ++i) r.remember(id("guid:", i), "q", "point2d", solution(1, 0));
+  EXPECT_EQ(r.paths(), RecentPaths::kMaxPaths);
+  EXPECT_FALSE(r.find("guid:0", "q", "point2d").has_value());
+  EXPECT_TRUE(r.find(id("guid:", RecentPaths::kMaxPaths + 9), "q", "point2d").has_value());
+  // A path beyond the whole bound is not kept; the numbers never exceed it.
+  r.remember("guid:big", "huge", "kinematic_car", solution(RecentPaths::kMaxNumbers / 4 + 1, 0));
+  EXPECT_FALSE(r.find("guid:big", "huge", "kinematic_car").has_value());
+  r.remember("guid:big", "large", "kinematic_car", solution(RecentPaths::kMaxNumbers / 8, 0));
+  EXPECT_TRUE(r.find("guid:big", "large", "kinematic_car").has_value());
+  EXPECT_LE(r.numbers(), RecentPaths::kMaxNumbers);
+}
+
+}  // namespace
+}  // namespace bigha::service
