@@ -5,6 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "bigha/core/models/obstacle_bound.hpp"
 #include "bigha/core/models/registry.hpp"
 #include "bigha/core/search/bi_igha.hpp"
 #include "bigha/core/search/path_validator.hpp"
@@ -454,8 +455,12 @@ PlanResult plan(const MapSnapshotPtr& map, const PlanProblem& problem, const Pla
   if (!map) return invalid(err(E::kNoMap, "no map"));
   if (PlanError e = validate_without_model(*map, problem, options); !e.ok()) return invalid(std::move(e));
   try {
-    return with_model(map, problem, [&](const auto& model) {
+    return with_model(map, problem, [&](auto& model) {
       if (PlanError e = check_model_limits(model, problem); !e.ok()) return invalid(std::move(e));
+      if (options.heuristic == HeuristicKind::kObstacle) {  // each direction's own target area
+        attach_obstacle_heuristics(model, map, problem.footprint, options.planner != PlannerKind::kBackward,
+                                   options.planner != PlannerKind::kForward);
+      }
       // Without an LCR in the options, the built model's: derived from the vehicle's parameters.
       const auto model_lcr = model_default_lcr(model);
       const std::vector<double> lcr = options.lcr.empty() ? std::vector<double>(model_lcr.begin(), model_lcr.end()) : options.lcr;

@@ -13,6 +13,7 @@
 #include "bigha/core/map_snapshot.hpp"
 #include "bigha/core/models/goal_tolerance.hpp"
 #include "bigha/core/models/vehicle_params.hpp"
+#include "bigha/core/obstacle_heuristic.hpp"
 #include "bigha/core/search/join_types.hpp"
 #include "bigha/core/search/levels.hpp"
 #include "bigha/core/search/planned_path.hpp"
@@ -84,6 +85,11 @@ struct PlanOptions {
   bool validate_solutions = false;           // check every emitted path (PlanResult::validations), after the search
   int goal_samples = 0;                      // extra Backward roots sampled in the goal region
   uint64_t seed = 1;
+  // kModel: the model's own heuristic (the paper's). kObstacle: its max with the obstacle-aware bound
+  // (obstacle_heuristic.hpp), built for this plan per direction (a footprint whose origin is not inside
+  // it gets none). Admissible for executable paths; paper-mode bridges may cross obstacles, so with
+  // kPaper a bridge solution may cost less than the bound said.
+  HeuristicKind heuristic = HeuristicKind::kModel;
   bool record_tree = false;                  // keep vertices for rendering (PlanResult::tree)
   uint64_t record_tree_max_vertices = 0;     // with record_tree: at most this many, evenly spread; 0 = all
 };

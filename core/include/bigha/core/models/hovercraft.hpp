@@ -25,6 +25,8 @@
 //   distance to the rectangle / (max_speed + a dt/2)        (fastest drift of a step),
 //   velocity error beyond the band / (a + c max_speed)      (fastest change of velocity),
 //   heading error beyond the band / (max_yaw_rate + alpha dt/2).
+// With PlanOptions::heuristic = kObstacle also the obstacle-aware distance (obstacle_heuristic.hpp)
+// / (max_speed + a dt/2).
 //
 // Connection (connection.hpp): local steering by shooting (shooting.hpp), as for the kinodynamic
 // car: n steps of one duration h <= dt, thrust and torque constant over each of up to four blocks and
@@ -51,6 +53,7 @@
 #include "bigha/core/models/connection.hpp"
 #include "bigha/core/models/edge_collision.hpp"
 #include "bigha/core/models/model.hpp"
+#include "bigha/core/models/obstacle_bound.hpp"
 #include "bigha/core/models/planar_step.hpp"
 #include "bigha/core/models/start_memo.hpp"
 #include "bigha/core/models/target_region.hpp"
@@ -136,8 +139,15 @@ class Hovercraft {
     const double t_pos = box.distance_m(s[0], s[1]) * inv_drift_speed_;
     const double t_vel = time_for(std::hypot(s[3] - ref[3], s[4] - ref[4]) - regions_.speed_mps(dir), inv_accel_);
     const double t_turn = box.heading_excess_rad(s[2]) * inv_yaw_rate_;
-    return std::max({t_pos, t_vel, t_turn});
+    return std::max({t_pos, t_vel, t_turn, obstacle_(s[0], s[1], dir)});
   }
+
+  // The obstacle-aware heuristic (obstacle_bound.hpp): the region's rectangle; time per metre at the
+  // fastest drift of a step.
+  PoseBox target_area(Direction dir) const { return regions_.box(dir); }
+  double cost_per_m() const { return inv_drift_speed_; }
+  void set_obstacle_heuristic(Direction dir, ObstacleHeuristicPtr h) { obstacle_.set(dir, std::move(h), cost_per_m()); }
+  const ObstacleBound& obstacle_bound() const { return obstacle_; }
 
   bool in_target(const State& s, Direction dir) const {
     const PoseBox& box = regions_.box(dir);
@@ -291,6 +301,7 @@ class Hovercraft {
   double dt_[2] = {0, 0}, damp_[2] = {1, 1}, damp_w_[2] = {1, 1};  // signed step and damping factors per direction
   double inv_drift_speed_ = 0, inv_accel_ = 0, inv_yaw_rate_ = 0, inv_yaw_accel_ = 0;
   TargetRegions regions_;
+  ObstacleBound obstacle_;
 };
 
 static_assert(ConnectingModel<Hovercraft>);

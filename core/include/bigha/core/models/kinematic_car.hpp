@@ -27,6 +27,8 @@
 // Every term is a lower bound of the length of any path into the region, and cost >= length.
 // For the RS ball: h(s) = max(0, RS(s, goal) - threshold). The Backward heuristic is the same with the
 // start region and its own D.
+// With PlanOptions::heuristic = kObstacle, h is the max of that and the obstacle-aware bound on the
+// length through the free space eroded by the footprint's inscribed radius (obstacle_heuristic.hpp).
 //
 // Connection (connection.hpp): the shortest collision-free Reeds-Shepp path: the candidate words are
 // tried in order of their cost (length, reverse segments times reverse_penalty) until one is free.
@@ -50,6 +52,7 @@
 #include "bigha/core/models/connection.hpp"
 #include "bigha/core/models/edge_collision.hpp"
 #include "bigha/core/models/model.hpp"
+#include "bigha/core/models/obstacle_bound.hpp"
 #include "bigha/core/models/planar_step.hpp"
 #include "bigha/core/models/reeds_shepp.hpp"
 #include "bigha/core/models/start_memo.hpp"
@@ -125,7 +128,20 @@ class KinematicCar {
     drive(s, std::cos(s[2]), std::sin(s[2]), arcs_[control], dir, keep, end);
   }
 
-  double heuristic(const State& s, Direction dir) const {
+  double heuristic(const State& s, Direction dir) const { return std::max(own_heuristic(s, dir), obstacle_(s[0], s[1], dir)); }
+
+  // The obstacle-aware heuristic (obstacle_bound.hpp): the region's rectangle (the RS ball: the
+  // square of its threshold, as RS >= the straight distance); cost is at least the length.
+  PoseBox target_area(Direction dir) const {
+    if (rs_ball(dir)) return PoseBox(goal_[0], goal_[1], 0.0, region_bound_m_, region_bound_m_, kPi);
+    return regions_.box(dir);
+  }
+  double cost_per_m() const { return 1.0; }
+  void set_obstacle_heuristic(Direction dir, ObstacleHeuristicPtr h) { obstacle_.set(dir, std::move(h), cost_per_m()); }
+  const ObstacleBound& obstacle_bound() const { return obstacle_; }
+
+  // The model's own heuristic (PlanOptions::heuristic = kModel): the header's h(s).
+  double own_heuristic(const State& s, Direction dir) const {
     const PoseBox& box = regions_.box(dir);
     const double bound = region_bound(dir);
     const double base = heuristic_base(box, s, dir);
@@ -327,6 +343,7 @@ class KinematicCar {
   double forward_speed_ = 0, reverse_speed_ = 0;   // fastest |v| of each sign, m/s (0: none)
   double connect_radius_m_ = 0;                    // turning radius of connections; 0: no connections
   TargetRegions regions_;
+  ObstacleBound obstacle_;
 };
 
 static_assert(ConnectingModel<KinematicCar>);

@@ -36,6 +36,8 @@
 // itself). Heuristic (time, admissible, consistent): the largest of
 //   distance to the region's rectangle / max_speed,  speed error beyond the band / max |accel|,
 //   heading error beyond the band / (max_speed * max curvature)   (the largest yaw rate).
+// With PlanOptions::heuristic = kObstacle also the obstacle-aware distance (obstacle_heuristic.hpp)
+// / max_speed.
 //
 // Connection (connection.hpp): local steering by shooting (shooting.hpp). The motion is n steps of
 // one duration h <= dt, with curvature and acceleration constant over each of up to four blocks of
@@ -63,6 +65,7 @@
 #include "bigha/core/models/connection.hpp"
 #include "bigha/core/models/edge_collision.hpp"
 #include "bigha/core/models/model.hpp"
+#include "bigha/core/models/obstacle_bound.hpp"
 #include "bigha/core/models/planar_step.hpp"
 #include "bigha/core/models/start_memo.hpp"
 #include "bigha/core/models/target_region.hpp"
@@ -164,8 +167,15 @@ class KinodynamicCar {
     const double t_pos = box.distance_m(s[0], s[1]) * inv_max_speed_;
     const double t_speed = time_for(std::abs(s[3] - v_ref) - regions_.speed_mps(dir), inv_max_accel_);
     const double t_turn = time_for(box.heading_excess_rad(s[2]), inv_max_yaw_rate_);
-    return std::max({t_pos, t_speed, t_turn});
+    return std::max({t_pos, t_speed, t_turn, obstacle_(s[0], s[1], dir)});
   }
+
+  // The obstacle-aware heuristic (obstacle_bound.hpp): the region's rectangle; time per metre at
+  // the top speed (|v| < max_speed_mps at every state).
+  PoseBox target_area(Direction dir) const { return regions_.box(dir); }
+  double cost_per_m() const { return inv_max_speed_; }
+  void set_obstacle_heuristic(Direction dir, ObstacleHeuristicPtr h) { obstacle_.set(dir, std::move(h), cost_per_m()); }
+  const ObstacleBound& obstacle_bound() const { return obstacle_; }
 
   bool in_target(const State& s, Direction dir) const {
     const PoseBox& box = regions_.box(dir);
@@ -438,6 +448,7 @@ class KinodynamicCar {
   double half_length_ = 0, half_width_ = 0;  // of the footprint, metres
   double interior_lo_ = 0, interior_hi_x_ = -1, interior_hi_y_ = -1;  // grid coordinates (vertical_load)
   TargetRegions regions_;
+  ObstacleBound obstacle_;
 };
 
 static_assert(ConnectingModel<KinodynamicCar>);

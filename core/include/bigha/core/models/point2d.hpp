@@ -16,7 +16,8 @@
 // Goal region: the disc of radius tolerance.along_track_m around the goal; Backward target: the disc
 // of radius start_tolerance.along_track_m around the start (0 by default: the start itself).
 // Heuristic: the larger of the Euclidean and the octile distance to the disc, both lower bounds of
-// any lattice path's length.
+// any lattice path's length (and, with PlanOptions::heuristic = kObstacle, the obstacle-aware bound
+// through the free cells, obstacle_heuristic.hpp).
 //
 // Connections (connection.hpp): the straight segment, split into pieces of at most step_m, free by
 // the same exact segment test as the moves; cost its length. The point has no dynamics: time stamps
@@ -38,6 +39,7 @@
 #include "bigha/core/models/connection.hpp"
 #include "bigha/core/models/goal_tolerance.hpp"
 #include "bigha/core/models/model.hpp"
+#include "bigha/core/models/obstacle_bound.hpp"
 
 namespace bigha {
 
@@ -100,8 +102,18 @@ class Point2D {
     // R * max over unit vectors of the octile norm = R * sqrt(4 - 2 sqrt 2).
     constexpr double kOctileOfUnit = 1.0823922002923940;
     const double octile = std::max(ax, ay) + (std::numbers::sqrt2 - 1.0) * std::min(ax, ay) - kOctileOfUnit * radius;
-    return std::max({euclid, octile, 0.0});
+    return std::max({euclid, octile, 0.0, obstacle_(s[0], s[1], dir)});
   }
+
+  // The obstacle-aware heuristic (obstacle_bound.hpp): the disc's bounding square, 1 per metre.
+  PoseBox target_area(Direction dir) const {
+    const State& c = dir == Direction::kForward ? goal_ : start_;
+    const double radius = dir == Direction::kForward ? radius_m_ : start_radius_m_;
+    return PoseBox(c[0], c[1], 0.0, radius, radius, kPi);
+  }
+  double cost_per_m() const { return 1.0; }
+  void set_obstacle_heuristic(Direction dir, ObstacleHeuristicPtr h) { obstacle_.set(dir, std::move(h), cost_per_m()); }
+  const ObstacleBound& obstacle_bound() const { return obstacle_; }
 
   bool in_target(const State& s, Direction dir) const {
     const State& c = dir == Direction::kForward ? goal_ : start_;
@@ -158,6 +170,7 @@ class Point2D {
   double radius_m_, start_radius_m_;
   Point2DParams params_;
   double dx_[8], dy_[8], cost_[8];
+  ObstacleBound obstacle_;
 
   // The one move of an edge (propagate, edge_samples): control's step, against it Backward.
   State move(const State& s, int control, Direction dir) const {
