@@ -36,6 +36,8 @@ const char* const kPlanFooter =
     "0,0,0,0: the start itself); every path still begins at the exact start. --near-meet exact (default):\n"
     "the two searches join through an exact motion of the model, so every path is drivable; paper: the\n"
     "paper's straight bridges within the LCR (for reproduction; such solutions say \"executable\": false).\n"
+    "--heuristic obstacle: the model's heuristic or the shortest distance around the obstacles (through the\n"
+    "free space shrunk by the footprint's inscribed radius), whichever is larger; built per plan.\n"
     "--path-out FILE writes the best path as JSON: model, cost, cost_unit, executable and its states with\n"
     "the model's own keys (t, x, y[, theta][, v][, vx, vy, omega]; s, m, rad, m/s, rad/s). --json prints\n"
     "one event per line (docs/EVENTS.md, docs/events.schema.json), errors included; --json-path adds the\n"
@@ -81,6 +83,8 @@ void add_plan_options(CLI::App& cmd, PlanArgs& a) {
   cmd.add_option("--schedule", a.text.schedule, "how the two searches share time")->check(cs::one_of({"lockstep", "threads"}));
   cmd.add_option("--near-meet", a.text.near_meet, "how the searches join")->check(cs::one_of({"exact", "paper"}));
   cmd.add_option("--variant", a.text.variant, "search variant")->check(cs::one_of({"igha", "hastar", "hastar-m"}));
+  cmd.add_option("--heuristic", a.text.heuristic, "model (default): the model's own; obstacle: also the distance around obstacles")
+      ->check(cs::one_of({"model", "obstacle"}));
   cmd.add_option("--fixed-level", a.options.fixed_level, "level of --variant hastar")->check(cs::count("levels"))
       ->capture_default_str();
   cmd.add_option("--levels", a.options.num_levels, "resolution levels")->check(cs::count("levels"))->capture_default_str();
@@ -165,6 +169,9 @@ void finish_plan_args(PlanArgs& a) {
   if (!t.schedule.empty()) a.options.schedule = *parse_schedule(t.schedule);
   if (!t.near_meet.empty()) a.options.near_meet = *parse_near_meet_mode(t.near_meet);
   if (!t.variant.empty()) a.options.variant = *parse_search_variant(t.variant);
+  if (!t.heuristic.empty()) a.options.heuristic = *parse_heuristic_kind(t.heuristic);
+  if (a.daemon && a.options.heuristic != HeuristicKind::kModel)
+    throw UsageError("--heuristic obstacle: applies offline only (the daemon's requests do not carry it yet)");
   if (!t.lcr.empty()) a.options.lcr = cli_support::numbers(t.lcr);
   if (!t.hysteresis.empty() && t.hysteresis != "inf" && t.hysteresis != "infinity") {
     const unsigned long long pops = std::stoull(t.hysteresis);

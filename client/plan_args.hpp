@@ -35,7 +35,7 @@ struct PlanArgs {
   double timeout_s = 10.0;        // --timeout S: how long to wait for the daemon
   std::string security_dir;       // --security DIR: secure mode (DDS Security) with this participant's files
   PlanProblem problem;            // --model, --start, --goal, --tolerance, --start-tolerance
-  PlanOptions options;            // --planner, --schedule, --near-meet, --max-expansions, --deadline-ms, --lcr, ...
+  PlanOptions options;            // --planner, --schedule, --near-meet, --heuristic, --max-expansions, --deadline-ms, --lcr, ...
   std::string png_path;           // --png FILE
   std::string path_out;           // --path-out FILE: the best path as JSON (path_json.hpp)
   bool json = false;              // --json: one JSON event per line (docs/EVENTS.md)
@@ -49,7 +49,7 @@ struct PlanArgs {
   // The option texts before conversion (lists, words); finish_plan_args() turns them into the above.
   struct Text {
     std::string model, start, goal, tolerance, start_tolerance, footprint, planner, schedule, near_meet,
-        variant, lcr, hysteresis, vehicle, vehicle_name;
+        variant, heuristic, lcr, hysteresis, vehicle, vehicle_name;
   } text;
 };
 

@@ -52,6 +52,11 @@ for e in sol:
 PY
 then pass=$((pass + 1)); else echo "FAIL: --json output"; cat "$TMP/json"; failures=$((failures + 1)); fi
 
+# --heuristic obstacle plans the same problem (the obstacle-aware bound is admissible: a solution).
+if "$BIGHA" plan --map "$DATA/maps/street/Berlin_0_1024.map" --start 94.5,82.9,-2.828 --goal 38.7,20.8,-0.632 \
+     --max-expansions 4000 --heuristic obstacle >"$TMP/out" 2>&1 && grep -q '^solution 1:' "$TMP/out"; then
+  pass=$((pass + 1)); else echo "FAIL: --heuristic obstacle plan"; cat "$TMP/out"; failures=$((failures + 1)); fi
+
 # A map.yaml in block style (ROS map_server semantics): 80 x 60 px at 0.1 m, origin (-2, -1); an
 # obstacle in the image's top-left corner (x -2..1, y 3..5) and a band of unknown grey (205) over
 # x 4..5. A start in the obstacle is refused, one below it plans; the unknown band is an obstacle
@@ -119,6 +124,8 @@ expect 2 "required with --map" -- "$BIGHA" plan --map "$DATA/maps/street/Berlin_
 expect 2 "--max-expansions: '-5'" -- "$BIGHA" plan --max-expansions -5
 expect 2 "--security: applies only with --daemon" -- "$BIGHA" plan --security "$TMP"
 expect 2 "--near-meet: 'bridges' is not one of exact\|paper" -- "$BIGHA" plan --near-meet bridges
+expect 2 "--heuristic: 'euclid' is not one of model\|obstacle" -- "$BIGHA" plan --heuristic euclid
+expect 2 "--heuristic obstacle: applies offline only" -- "$BIGHA" plan --heuristic obstacle --daemon
 expect 2 "--start-tolerance: values must be >= 0" -- "$BIGHA" plan --start-tolerance 1,1,-0.1
 expect 2 "--start-tolerance: takes 3 to 4" -- "$BIGHA" plan --start-tolerance 1,1
 # Every error names the unit or the valid words.
