@@ -38,6 +38,7 @@ JsonObject header(const LoadedStudy& study, const SystemData& system, const Prob
       .add("lcr", scaled_lcr(*system.spec, planner))
       .add("fixed_level", planner.fixed_level())
       .add("near_meet", near_meet_label(planner))
+      .add("heuristic", planner.heuristic().empty() ? std::string("model") : planner.heuristic())
       .add("budget_per_direction", study.study.max_expansions_per_direction())
       .add("edge_cost", system.spec->edge_cost());
   return j;
@@ -52,6 +53,7 @@ std::string igha(const LoadedStudy& study, const SystemData& system, const Probl
   o.hysteresis = planner.hysteresis();
   o.near_meet = parse_near_meet_mode(planner.near_meet()).value_or(NearMeetMode::kExact);
   o.validate_solutions = true;  // after the search: not in wall_ms
+  o.heuristic = parse_heuristic_kind(planner.heuristic()).value_or(HeuristicKind::kModel);
   if (study.study.num_levels() > 0) o.num_levels = study.study.num_levels();
   switch (planner.kind()) {
     case IGHA_FORWARD: o.planner = bigha::PlannerKind::kForward; break;

@@ -4,7 +4,8 @@
 // Fields (units in the names): study, system, model, map, problem, planner, kind, hysteresis
 // (-1 = infinity), lcr_scale, lcr, fixed_level, budget_per_direction, edge_cost, status, solved,
 // first_cost, best_cost, exp_f, exp_b (expansions per direction; for SST, propagations in exp_f),
-// vertices, wall_ms, levels_f / levels_b (expansions per level), near_meet (exact | paper),
+// vertices, wall_ms, levels_f / levels_b (expansions per level), near_meet (exact | paper), heuristic
+// (model | obstacle),
 // valid_solutions / invalid_solutions (emitted paths passing or failing validate_solution; paper
 // mode: all but its bridges; `check` refuses a results file with a failing one), first_invalid ("solution
 // K: " and the validator's message for the first failing path, K counting from 0; empty when none),

@@ -84,6 +84,9 @@ LoadedStudy load_study(const std::string& path) {
           "planner '" + p.name() + "': 'near_meet' must be \"exact\" or \"paper\"");
     check(p.near_meet().empty() || uses_near_meet(p.kind()), path,
           "planner '" + p.name() + "': 'near_meet' applies only to BI_IGHA and IGHA_BACKWARD (its joins to the start)");
+    check(p.heuristic().empty() || parse_heuristic_kind(p.heuristic()).has_value(), path,
+          "planner '" + p.name() + "': 'heuristic' must be \"model\" or \"obstacle\"");
+    check(p.heuristic().empty() || p.kind() != SST, path, "planner '" + p.name() + "': 'heuristic' applies only to the IGHA* variants");
     if (p.kind() == SST) check(p.time_limit_s() > 0, path, "planner '" + p.name() + "': SST needs 'time_limit_s' > 0");
   }
   return out;
