@@ -55,6 +55,13 @@ add_test(NAME experiments_rejects_mode_on_forward
 set_tests_properties(experiments_rejects_mode_on_forward PROPERTIES LABELS experiments TIMEOUT 10
                      PASS_REGULAR_EXPRESSION "forward_Hinf': 'near_meet' applies only to BI_IGHA and IGHA_BACKWARD")
 
+# A planner's heuristic is "model" or "obstacle"; anything else is refused before running.
+add_test(NAME experiments_rejects_bad_heuristic
+         COMMAND bigha-experiments check --study ${CMAKE_CURRENT_SOURCE_DIR}/testdata/bad_heuristic.pbtxt
+                 --results /dev/null)
+set_tests_properties(experiments_rejects_bad_heuristic PROPERTIES LABELS experiments TIMEOUT 10
+                     PASS_REGULAR_EXPRESSION "forward_Hinf': 'heuristic' must be \"model\" or \"obstacle\"")
+
 # Every state a paper-mode bridge puts on a path is valid (testdata/paper_bridge_r3.pbtxt says which
 # problem once failed): run problems 0-5, then check refuses any invalid solution.
 add_test(NAME experiments_paper_bridge_states_valid
