@@ -3,8 +3,11 @@
 // of them with `warm_start` (bigha.idl PlanRequest) starts from the path the vehicle is driving
 // (PlanProblem::previous: the planner joins, re-validates and emits it as solution 0). A vehicle
 // replanning at 25 Hz replaces a request that has usually ended already, so a path outlives its
-// request here, within bounds: the last kPerIdentity requests of each identity, kMaxPaths paths and
-// kMaxNumbers numbers (states' values and time stamps) in all; the oldest go first. Thread-safe.
+// request here, within bounds: the last kPerIdentity requests of each identity; per account (a
+// process in plain mode, a subject in secure mode: opening more participants buys no more)
+// kPerAccount paths and kMaxNumbersPerAccount numbers; kMaxPaths paths and kMaxNumbers numbers
+// (states' values and time stamps) in all. The oldest go first: an account's own beyond its share,
+// anyone's beyond the totals (which only more than 16 accounts can reach). Thread-safe.
 #include <cstdint>
 #include <list>
 #include <map>
@@ -20,14 +23,16 @@ namespace bigha::service {
 class RecentPaths {
  public:
   static constexpr std::size_t kPerIdentity = 2;
+  static constexpr std::size_t kPerAccount = 64;
   static constexpr std::size_t kMaxPaths = 1024;
   static constexpr std::size_t kMaxNumbers = std::size_t{4} << 20;  // 32 MiB of doubles at most
+  static constexpr std::size_t kMaxNumbersPerAccount = kMaxNumbers / 16;
   static constexpr uint64_t kMaxBytes = kMaxNumbers * sizeof(double) + kMaxPaths * 256;  // with the bookkeeping
 
   // The request's newest solution, in place of its earlier one. A path longer than the whole bound
   // is not kept.
-  void remember(const std::string& identity, const std::string& request_id, const std::string& model,
-                const PlanSolutionEvent& solution);
+  void remember(const std::string& identity, const std::string& account, const std::string& request_id,
+                const std::string& model, const PlanSolutionEvent& solution);
   // The newest solution of that request of that identity, if it is still kept and of `model`.
   std::optional<PreviousPath> find(const std::string& identity, const std::string& request_id,
                                    const std::string& model) const;
@@ -36,7 +41,7 @@ class RecentPaths {
 
  private:
   struct Entry {
-    std::string identity, request_id, model;
+    std::string identity, account, request_id, model;
     PreviousPath path;
     std::size_t numbers = 0;
   };
@@ -46,7 +51,13 @@ class RecentPaths {
   mutable std::mutex mutex_;
   std::list<Entry> order_;  // oldest first
   std::map<Key, std::list<Entry>::iterator> by_key_;
+  // Drops the oldest entry of `owner` (matched by `field`), if any; false when it holds none.
+  bool drop_oldest_locked(std::string Entry::*field, const std::string& owner);
+  struct Share {
+    std::size_t paths = 0, numbers = 0;
+  };
   std::map<std::string, std::size_t> per_identity_;
+  std::map<std::string, Share> per_account_;
   std::size_t numbers_ = 0;
 };
 

@@ -344,7 +344,7 @@ void SessionPool::run(const std::shared_ptr<Session>& session) {
     std::lock_guard lock(s.mutex);
     if (s.terminal) return;
     s.best_cost = event.cost;
-    recent_.remember(s.job.route.identity, s.job.route.request_id, s.job.request.problem.model, event);
+    recent_.remember(s.job.route.identity, s.job.route.account, s.job.route.request_id, s.job.request.problem.model, event);
     sink_.on_solution(s.job.route, s.published, map_version, event);
     ++s.published;
   };

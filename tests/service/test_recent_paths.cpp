@@ -1,5 +1,5 @@
 // The kept solutions warm starts begin from (service/recent_paths.hpp): the newest per request,
-// the last two requests per identity, and the global bounds, oldest out first.
+// the last two requests per identity, a share per process, and the global bounds, oldest out first.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -27,8 +27,8 @@ PlanSolutionEvent solution(std::size_t states, double x) {
 
 TEST(RecentPaths, TheNewestSolutionOfARequestIsKeptForItsIdentityAndModel) {
   RecentPaths r;
-  r.remember("guid:a", "r1", "kinematic_car", solution(3, 0));
-  r.remember("guid:a", "r1", "kinematic_car", solution(4, 10));  // replaces the earlier one
+  r.remember("guid:a", "proc:a", "r1", "kinematic_car", solution(3, 0));
+  r.remember("guid:a", "proc:a", "r1", "kinematic_car", solution(4, 10));  // replaces the earlier one
   const auto p = r.find("guid:a", "r1", "kinematic_car");
   ASSERT_TRUE(p.has_value());
   EXPECT_EQ(p->states.size(), 4u);
@@ -42,24 +42,40 @@ TEST(RecentPaths, TheNewestSolutionOfARequestIsKeptForItsIdentityAndModel) {
 
 TEST(RecentPaths, EachIdentityKeepsItsLastTwoRequestsAndTheTotalsAreBounded) {
   RecentPaths r;
-  for (int i = 0; i < 5; ++i) r.remember("guid:a", id("r", static_cast<std::size_t>(i)), "kinematic_car", solution(2, i));
-  r.remember("guid:b", "x", "kinematic_car", solution(2, 0));
+  for (int i = 0; i < 5; ++i) r.remember("guid:a", "proc:a", id("r", static_cast<std::size_t>(i)), "kinematic_car", solution(2, i));
+  r.remember("guid:b", "proc:b", "x", "kinematic_car", solution(2, 0));
   EXPECT_FALSE(r.find("guid:a", "r2", "kinematic_car").has_value());
   EXPECT_TRUE(r.find("guid:a", "r3", "kinematic_car").has_value());
   EXPECT_TRUE(r.find("guid:a", "r4", "kinematic_car").has_value());
   EXPECT_TRUE(r.find("guid:b", "x", "kinematic_car").has_value()) << "one identity's requests never push out another's";
   EXPECT_EQ(r.paths(), 3u);
   // Many identities: at most kMaxPaths paths, the oldest out first.
-  for (std::size_t i = 0; i < RecentPaths::kMaxPaths + 10; ++i) r.remember(id("guid:", i), "q", "point2d", solution(1, 0));
+  for (std::size_t i = 0; i < RecentPaths::kMaxPaths + 10; ++i) r.remember(id("guid:", i), id("proc:", i), "q", "point2d", solution(1, 0));
   EXPECT_EQ(r.paths(), RecentPaths::kMaxPaths);
   EXPECT_FALSE(r.find("guid:0", "q", "point2d").has_value());
   EXPECT_TRUE(r.find(id("guid:", RecentPaths::kMaxPaths + 9), "q", "point2d").has_value());
-  // A path beyond the whole bound is not kept; the numbers never exceed it.
-  r.remember("guid:big", "huge", "kinematic_car", solution(RecentPaths::kMaxNumbers / 4 + 1, 0));
+  // A path beyond an account's share is not kept; the numbers never exceed the bounds.
+  r.remember("guid:big", "proc:big", "huge", "kinematic_car", solution(RecentPaths::kMaxNumbersPerAccount / 4 + 1, 0));
   EXPECT_FALSE(r.find("guid:big", "huge", "kinematic_car").has_value());
-  r.remember("guid:big", "large", "kinematic_car", solution(RecentPaths::kMaxNumbers / 8, 0));
+  r.remember("guid:big", "proc:big", "large", "kinematic_car", solution(RecentPaths::kMaxNumbersPerAccount / 8, 0));
   EXPECT_TRUE(r.find("guid:big", "large", "kinematic_car").has_value());
   EXPECT_LE(r.numbers(), RecentPaths::kMaxNumbers);
+}
+
+// A process opening many participants keeps at most its share: it cannot push out another
+// process's kept paths, however many identities it uses.
+TEST(RecentPaths, ManyParticipantsOfOneProcessKeepOnlyItsShare) {
+  RecentPaths r;
+  r.remember("guid:victim", "proc:victim", "mine", "kinematic_car", solution(3, 0));
+  for (std::size_t i = 0; i < 3 * RecentPaths::kMaxPaths; ++i) r.remember(id("guid:f", i), "proc:flood", "q", "kinematic_car", solution(3, 0));
+  EXPECT_EQ(r.paths(), RecentPaths::kPerAccount + 1);
+  EXPECT_TRUE(r.find("guid:victim", "mine", "kinematic_car").has_value());
+  EXPECT_TRUE(r.find(id("guid:f", 3 * RecentPaths::kMaxPaths - 1), "q", "kinematic_car").has_value()) << "the newest kept";
+  EXPECT_FALSE(r.find("guid:f0", "q", "kinematic_car").has_value()) << "the oldest gone";
+  // Its numbers are bounded per process too.
+  r.remember("guid:big", "proc:flood", "huge", "kinematic_car", solution(RecentPaths::kMaxNumbersPerAccount / 4, 0));
+  EXPECT_TRUE(r.find("guid:big", "huge", "kinematic_car").has_value());
+  EXPECT_TRUE(r.find("guid:victim", "mine", "kinematic_car").has_value());
 }
 
 }  // namespace
