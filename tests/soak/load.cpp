@@ -78,6 +78,7 @@ void client_loop(Shared& sh, int index) {
   ClientOptions o;
   o.domain_id = sh.domain;
   o.client_id = "soak-c" + std::to_string(index);
+  o.lease_s = kSoakLeaseS;
   o.discovery_timeout_s = 20;
   o.answer_timeout_s = 10;
   Client client(o);
@@ -164,6 +165,7 @@ void publisher_loop(Shared& sh, VersionStore& versions, std::atomic<bool>& stop,
   ClientOptions o;
   o.domain_id = sh.domain;
   o.client_id = "soak-map-publisher";
+  o.lease_s = kSoakLeaseS;
   o.discovery_timeout_s = 20;  // as the clients: its first map waits for the daemon (sanitized: slow to start)
   Client publisher(o);
   int pos = 0;

@@ -10,6 +10,7 @@
 #include "bigha/client/client.hpp"
 #include "bigha/wire/endpoints.hpp"
 #include "bigha/wire/topics.hpp"
+#include "soak_options.hpp"
 #include "../../client/src/wire_messages.hpp"
 
 namespace bigha::soak {
@@ -39,6 +40,7 @@ Monitor::Monitor(int domain, Tracker& tracker, PathChecker& checker) : tracker_(
   wire::ParticipantConfig pc;
   pc.domain_id = domain;
   pc.name = "bigha-soak/monitor";
+  pc.lease_s = kSoakLeaseS;
   participant_ = wire::create_participant(pc);
   const wire::WireTopics topics = wire::make_wire_topics(participant_.get(), std::make_shared<wire::RefusalLog>());
   dds::Subscriber* subscriber =

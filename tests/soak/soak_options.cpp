@@ -24,7 +24,7 @@ std::string daemon_config(const Options& o) {
        "max_requests_per_s_per_client: 1000 max_request_burst_per_client: 1000 max_queued_per_client: "
     << o.slots + o.queue_bound << " max_running_per_client: " << o.slots << " }\n"
     << "vehicles { builtin: \"long_wheelbase_car\" } vehicles { builtin: \"hovercraft\" }\n"
-    << "status_period_s: 0.5 log_level: \"info\"\n";
+    << "status_period_s: 0.5 log_level: \"info\" participant_lease_s: " << kSoakLeaseS << "\n";
   return c.str();
 }
 

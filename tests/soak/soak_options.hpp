@@ -17,6 +17,17 @@ namespace bigha::soak {
 
 using Clock = std::chrono::steady_clock;
 
+// The DDS participant lease of every participant of the soak (its clients, map publisher and monitor)
+// and of its daemon, seconds. Fast DDS 2.9.1 has a race (upstream, still in its master): when a peer
+// leaves gracefully, the observer clears the peer's proxy while the proxy's lease timer may already be
+// waiting on the discovery mutex; that timer then hits `assert(GUID_t::unknown() != ...m_guid)` in
+// PDP::check_remote_participant_liveliness, and Debian's build keeps its asserts, so the observer
+// aborts. A lease timer runs about once per lease, so the chance per departure is the removal's length
+// over the lease: under TSan, at the soak's teardown, it happened once in about 30 runs with the 2 s
+// client lease. The soak checks lifecycles, not crash detection (integration.fault_client_kill does),
+// so its participants announce a lease far longer than the run's teardown. WIRE.md has the details.
+constexpr double kSoakLeaseS = 60.0;
+
 struct Options {
   double duration_s = 30;
   int clients = 8;
