@@ -38,7 +38,8 @@ const char* const kPlanFooter =
     "the two searches join through an exact motion of the model, so every path is drivable; paper: the\n"
     "paper's straight bridges within the LCR (for reproduction; such solutions say \"executable\": false).\n"
     "--heuristic obstacle: the model's heuristic or the shortest distance around the obstacles (through the\n"
-    "free space shrunk by the footprint's inscribed radius), whichever is larger; built per plan.\n"
+    "free space shrunk by the footprint's inscribed radius), whichever is larger; offline built per plan,\n"
+    "with --daemon kept by the daemon across requests to the same goal on the same map version.\n"
     "--path-out FILE writes the best path as JSON: model, cost, cost_unit, executable and its states with\n"
     "the model's own keys (t, x, y[, theta][, v][, vx, vy, omega]; s, m, rad, m/s, rad/s). --json prints\n"
     "one event per line (docs/EVENTS.md, docs/events.schema.json), errors included; --json-path adds the\n"
@@ -179,8 +180,6 @@ void finish_plan_args(PlanArgs& a) {
   if (!t.near_meet.empty()) a.options.near_meet = *parse_near_meet_mode(t.near_meet);
   if (!t.variant.empty()) a.options.variant = *parse_search_variant(t.variant);
   if (!t.heuristic.empty()) a.options.heuristic = *parse_heuristic_kind(t.heuristic);
-  if (a.daemon && a.options.heuristic != HeuristicKind::kModel)
-    throw UsageError("--heuristic obstacle: applies offline only (the daemon's requests do not carry it yet)");
   if (!t.lcr.empty()) a.options.lcr = cli_support::numbers(t.lcr);
   if (!t.hysteresis.empty() && t.hysteresis != "inf" && t.hysteresis != "infinity") {
     const unsigned long long pops = std::stoull(t.hysteresis);

@@ -37,7 +37,7 @@ const WireSchema& plan_request_options() {
   static const WireSchema s{"PlanRequestOptions",
                             {u32("planner"), u32("schedule"), u32("variant"), u32("fixed_level"), u32("levels"),
                              u32("hysteresis"), doubles("lcr", BIGHA_MAX_STATE_DIM), u32("near_meet"), u32("goal_samples"),
-                             u64("seed"), u32("debug_tree_max_vertices")}};
+                             u64("seed"), u32("debug_tree_max_vertices"), u32("heuristic")}};
   return s;
 }
 const WireSchema& path_piece() {

@@ -61,6 +61,8 @@ struct Daemon::Impl : SessionSink, ReplyWriters {
   std::shared_ptr<wire::RefusalLog> wire_refusals = std::make_shared<wire::RefusalLog>();  // samples beyond a bound
   wire::RefusalLog refusals;  // requests, cancels and claims refused for who sent them
   MapStore maps;
+  // Obstacle-aware heuristics kept across requests (limits.obstacle_heuristic_cache_mb), at most 64.
+  const std::shared_ptr<ObstacleHeuristicCache> obstacle_heuristics;
   const VehicleProfiles vehicles;  // read-only after start: every thread looks them up without a lock
   PoolMembership membership;
   ClientRateLimiter rate_limiter;
@@ -88,6 +90,7 @@ struct Daemon::Impl : SessionSink, ReplyWriters {
         secure(!options.security_dir.empty()),
         memory(plan_memory(options.config, secure)),
         maps(map_limits(options.config, memory)),
+        obstacle_heuristics(std::make_shared<ObstacleHeuristicCache>(memory.obstacle_cache_bytes, 64)),
         vehicles(options.config, options.config_dir, options.config_source),
         membership(options.config.name(), options.config.status_period_s()),
         rate_limiter(options.config.limits().max_requests_per_s_per_client(),
@@ -118,7 +121,11 @@ struct Daemon::Impl : SessionSink, ReplyWriters {
       const MapSnapshotPtr current = maps.get(map_id);
       return current ? current->version : 0;
     });
-    maps.set_on_installed([this](const MapInfo&) { request_status_now(); });
+    maps.set_on_installed([this](const MapInfo& m) {
+      const MapSnapshotPtr current = maps.get(m.id);  // bounds on older versions are of no more use
+      obstacle_heuristics->keep_only_snapshot(m.id, current.get());
+      request_status_now();
+    });
     maps.set_on_rejected([this](const MapRejection&) { request_status_now(); });
     endpoints = std::make_unique<DaemonEndpoints>(endpoints_config(), callbacks(), peers, wire_refusals);
     live = endpoints.get();
@@ -211,6 +218,7 @@ struct Daemon::Impl : SessionSink, ReplyWriters {
     job.warm_start = r.warm_start();
     job.request = std::move(std::get<ValidatedRequest>(checked));
     job.request.options.max_vertices = vertex_cap(memory, job.request.problem.model);
+    if (job.request.options.heuristic == HeuristicKind::kObstacle) job.request.options.obstacle_heuristic_cache = obstacle_heuristics;
     job.received = received;
     const ReplyRoute route_copy = job.route;
     if (!pool->submit(std::move(job))) {

@@ -84,8 +84,11 @@ MemoryBudget plan_memory(const DaemonConfig& c, bool secure) {
                                     uint64_t(wire::writer_max_samples(wire::TopicKind::kPlanStatus, secure)) *
                                         wire::max_payload_bytes(wire::plan_status_schema_within(l.max_debug_tree_vertices())));
   const uint64_t outboxes = uint64_t{b.slots} * kOutboxSolutions * solution;
-  // The kept solutions warm starts begin from (session_pool.hpp, recent_paths.hpp), at their bound.
-  b.reserve_bytes = kProcessBytes + readers + writers + outboxes + RecentPaths::kMaxBytes;
+  // The kept solutions warm starts begin from (session_pool.hpp, recent_paths.hpp), at their bound,
+  // and the obstacle heuristics kept across requests (core obstacle_heuristic_cache.hpp).
+  b.obstacle_cache_bytes = l.obstacle_heuristic_cache_mb() ? l.obstacle_heuristic_cache_mb() * kMiB
+                                                           : std::min(b.total_bytes / 64, kMaxDefaultObstacleCacheMb * kMiB);
+  b.reserve_bytes = kProcessBytes + readers + writers + outboxes + RecentPaths::kMaxBytes + b.obstacle_cache_bytes;
 
   // The map reader keeps one sample per map id it may hold (topics.cpp: max_maps + 2 instances).
   b.intake_queue_bytes = kIntakeQueueMaps * largest_map_sample;

@@ -26,9 +26,11 @@ struct MemoryBudget {
   uint32_t slots = 0;
   uint64_t maps_bytes = 0;   // what maps may be charged
   uint64_t intake_queue_bytes = 0;  // map updates waiting for the map store's worker
+  uint64_t obstacle_cache_bytes = 0;  // the obstacle heuristics kept across requests (in reserve_bytes)
 };
 
 inline constexpr uint64_t kDefaultMaxMemoryMb = 2048;
+inline constexpr uint64_t kMaxDefaultObstacleCacheMb = 32;  // limits.obstacle_heuristic_cache_mb 0: budget / 64, at most this
 inline constexpr uint64_t kMiB = 1024 * 1024;
 
 // Splits the configured budget. Throws std::invalid_argument naming limits.max_memory_mb (or

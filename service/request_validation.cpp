@@ -48,6 +48,11 @@ std::optional<Rejection> convert_options(const wire::PlanRequestOptions& w, Plan
     case wire::NEAR_MEET_PAPER: o.near_meet = NearMeetMode::kPaper; break;
     default: return reject(wire::INVALID_REQUEST, "options.near_meet must be NEAR_MEET_EXACT or NEAR_MEET_PAPER");
   }
+  switch (w.heuristic()) {
+    case wire::HEURISTIC_MODEL: o.heuristic = HeuristicKind::kModel; break;
+    case wire::HEURISTIC_OBSTACLE: o.heuristic = HeuristicKind::kObstacle; break;
+    default: return reject(wire::INVALID_REQUEST, "options.heuristic must be HEURISTIC_MODEL or HEURISTIC_OBSTACLE");
+  }
   // Ranges are the core's to check (validate_problem): the same refusal offline and here.
   o.fixed_level = w.fixed_level();
   if (w.levels() != 0) o.num_levels = w.levels();  // 0 = the planner's default

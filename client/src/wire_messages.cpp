@@ -79,6 +79,7 @@ wire::PlanRequest to_wire_request(const PlanRequest& r, const std::string& targe
   options.goal_samples(o.goal_samples);
   options.seed(o.seed);
   options.debug_tree_max_vertices(r.debug_tree_max_vertices);
+  options.heuristic(o.heuristic == HeuristicKind::kObstacle ? wire::HEURISTIC_OBSTACLE : wire::HEURISTIC_MODEL);
   w.options(options);
   w.replaces(r.replaces);
   w.start_tolerance(to_wire_tolerance(r.problem.start_tolerance));

@@ -90,6 +90,7 @@ ObstacleHeuristic::ObstacleHeuristic(MapSnapshotPtr map, const PoseBox& target, 
     }
   }
   if (heap_.empty()) exhausted_.store(true, std::memory_order_release);
+  heap_bytes_.store(heap_.capacity() * sizeof(HeapEntry), std::memory_order_relaxed);
 }
 
 bool ObstacleHeuristic::settle_one() const {
@@ -143,6 +144,7 @@ double ObstacleHeuristic::corner_distance_m(uint32_t corner) const {
   if (exhausted_.load(std::memory_order_acquire)) return kUnreachable;
   std::lock_guard<std::mutex> lock(mutex_);
   settle_until(corner);
+  heap_bytes_.store(heap_.capacity() * sizeof(HeapEntry), std::memory_order_relaxed);
   v = settled_[corner].load(std::memory_order_relaxed);
   return v != kUnsettled ? static_cast<double>(v) : kUnreachable;
 }
@@ -172,12 +174,14 @@ void ObstacleHeuristic::settle_all() const {
   std::lock_guard<std::mutex> lock(mutex_);
   while (settle_one()) {
   }
+  heap_bytes_.store(heap_.capacity() * sizeof(HeapEntry), std::memory_order_relaxed);
 }
 
 std::size_t ObstacleHeuristic::memory_bytes() const {
-  std::lock_guard<std::mutex> lock(mutex_);
+  // The arrays keep their size after construction; the heap's capacity is published after each
+  // settling step, so this takes no lock (a cache measures its entries while searches settle them).
   return mask_.capacity() + settled_.size() * sizeof(std::atomic<float>) + tentative_.capacity() * sizeof(double) +
-         heap_.capacity() * sizeof(HeapEntry);
+         heap_bytes_.load(std::memory_order_relaxed);
 }
 
 }  // namespace bigha

@@ -511,7 +511,7 @@ PlanResult plan(const MapSnapshotPtr& map, const PlanProblem& problem, const Pla
       if (PlanError e = check_model_limits(model, problem); !e.ok()) return invalid(std::move(e));
       if (options.heuristic == HeuristicKind::kObstacle) {  // each direction's own target area
         attach_obstacle_heuristics(model, map, problem.footprint, options.planner != PlannerKind::kBackward,
-                                   options.planner != PlannerKind::kForward);
+                                   options.planner != PlannerKind::kForward, options.obstacle_heuristic_cache.get());
       }
       // Without an LCR in the options, the built model's: derived from the vehicle's parameters.
       const auto model_lcr = model_default_lcr(model);

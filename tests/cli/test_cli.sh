@@ -125,7 +125,6 @@ expect 2 "--max-expansions: '-5'" -- "$BIGHA" plan --max-expansions -5
 expect 2 "--security: applies only with --daemon" -- "$BIGHA" plan --security "$TMP"
 expect 2 "--near-meet: 'bridges' is not one of exact\|paper" -- "$BIGHA" plan --near-meet bridges
 expect 2 "--heuristic: 'euclid' is not one of model\|obstacle" -- "$BIGHA" plan --heuristic euclid
-expect 2 "--heuristic obstacle: applies offline only" -- "$BIGHA" plan --heuristic obstacle --daemon
 expect 2 "--start-tolerance: values must be >= 0" -- "$BIGHA" plan --start-tolerance 1,1,-0.1
 expect 2 "--start-tolerance: takes 3 to 4" -- "$BIGHA" plan --start-tolerance 1,1
 # Every error names the unit or the valid words.

@@ -116,6 +116,12 @@ std::vector<Combination> combinations(const Scenario& s) {
   add("lcr", [&](PlanProblem&, PlanOptions& o) { o.lcr = s.lcr; });
   add("goal_samples 3", [](PlanProblem&, PlanOptions& o) { o.goal_samples = 3; });
   add("goal_samples 3 seed 9", [](PlanProblem&, PlanOptions& o) { o.goal_samples = 3, o.seed = 9; });
+  // The daemon's bounds come from its cache (built by the first, reused by the second): the same plan.
+  add("heuristic obstacle", [](PlanProblem&, PlanOptions& o) { o.heuristic = HeuristicKind::kObstacle; });
+  add("heuristic obstacle again (cached)", [](PlanProblem&, PlanOptions& o) { o.heuristic = HeuristicKind::kObstacle; });
+  add("forward heuristic obstacle", [](PlanProblem&, PlanOptions& o) {
+    o.planner = PlannerKind::kForward, o.heuristic = HeuristicKind::kObstacle;
+  });
   add("forward hastar fixed_level 1", [](PlanProblem&, PlanOptions& o) {
     o.planner = PlannerKind::kForward, o.variant = SearchVariant::kHybridAStar, o.fixed_level = 1;
   });

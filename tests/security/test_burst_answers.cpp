@@ -20,7 +20,7 @@ using namespace bigha::security_test;
 
 namespace {
 
-constexpr int kBudgetMb = 768;
+constexpr int kBudgetMb = 800;  // a little above the least for 2 slots and the reserves (obstacle-heuristic cache included)
 constexpr int kBurst = 1000;
 
 // The request id, requester and status kind of a PlanStatus payload (little- or big-endian XCDR1).

@@ -20,7 +20,7 @@ using namespace bigha::security_test;
 
 namespace {
 
-constexpr int kBudgetMb = 768;
+constexpr int kBudgetMb = 800;  // a little above the least for 2 slots and the reserves (obstacle-heuristic cache included)
 
 // 3 hostile peers, each in a process of its own (limits count processes: the victim's are its
 // own), send 2000 distinct-id requests, 2000 cancels and 200 daemon names each, while the victim

@@ -71,6 +71,7 @@ TEST(RequestValidation, EveryOptionReachesThePlanner) {
   w.near_meet(wire::NEAR_MEET_PAPER);
   w.goal_samples(5);
   w.seed(99);
+  w.heuristic(wire::HEURISTIC_OBSTACLE);
   r.budget().max_expansions_per_direction(1234);
   r.budget().max_expansions_total(2345);
   r.budget().deadline_ms(456);
@@ -86,6 +87,7 @@ TEST(RequestValidation, EveryOptionReachesThePlanner) {
   EXPECT_EQ(o.near_meet, NearMeetMode::kPaper);
   EXPECT_EQ(o.goal_samples, 5);
   EXPECT_EQ(o.seed, 99u);
+  EXPECT_EQ(o.heuristic, HeuristicKind::kObstacle);
   EXPECT_EQ(o.max_expansions_per_direction, 1234u);
   EXPECT_EQ(o.max_expansions_total, 2345u);
   EXPECT_EQ(o.deadline_ms, 456);
@@ -107,6 +109,8 @@ TEST(RequestValidation, WhatTheDaemonCannotHonourIsRefusedByName) {
   EXPECT_NE(e.message.find("options.schedule"), std::string::npos) << e.message;
   e = refusal([](wire::PlanRequest& r) { r.options().variant(static_cast<wire::VariantKind>(3)); });
   EXPECT_NE(e.message.find("options.variant"), std::string::npos) << e.message;
+  e = refusal([](wire::PlanRequest& r) { r.options().heuristic(static_cast<wire::HeuristicKind>(2)); });
+  EXPECT_NE(e.message.find("options.heuristic"), std::string::npos) << e.message;
   e = refusal([&](wire::PlanRequest& r) { r.budget().max_expansions_total(f.config.limits().max_expansions() + 1); });
   EXPECT_EQ(e.code, wire::INVALID_REQUEST);
   EXPECT_NE(e.message.find("budget.max_expansions_total"), std::string::npos) << e.message;

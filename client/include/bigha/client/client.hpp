@@ -75,7 +75,7 @@ struct PlanRequest {
   uint64_t min_map_version = 0;
   PlanProblem problem;
   // Every planner option travels (bigha.idl PlanRequestOptions): planner, schedule, variant,
-  // fixed_level, num_levels, hysteresis, lcr, near_meet, goal_samples, seed and the budgets, where 0
+  // fixed_level, num_levels, hysteresis, lcr, near_meet, goal_samples, seed, heuristic and the budgets, where 0
   // means "up to the daemon's limit" (limits.max_expansions, limits.max_deadline_ms). Not sent:
   // division_factor, level0_cell, replay_before_connect and the join tuning (defaults only: a value
   // other than the default makes plan() throw ClientError naming it), max_vertices (the daemon's

@@ -95,7 +95,7 @@ class ObstacleHeuristic {
   double node_size_m() const { return node_m_; }
   std::size_t corners() const { return mask_.size(); }
   std::size_t settled_corners() const { return settled_count_.load(std::memory_order_relaxed); }
-  // Bytes held now (arrays and the heap's capacity).
+  // Bytes held now (arrays and the heap's capacity as of the last settling step); takes no lock.
   std::size_t memory_bytes() const;
 
  private:
@@ -124,6 +124,7 @@ class ObstacleHeuristic {
   mutable std::vector<HeapEntry> heap_;    // under mutex_; a min-heap on d
   mutable std::atomic<bool> exhausted_{false};
   mutable std::atomic<std::size_t> settled_count_{0};
+  mutable std::atomic<std::size_t> heap_bytes_{0};  // heap_.capacity() in bytes, published under mutex_
 };
 
 using ObstacleHeuristicPtr = std::shared_ptr<const ObstacleHeuristic>;

@@ -14,6 +14,7 @@
 #include "bigha/core/models/goal_tolerance.hpp"
 #include "bigha/core/models/vehicle_params.hpp"
 #include "bigha/core/obstacle_heuristic.hpp"
+#include "bigha/core/obstacle_heuristic_cache.hpp"
 #include "bigha/core/search/join_types.hpp"
 #include "bigha/core/search/levels.hpp"
 #include "bigha/core/search/planned_path.hpp"
@@ -119,6 +120,9 @@ struct PlanOptions {
   // it gets none). Admissible for executable paths; paper-mode bridges may cross obstacles, so with
   // kPaper a bridge solution may cost less than the bound said.
   HeuristicKind heuristic = HeuristicKind::kModel;
+  // With kObstacle: where the bounds come from across plans (obstacle_heuristic_cache.hpp; the daemon
+  // keeps one); null = built for this plan.
+  std::shared_ptr<ObstacleHeuristicCache> obstacle_heuristic_cache;
   bool record_tree = false;                  // keep vertices for rendering (PlanResult::tree)
   uint64_t record_tree_max_vertices = 0;     // with record_tree: at most this many, evenly spread; 0 = all
 };

@@ -18,6 +18,7 @@
 #include "bigha/core/collision.hpp"
 #include "bigha/core/models/model.hpp"
 #include "bigha/core/obstacle_heuristic.hpp"
+#include "bigha/core/obstacle_heuristic_cache.hpp"
 
 namespace bigha {
 
@@ -74,18 +75,20 @@ std::optional<double> obstacle_clearance_radius_m(const Footprint& footprint) {
   }
 }
 
-// Builds the obstacle heuristics of the directions asked for and gives them to the model
-// (cells_per_node 0: obstacle_cells_per_node). Returns false (nothing attached) where
-// obstacle_clearance_radius_m gives nothing.
+// Builds the obstacle heuristics of the directions asked for, or takes them from `cache` (may be
+// null), and gives them to the model (cells_per_node 0: obstacle_cells_per_node). Returns false
+// (nothing attached) where obstacle_clearance_radius_m gives nothing.
 template <ObstacleAwareModel M>
 bool attach_obstacle_heuristics(M& model, const MapSnapshotPtr& map, const Footprint& footprint, bool forward,
-                                bool backward, int cells_per_node = 0) {
+                                bool backward, ObstacleHeuristicCache* cache = nullptr, int cells_per_node = 0) {
   const std::optional<double> r = obstacle_clearance_radius_m<M>(footprint);
   if (!r) return false;
   if (cells_per_node < 1) cells_per_node = obstacle_cells_per_node(map->grid);
   for (const Direction dir : {Direction::kForward, Direction::kBackward}) {
     if (!(dir == Direction::kForward ? forward : backward)) continue;
-    model.set_obstacle_heuristic(dir, std::make_shared<const ObstacleHeuristic>(map, model.target_area(dir), *r, cells_per_node));
+    const PoseBox target = model.target_area(dir);
+    model.set_obstacle_heuristic(dir, cache != nullptr ? cache->get(map, target, *r, cells_per_node)
+                                                       : std::make_shared<const ObstacleHeuristic>(map, target, *r, cells_per_node));
   }
   return true;
 }
