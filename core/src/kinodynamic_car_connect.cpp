@@ -29,6 +29,33 @@ bool KinodynamicCar::steer_feasible(const State& a, const Steer& u, const State&
   return step_free(before, after, u.curvature, u.accel_mps2 * u.dt_s, 1.0, u.dt_s, true, collision, 1);
 }
 
+std::optional<Connection<KinodynamicCar::State, KinodynamicCar::Steer>> KinodynamicCar::stop_motion(const State& s) const {
+  if (!is_valid(s)) return std::nullopt;
+  Connection<State, Steer> c;
+  c.states.push_back(s);
+  if (s[3] == 0.0) return c;
+  const double hardest = s[3] > 0 ? min_accel_ : max_accel_;  // the hardest braking of the control set
+  if (!(hardest * s[3] < 0)) return std::nullopt;              // no control slows the car down
+  const double steps = std::max(1.0, std::ceil(std::abs(s[3] / hardest) / params_.dt_s));
+  if (!(steps <= 100000)) return std::nullopt;  // a crawl of a deceleration: not a stop
+  // Steps of dt at the constant deceleration that reaches rest in a whole number of them (no longer
+  // than the hardest braking; whole steps keep the time stamps clean for the validator); a control
+  // set whose hull lacks that deceleration brakes hardest in shortened steps instead.
+  const double k = std::clamp(0.0, min_curvature_, max_curvature_);
+  Steer u{k, -s[3] / (steps * params_.dt_s), params_.dt_s};
+  if (!(u.accel_mps2 >= min_accel_ && u.accel_mps2 <= max_accel_)) u = {k, hardest, std::abs(s[3] / hardest) / steps};
+  for (int i = 0; i < static_cast<int>(steps); ++i) {
+    const State a = c.states.back();
+    State b = steer_step(a, u, Direction::kForward);
+    if (i + 1 == static_cast<int>(steps)) b[3] = 0.0;  // at rest up to the rounding of n steps of v + a h
+    if (!steer_feasible(a, u, b)) return std::nullopt;
+    c.steers.push_back(u);
+    c.states.push_back(b);
+  }
+  c.cost = connection_cost(c.states, c.steers);
+  return c;
+}
+
 bool KinodynamicCar::straight_line_free(const State& a, const State& b) const {
   const double dtheta = angle_diff(b[2], a[2]);
   // The footprint by the motion rule (a linear drift and turn); the speed and terrain limits at

@@ -233,4 +233,35 @@ void check_region_tests(const M& m, uint64_t seed) {
   EXPECT_GT(outside, 2000) << M::kName;
 }
 
+// stop_motion (connection.hpp): either nothing, or a motion from s, bit for bit, of steps the model
+// reproduces (steer_step) and accepts (steer_feasible), costed by connection_cost, whose end is at
+// rest (stop_motion there is no motion). `braked`: how many moving states came to rest by braking.
+template <class M>
+void check_stop_motion(const M& m, int trials, uint64_t seed, int& braked) {
+  std::mt19937_64 rng(seed);
+  int at_rest = 0, refused = 0;
+  braked = 0;
+  for (int t = 0; t < trials; ++t) {
+    const auto s = random_valid_state(m, rng);
+    const auto c = m.stop_motion(s);
+    if (!c) {
+      ++refused;
+      continue;
+    }
+    ASSERT_FALSE(c->states.empty()) << M::kName;
+    ASSERT_EQ(c->states.front(), s) << M::kName;
+    ASSERT_EQ(c->states.size(), c->steers.size() + 1) << M::kName;
+    for (std::size_t i = 0; i < c->steers.size(); ++i) {
+      const auto again = m.steer_step(c->states[i], c->steers[i], Direction::kForward);
+      ASSERT_LE(state_distance<M>(again, c->states[i + 1]), 1e-9) << M::kName << " braking step " << i;
+      ASSERT_TRUE(m.steer_feasible(c->states[i], c->steers[i], c->states[i + 1])) << M::kName << " braking step " << i;
+    }
+    ASSERT_NEAR(c->cost, m.connection_cost(c->states, c->steers), 1e-12) << M::kName;
+    const auto rest = m.stop_motion(c->states.back());
+    ASSERT_TRUE(rest && rest->states.size() == 1) << M::kName << ": the braking motion does not end at rest";
+    (c->steers.empty() ? at_rest : braked) += 1;
+  }
+  std::printf("%s: %d states at rest, %d braked to rest, %d cannot stop\n", M::kName.data(), at_rest, braked, refused);
+}
+
 }  // namespace bigha::model_test

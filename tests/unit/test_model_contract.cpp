@@ -7,6 +7,7 @@
 
 #include <array>
 #include <string>
+#include <type_traits>
 
 #include "model_checks.hpp"
 
@@ -120,6 +121,17 @@ TYPED_TEST(ModelContract, HeuristicNeverExceedsTheCostOfAFeasiblePath) {
 TYPED_TEST(ModelContract, CostLowerBoundNeverExceedsTrueEdgeCosts) {
   const TypeParam m = make_default<TypeParam>();
   check_lower_bound(m, 500, 20, 60 + plan_of(m).seed);
+}
+
+// Models without speed stop anywhere free; the kinodynamic car brakes to rest from most moving
+// states; the hovercraft stops only where it rests already (hovercraft.hpp).
+TYPED_TEST(ModelContract, StopMotionEndsAtRest) {
+  const TypeParam m = make_default<TypeParam>();
+  int braked = 0;
+  check_stop_motion(m, 300, 70 + plan_of(m).seed, braked);
+  if constexpr (std::is_same_v<TypeParam, KinodynamicCar>) {
+    EXPECT_GT(braked, 150);
+  }
 }
 
 TEST(Angles, WrapStaysInRangeForHugeInputs) {

@@ -13,6 +13,11 @@
 //   connection_cost(...)          the true cost of a connection, costed like the model's edges
 //   connect(u, v, dir, max_cost)  a feasible motion from u to v cheaper than max_cost, or nothing
 //   edge_step_duration_s(c)       seconds per integration step of control c (the path's time stamps)
+//   stop_motion(s)                how the vehicle comes to rest from s: the motion (a connection
+//                                 starting at s, every step feasible by steer_feasible, ending at
+//                                 rest), just {s} when s is at rest already (every state of a model
+//                                 without speed), or nothing when the model's own braking from s
+//                                 collides or breaks a limit (partial paths, planner.hpp)
 //   straight_line_free(a, b)      the paper mode's straight bridge (a linear drift and turn) by the
 //                                 motion rule, other state limits sampled every half cell (never
 //                                 executable, but never through a wall either)
@@ -105,6 +110,7 @@ concept ConnectingModel = SearchModel<M> && requires(const M& m, const typename 
   { m.connect(s, s, dir, x) } -> std::same_as<std::optional<Connection<typename M::State, typename M::Steer>>>;
   { m.edge_step_duration_s(control) } -> std::convertible_to<double>;
   { m.straight_line_free(s, s) } -> std::same_as<bool>;
+  { m.stop_motion(s) } -> std::same_as<std::optional<Connection<typename M::State, typename M::Steer>>>;
   { m.bridge_duration_s(s, s) } -> std::convertible_to<double>;
 };
 

@@ -208,6 +208,13 @@ class Hovercraft {
   std::optional<Connection<State, Steer>> connect(const State& u, const State& v, Direction dir, double max_cost) const;
   double edge_step_duration_s(int /*control*/) const { return params_.dt_s; }
   bool straight_line_free(const State& a, const State& b) const;
+  // Rest (connection.hpp): only a state at rest already (vx = vy = omega = 0). Thrust acts along the
+  // heading only, so braking a sliding, turning craft is a steering problem of its own: not solved
+  // here, such a state counts as one the craft cannot stop in.
+  std::optional<Connection<State, Steer>> stop_motion(const State& s) const {
+    if (s[3] != 0.0 || s[4] != 0.0 || s[5] != 0.0 || !is_valid(s)) return std::nullopt;
+    return Connection<State, Steer>{{s}, {}, 0.0};
+  }
   double bridge_duration_s(const State& a, const State& b) const { return cost_lower_bound(a, b); }
 
   const State& start() const { return start_; }

@@ -210,6 +210,11 @@ class KinematicCar {
   std::optional<Connection<State, Steer>> connect(const State& u, const State& v, Direction dir, double max_cost) const;
   double edge_step_duration_s(int /*control*/) const { return params_.dt_s; }
   bool straight_line_free(const State& a, const State& b) const;
+  // No speed in the state: the vehicle stops wherever it is free (connection.hpp).
+  std::optional<Connection<State, Steer>> stop_motion(const State& s) const {
+    if (!is_valid(s)) return std::nullopt;
+    return Connection<State, Steer>{{s}, {}, 0.0};
+  }
   // A straight bridge at the fastest speed (paper mode only).
   double bridge_duration_s(const State& a, const State& b) const {
     return cost_lower_bound(a, b) / std::max(forward_speed_, reverse_speed_);

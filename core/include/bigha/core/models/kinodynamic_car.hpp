@@ -235,6 +235,9 @@ class KinodynamicCar {
   std::optional<Connection<State, Steer>> connect(const State& u, const State& v, Direction dir, double max_cost) const;
   double edge_step_duration_s(int /*control*/) const { return params_.dt_s; }
   bool straight_line_free(const State& a, const State& b) const;
+  // Braking to rest (connection.hpp): straight ahead (the curvature nearest 0 the controls allow) at
+  // the hardest deceleration of the control set, steps of dt, the last one shortened to end at v = 0.
+  std::optional<Connection<State, Steer>> stop_motion(const State& s) const;
   double bridge_duration_s(const State& a, const State& b) const { return cost_lower_bound(a, b); }
 
   const State& start() const { return start_; }

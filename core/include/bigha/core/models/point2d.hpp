@@ -152,6 +152,11 @@ class Point2D {
   std::optional<Connection<State, Steer>> connect(const State& u, const State& v, Direction dir, double max_cost) const;
   double edge_step_duration_s(int control) const { return cost_[control]; }
   bool straight_line_free(const State& a, const State& b) const { return segment_free(map_->grid, a[0], a[1], b[0], b[1]); }
+  // No speed in the state: the vehicle stops wherever it is free (connection.hpp).
+  std::optional<Connection<State, Steer>> stop_motion(const State& s) const {
+    if (!is_valid(s)) return std::nullopt;
+    return Connection<State, Steer>{{s}, {}, 0.0};
+  }
   double bridge_duration_s(const State& a, const State& b) const { return cost_lower_bound(a, b); }
 
   const State& start() const { return start_; }

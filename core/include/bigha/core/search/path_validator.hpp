@@ -1,7 +1,8 @@
 #pragma once
 // validate_path(model, map, path): is this a path the vehicle can drive? Independent of how the
 // planner built it, from the states, their times and the pieces alone (planned_path.hpp):
-//   - the first state is the model's start state, exactly; the last one lies in the goal region;
+//   - the first state is the model's start state, exactly; the last one lies in the goal region
+//     (unless options.require_goal is off: a partial path, planner.hpp, ends anywhere drivable);
 //   - the pieces cover the states in order; times start at 0 and never decrease;
 //   - a kEdge piece is its control integrated from its first state: every state within 1e-6 of the
 //     model's own integration (edge_samples), the edge feasible (propagate: footprint, limits), each
@@ -33,6 +34,7 @@ namespace bigha {
 
 struct PathValidationOptions {
   bool allow_bridges = false;        // paper mode: accept kBridge pieces (checked for collisions only)
+  bool require_goal = true;          // the last state lies in the goal region (off: partial paths)
   double state_tolerance = 1e-6;     // per dimension: metres, radians, m/s, rad/s
   double cost_tolerance = 1e-6;      // relative
   double time_tolerance = 1e-9;      // seconds, per step
@@ -95,7 +97,7 @@ PathValidation validate_path(const M& model, const MapSnapshotPtr& map, const Pl
                                                    std::to_string(path.times_s.size()) + " time stamps");
   if (s.front() != model.start()) return fail(0, describe(s.front()) + " is not the start state " + describe(model.start()));
   if (path.times_s.front() != 0.0) return fail(0, "the first time stamp is not 0 s");
-  if (!model.in_target(s.back(), Direction::kForward)) return fail(n - 1, describe(s.back()) + " is not in the goal region");
+  if (options.require_goal && !model.in_target(s.back(), Direction::kForward)) return fail(n - 1, describe(s.back()) + " is not in the goal region");
 
   const validation_detail::ExactCheck<M> exact(model, map);
   for (std::size_t i = 0; i < n; ++i) {
