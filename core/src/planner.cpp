@@ -8,11 +8,18 @@
 #include "bigha/core/models/obstacle_bound.hpp"
 #include "bigha/core/models/registry.hpp"
 #include "bigha/core/search/bi_igha.hpp"
+#include "bigha/core/search/partial_path.hpp"
 #include "bigha/core/search/path_validator.hpp"
 #include "bigha/core/search/warm_start.hpp"
 #include "bigha/core/vehicle_profile.hpp"
+#include "problem_checks.hpp"
 
 namespace bigha {
+
+using plan_checks::E;
+using plan_checks::err;
+using plan_checks::check_model_limits;
+using plan_checks::validate_without_model;
 
 std::string_view to_string(PlanStatus s) {
   switch (s) {
@@ -62,14 +69,6 @@ IghaVariant to_igha_variant(SearchVariant v) {
   throw std::invalid_argument("unknown search variant");
 }
 
-std::string describe(const std::vector<double>& s) {
-  std::ostringstream o;
-  o << "(";
-  for (std::size_t i = 0; i < s.size(); ++i) o << (i ? ", " : "") << s[i];
-  o << ")";
-  return o.str();
-}
-
 // The problem's vehicle parameters for model M (checked by validate_without_model: the alternative
 // is M's), else M's defaults.
 template <class T, class V>
@@ -111,8 +110,9 @@ auto with_model(const MapSnapshotPtr& map, const PlanProblem& p, F&& f) {
   return std::move(*r);
 }
 
-template <class M>
-void fill_path(const BiPath<M>& path, PlanSolutionEvent& e) {
+// A solution's path fields (PlanSolutionEvent), or a partial path's (PlanPartialPath: no source).
+template <class M, class Event>
+void fill_path(const BiPath<M>& path, Event& e) {
   e.path.clear();
   e.path.reserve(path.states.size());
   for (const auto& s : path.states) e.path.emplace_back(s.begin(), s.end());
@@ -121,11 +121,11 @@ void fill_path(const BiPath<M>& path, PlanSolutionEvent& e) {
   e.executable = path.executable;
   e.depth = path.depth;
   e.cost = path.cost;
-  e.source = path.source;
+  if constexpr (requires { e.source; }) e.source = path.source;
 }
 
-template <class M>
-PlannedPath<typename M::State> to_planned_path(const PlanSolutionEvent& e) {
+template <class M, class Event>
+PlannedPath<typename M::State> to_planned_path(const Event& e) {
   PlannedPath<typename M::State> p;
   for (const auto& s : e.path) p.states.push_back(to_model_state<M>(s));
   p.times_s = e.times_s;
@@ -135,12 +135,14 @@ PlannedPath<typename M::State> to_planned_path(const PlanSolutionEvent& e) {
   return p;
 }
 
-// The model's own validator on one of its paths; an empty string when it passes.
+// The model's own validator on one of its paths; an empty string when it passes. Without
+// require_goal (partial paths) the path may end outside the goal region.
 template <class M>
 std::string check_path(const M& model, const MapSnapshotPtr& map, const PlannedPath<typename M::State>& path,
-                       bool allow_bridges) {
+                       bool allow_bridges, bool require_goal = true) {
   PathValidationOptions o;
   o.allow_bridges = allow_bridges;
+  o.require_goal = require_goal;
   const PathValidation v = validate_path(model, map, path, o);
   return v.ok ? std::string() : v.message;
 }
@@ -150,6 +152,30 @@ std::string short_number(double v) {
   std::ostringstream o;
   o << v;
   return o.str();
+}
+
+// PlanOptions::partial_path, once the search has ended: for a plan without a solution that the
+// caller did not stop (planner.hpp).
+template <class M>
+void add_partial_path(const BiIgha<M>& bi, const M& model, const MapSnapshotPtr& map, PlanResult& r) {
+  if (r.status == PlanStatus::kSolved || r.status == PlanStatus::kStopped) {
+    r.partial_reason = std::string(to_string(r.status)) + ": a partial path is only for a plan that ended without a solution";
+    return;
+  }
+  PartialPathSearch<M> s = find_partial_path(bi, model, map);
+  if (!s.path) {
+    r.partial_reason = std::move(s.reason);
+    return;
+  }
+  PlanPartialPath p;
+  fill_path(*s.path, p);
+  p.braking_states = s.braking_states;
+  p.heuristic_start = s.heuristic_start;
+  p.heuristic_to_goal = s.heuristic_end;
+  p.candidates_tried = s.candidates_tried;
+  p.expansions_forward = r.expansions_forward;
+  p.expansions_backward = r.expansions_backward;
+  r.partial = std::move(p);
 }
 
 template <class M>
@@ -276,6 +302,7 @@ PlanResult run_search(const M& model, const MapSnapshotPtr& map, const PlanOptio
     r.message = exhausted ? "the search space was exhausted: no path exists at the finest resolution"
                           : "no path found within the expansion or time budget";
   }
+  if (o.partial_path) add_partial_path(bi, model, map, r);
   if (previous) {
     r.warm_start = std::move(warm);
     r.warm_start_emitted = warm_emitted;
@@ -316,153 +343,6 @@ PlanResult run_search(const M& model, const MapSnapshotPtr& map, const PlanOptio
     }
   }
   return r;
-}
-
-}  // namespace
-
-namespace {
-
-using E = PlanErrorCode;
-PlanError err(E code, std::string message) { return PlanError{code, std::move(message)}; }
-
-// The model's own limits (e.g. speed bounds) at start and goal.
-template <class M>
-PlanError check_model_limits(const M& model, const PlanProblem& p) {
-  if (!model.is_valid(model.start()))
-    return err(E::kInvalidState, "start " + describe(p.start) + " violates the " + p.model + "'s state limits");
-  if (!model.is_valid(model.goal()))
-    return err(E::kInvalidState, "goal " + describe(p.goal) + " violates the " + p.model + "'s state limits");
-  return {};
-}
-
-PlanError check_tolerances(const PlanProblem& p) {
-  const GoalTolerance& t = p.tolerance;
-  if (!(t.along_track_m > 0 && t.cross_track_m > 0 && t.heading_rad > 0 && t.speed_mps > 0) ||
-      !std::isfinite(t.along_track_m) || !std::isfinite(t.cross_track_m) || !std::isfinite(t.heading_rad) ||
-      std::isnan(t.speed_mps)) {
-    return err(E::kInvalidTolerance, "goal tolerances must be positive finite numbers (along_track_m, cross_track_m "
-                                     "in m, heading_rad in rad; speed_mps in m/s may be infinite)");
-  }
-  // Bounds that keep the hot path finite (found by fuzzing): a region bound of huge tolerances
-  // overflows, and a needle-thin footprint splits into billions of collision pieces.
-  if (t.along_track_m > 1e4 || t.cross_track_m > 1e4)
-    return err(E::kInvalidTolerance, "goal position tolerances (along_track_m, cross_track_m) must be at most 10000 m");
-  if (t.heading_rad > kTwoPi)
-    return err(E::kInvalidTolerance, "goal heading tolerance (heading_rad) must be at most 2 pi rad (pi already accepts any heading)");
-  const StartTolerance& st = p.start_tolerance;
-  for (double v : {st.along_track_m, st.cross_track_m, st.heading_rad, st.speed_mps}) {
-    if (!(v >= 0) || !std::isfinite(v)) {
-      return err(E::kInvalidTolerance, "start tolerances must be finite and >= 0 (along_track_m, cross_track_m in m, "
-                                       "heading_rad in rad, speed_mps in m/s; 0 = the exact start state)");
-    }
-  }
-  if (st.along_track_m > 1e4 || st.cross_track_m > 1e4)
-    return err(E::kInvalidTolerance, "start position tolerances (along_track_m, cross_track_m) must be at most 10000 m");
-  if (st.heading_rad > kTwoPi) return err(E::kInvalidTolerance, "start heading tolerance (heading_rad) must be at most 2 pi rad");
-  // The one footprint check (collision.hpp), as for vehicle profiles and the service.
-  if (const auto e = footprint_problem(p.footprint)) {
-    std::string m = "footprint ";
-    m += e->text();
-    return err(E::kInvalidFootprint, std::move(m));
-  }
-  return {};
-}
-
-PlanError check_vehicle(const PlanProblem& p) {
-  if (!p.vehicle) return {};
-  const std::string_view for_model = vehicle_model(*p.vehicle);
-  if (for_model != p.model)
-    return err(E::kInvalidVehicle, "vehicle parameters are for " + std::string(for_model) + ", the problem's model is " + p.model);
-  if (const auto e = check_vehicle_params(*p.vehicle)) return err(E::kInvalidVehicle, "vehicle " + e->field + ": " + e->message);
-  return {};
-}
-
-PlanError check_options(const PlanOptions& o, const std::string& model, std::size_t n) {
-  const std::string dim = std::to_string(n);
-  if (o.num_levels < 1 || o.num_levels > kMaxLevels)
-    return err(E::kInvalidOption, "num_levels (levels) must be in 1.." + std::to_string(kMaxLevels) + ", got " + std::to_string(o.num_levels));
-  if (!(o.division_factor > 1.0) || !std::isfinite(o.division_factor)) return err(E::kInvalidOption, "division_factor must be > 1");
-  if (!o.level0_cell.empty() && o.level0_cell.size() != n)
-    return err(E::kInvalidOption, "level0_cell needs " + dim + " values for " + model);
-  for (double c : o.level0_cell)
-    if (!(c > 0) || !std::isfinite(c)) return err(E::kInvalidOption, "level0_cell values must be positive (state units)");
-  if (!o.lcr.empty() && o.lcr.size() != n)
-    return err(E::kInvalidOption, "lcr needs " + dim + " values for " + model + ", got " + std::to_string(o.lcr.size()));
-  for (double c : o.lcr)
-    if (!(c > 0) || !std::isfinite(c)) return err(E::kInvalidOption, "lcr values must be positive (state units: m, rad, m/s)");
-  if (o.hysteresis < -1) return err(E::kInvalidOption, "hysteresis must be a count of pops >= 0, or -1 for infinity");
-  if (!(o.deadline_ms >= 0) || !std::isfinite(o.deadline_ms)) return err(E::kInvalidOption, "deadline_ms must be >= 0 ms");
-  if (o.variant == SearchVariant::kHybridAStar && (o.fixed_level < 0 || o.fixed_level >= o.num_levels))
-    return err(E::kInvalidOption, "fixed_level must be a level in 0..num_levels-1 (0.." + std::to_string(o.num_levels - 1) +
-                                      "), got " + std::to_string(o.fixed_level));
-  if (o.variant != SearchVariant::kIgha && o.planner == PlannerKind::kBidirectional)
-    return err(E::kInvalidOption, "variant: the hastar and hastar-m variants run one direction: use planner forward or backward");
-  if (o.max_join_attempts_per_vertex < 1 || o.max_join_attempts_per_vertex > 1000)
-    return err(E::kInvalidOption, "max_join_attempts_per_vertex must be in 1..1000");
-  if (o.max_join_ancestors < 0 || o.max_join_ancestors > 100) return err(E::kInvalidOption, "max_join_ancestors must be in 0..100");
-  if (!(o.join_work_share >= 0) || !std::isfinite(o.join_work_share) || !(o.join_work_base_expansions >= 0) ||
-      !std::isfinite(o.join_work_base_expansions))
-    return err(E::kInvalidOption, "join_work_share and join_work_base_expansions must be finite numbers >= 0");
-  if (!(o.warm_start_margin >= 0 && o.warm_start_margin < 1))
-    return err(E::kInvalidOption, "warm_start_margin must be in [0, 1) (a fraction of the previous path's cost)");
-  if (o.goal_samples < 0 || o.goal_samples > 254)
-    return err(E::kInvalidOption, "goal_samples must be in 0..254, got " + std::to_string(o.goal_samples));
-  return {};
-}
-
-// Everything that can be checked without building the model.
-PlanError validate_without_model(const MapSnapshot& map, const PlanProblem& p, const PlanOptions& o) {
-  const ModelInfo* info = find_model(p.model);
-  if (!info) {
-    std::string known;
-    for (const auto& name : model_names()) known += (known.empty() ? "" : ", ") + name;
-    return err(E::kUnknownModel, "unknown model '" + p.model + "' (known: " + known + ")");
-  }
-  const std::size_t n = info->dim;
-  const std::string dim = std::to_string(n);
-  if (p.start.size() != n)
-    return err(E::kInvalidState, "start needs " + dim + " values for " + p.model + ", got " + std::to_string(p.start.size()));
-  if (p.goal.size() != n)
-    return err(E::kInvalidState, "goal needs " + dim + " values for " + p.model + ", got " + std::to_string(p.goal.size()));
-  for (double v : p.start)
-    if (!std::isfinite(v)) return err(E::kInvalidState, "start " + describe(p.start) + " holds a non-finite number");
-  for (double v : p.goal)
-    if (!std::isfinite(v)) return err(E::kInvalidState, "goal " + describe(p.goal) + " holds a non-finite number");
-  for (std::size_t i = 0; i < n; ++i) {
-    if (info->state_units[i] != "rad") continue;
-    for (const auto* s : {&p.start, &p.goal}) {
-      if (std::abs((*s)[i]) > kMaxStateAngleRad) {
-        std::ostringstream m;
-        m << (s == &p.start ? "start" : "goal") << " " << info->state_names[i] << " = " << (*s)[i]
-          << " rad is outside -" << kMaxStateAngleRad << ".." << kMaxStateAngleRad << " rad";
-        return err(E::kInvalidState, m.str());
-      }
-    }
-  }
-  if (PlanError e = check_tolerances(p); !e.ok()) return e;
-  if (PlanError e = check_vehicle(p); !e.ok()) return e;
-  const GridMap& g = map.grid;
-  auto where = [&](bool start, const std::vector<double>& s) -> PlanError {
-    const char* what = start ? "start" : "goal";
-    if (!g.contains(s[0], s[1])) {
-      std::ostringstream m;
-      m << what << " (" << s[0] << ", " << s[1] << ") m is outside the map, which spans x " << g.origin_x_m << ".."
-        << g.origin_x_m + g.width_m() << " m and y " << g.origin_y_m << ".." << g.origin_y_m + g.height_m() << " m";
-      return err(start ? E::kStartOutsideMap : E::kGoalOutsideMap, m.str());
-    }
-    const bool free = !info->uses_footprint ? g.is_free_point(s[0], s[1])
-                                           : FastCollisionChecker(std::shared_ptr<const MapSnapshot>(&map, [](auto*) {}),
-                                                                  p.footprint)
-                                                 .is_free(s[0], s[1], s[2]);
-    if (!free) {
-      return err(start ? E::kStartInCollision : E::kGoalInCollision,
-                 std::string(what) + " " + describe(s) + " is in collision with the map (the footprint touches an obstacle)");
-    }
-    return {};
-  };
-  if (PlanError e = where(true, p.start); !e.ok()) return e;
-  if (PlanError e = where(false, p.goal); !e.ok()) return e;
-  return check_options(o, p.model, n);
 }
 
 }  // namespace
@@ -523,16 +403,37 @@ PlanResult plan(const MapSnapshotPtr& map, const PlanProblem& problem, const Pla
   }
 }
 
-std::string validate_solution(const MapSnapshotPtr& map, const PlanProblem& problem, const PlanSolutionEvent& solution,
-                              bool allow_bridges) {
+namespace {
+// What validate_solution and validate_partial_path check before building the model; empty when fine.
+std::string check_before_model(const MapSnapshotPtr& map, const PlanProblem& problem, const std::vector<std::vector<double>>& path) {
   if (!map) return "no map";
   if (PlanError e = validate_without_model(*map, problem, PlanOptions{}); !e.ok()) return "problem: " + e.message;
-  for (const auto& s : solution.path) {
+  for (const auto& s : path) {
     if (s.size() != static_cast<std::size_t>(model_state_dim(problem.model))) return "a path state has the wrong size";
   }
+  return {};
+}
+}  // namespace
+
+std::string validate_solution(const MapSnapshotPtr& map, const PlanProblem& problem, const PlanSolutionEvent& solution,
+                              bool allow_bridges) {
+  if (std::string e = check_before_model(map, problem, solution.path); !e.empty()) return e;
   return with_model(map, problem, [&](const auto& model) {
     using M = std::decay_t<decltype(model)>;
     return check_path(model, map, to_planned_path<M>(solution), allow_bridges);
+  });
+}
+
+std::string validate_partial_path(const MapSnapshotPtr& map, const PlanProblem& problem, const PlanPartialPath& partial) {
+  if (std::string e = check_before_model(map, problem, partial.path); !e.empty()) return e;
+  return with_model(map, problem, [&](const auto& model) {
+    using M = std::decay_t<decltype(model)>;
+    std::string e = check_path(model, map, to_planned_path<M>(partial), false, false);
+    if (!e.empty()) return e;
+    const auto stop = model.stop_motion(to_model_state<M>(partial.path.back()));
+    if (!stop || stop->states.size() != 1)
+      return "state " + std::to_string(partial.path.size() - 1) + ": the vehicle is not at rest there (it would have to brake)";
+    return std::string();
   });
 }
 

@@ -120,6 +120,15 @@ struct PlanOptions {
   // kPaper a bridge solution may cost less than the bound said.
   HeuristicKind heuristic = HeuristicKind::kModel;
   bool record_tree = false;                  // keep vertices for rendering (PlanResult::tree)
+  // Partial paths: when the plan ends with no solution at all because its budget ran out
+  // (kNoPathInBudget: expansions or deadline; kVertexCap: memory) or its space is exhausted
+  // (kExhausted: e.g. a walled-off goal), PlanResult::partial is the drivable path from the exact
+  // start to the vertex of the Forward tree (forward IGHA*, Bi-IGHA*) nearest the goal region by the
+  // heuristic among those the vehicle can stop at in the free space, with the model's braking motion
+  // to rest appended (stop_motion, connection.hpp). Never a solution: solutions, best, status and
+  // on_solution are unchanged. Not for a stopped plan (kStopped: the caller no longer wants an
+  // answer), nor for the backward planner (no tree from the start): partial_reason says why.
+  bool partial_path = false;
   uint64_t record_tree_max_vertices = 0;     // with record_tree: at most this many, evenly spread; 0 = all
 };
 
@@ -137,6 +146,22 @@ struct PlanSolutionEvent {
   uint64_t vertices_forward = 0, vertices_backward = 0;  // generated so far, per direction
   JoinCounts joins;                          // so far
   double elapsed_ms = 0;                     // since the search started
+};
+
+// A partial path (PlanOptions::partial_path): the path fields as a solution has them, from the
+// exact start to a state at rest short of the goal region. Reaches the goal region: never.
+struct PlanPartialPath {
+  double cost = 0;                           // model units, the braking included
+  std::vector<std::vector<double>> path;     // start .. the tree's vertex .. braking .. at rest
+  std::vector<double> times_s;               // seconds from the start, one per state
+  std::vector<PathPiece> pieces;             // the branch's edges, then (if moving) one braking connection
+  bool executable = true;                    // always: built from edges and connections only
+  PathDepth depth;                           // forward: vertices of the branch; connection: braking states
+  uint32_t braking_states = 0;               // states of the braking motion (0: the vertex was at rest)
+  double heuristic_start = 0;                // the heuristic to the goal region at the start, cost units
+  double heuristic_to_goal = 0;              // ... at the path's last state (below heuristic_start)
+  uint32_t candidates_tried = 0;             // vertices tried, nearest the goal region first
+  uint64_t expansions_forward = 0, expansions_backward = 0;
 };
 
 // Why validate_problem (or plan) refused a problem. The daemon maps each one to one wire::ErrorCode
@@ -203,6 +228,11 @@ struct PlanResult {
   std::string warm_start;
   bool warm_start_emitted = false;           // the previous path was solution 0
   double warm_start_ms = 0;                  // joining and validating it, before the search (not in elapsed_ms)
+  // With PlanOptions::partial_path and no solution: the partial path when one passes validate_path
+  // without the goal test, else partial_reason says why there is none (also for a plan that needs
+  // none: "solved", "stopped").
+  std::optional<PlanPartialPath> partial;
+  std::string partial_reason;
 };
 
 // Checks a problem before planning: known model, state sizes, finite numbers, start and goal inside
@@ -214,6 +244,10 @@ PlanError validate_problem(const MapSnapshot& map, const PlanProblem& problem, c
 // Paper-mode bridges are refused unless allow_bridges. Returns an empty string when it passes.
 std::string validate_solution(const MapSnapshotPtr& map, const PlanProblem& problem, const PlanSolutionEvent& solution,
                               bool allow_bridges = false);
+
+// Is this partial path drivable (validate_solution's checks but the goal region) and does it end
+// at rest (the model's stop_motion from its last state is no motion)? Empty string when it passes.
+std::string validate_partial_path(const MapSnapshotPtr& map, const PlanProblem& problem, const PlanPartialPath& partial);
 
 // Plans; calls on_solution (from a search thread) for every improved solution, in increasing
 // sequence and decreasing cost. `stop` (may be null) is polled often; setting it ends the search

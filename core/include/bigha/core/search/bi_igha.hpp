@@ -195,6 +195,14 @@ class BiIgha {
   }
   // States of the Backward roots (goal first, then accepted goal samples).
   const std::vector<State>& backward_roots() const { return backward_roots_; }
+  // The Forward branch root..id from the exact start (replay_forward): kForwardGoal and partial paths.
+  std::optional<Path> forward_path(uint32_t id) const {
+    Path p;
+    PathBuilder<M> b(model_, p);
+    if (!replay_forward(id, b, p)) return std::nullopt;
+    p.meet_forward = p.meet_backward = b.last();
+    return p;
+  }
 
  private:
   static constexpr uint32_t kStart = kNoVertex;  // "the start itself" in place of a Forward vertex id
@@ -251,7 +259,6 @@ class BiIgha {
   }
 
   // --- paths ---------------------------------------------------------------------------------
-
   // Re-integrates the Forward branch root..id from the exact start; false if a replayed edge fails
   // (possible only by rounding: the tree's states are single precision).
   bool replay_forward(uint32_t id, PathBuilder<M>& b, Path& p) const {
@@ -399,12 +406,9 @@ class BiIgha {
   }
 
   bool on_forward_target(uint32_t id) {
-    Path p;
-    PathBuilder<M> b(model_, p);
-    if (!replay_forward(id, b, p) || !model_.in_target(b.last(), Direction::kForward)) return false;
-    p.source = SolutionSource::kForwardGoal;
-    p.meet_forward = p.meet_backward = b.last();
-    return offer(std::move(p));
+    std::optional<Path> p = forward_path(id);
+    if (!p || !model_.in_target(p->states.back(), Direction::kForward)) return false;
+    return offer(std::move(*p));
   }
 
   // The start region, or close enough to the start for a near-meet with it.
