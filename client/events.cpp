@@ -34,6 +34,26 @@ Json solution_event(const PlanSolutionEvent& e, const std::string& model, bool w
   return j;
 }
 
+Json partial_event(const PlanPartialPath& p, const std::string& model, bool with_path) {
+  Json j;
+  j["event"] = "partial";
+  j["source"] = "partial";
+  j["reaches_goal"] = false;
+  j["cost"] = p.cost;
+  j["cost_unit"] = cost_unit(model);
+  j["path_states"] = p.path.size();
+  j["braking_states"] = p.braking_states;
+  j["heuristic_to_goal"] = p.heuristic_to_goal;
+  j["heuristic_start"] = p.heuristic_start;
+  j["depth_forward"] = p.depth.forward;
+  j["candidates_tried"] = p.candidates_tried;
+  j["expansions"] = p.expansions_forward + p.expansions_backward;
+  j["expansions_forward"] = p.expansions_forward;
+  j["expansions_backward"] = p.expansions_backward;
+  if (with_path) j["path"] = path_document(model, p);
+  return j;
+}
+
 Json done_event(const PlanResult& r) {
   Json j;
   j["event"] = "done";
@@ -53,6 +73,7 @@ Json done_event(const PlanResult& r) {
     j["warm_start_emitted"] = r.warm_start_emitted;
     j["warm_start_ms"] = r.warm_start_ms;
   }
+  if (!r.partial_reason.empty()) j["partial_reason"] = r.partial_reason;  // --partial-path without one
   return j;
 }
 

@@ -14,6 +14,9 @@ using Json = nlohmann::ordered_json;
 
 // {"event":"solution", ...}; with_path adds "path": {"frame", "cost_unit", "states": [{"t", "x", ...}]}.
 Json solution_event(const PlanSolutionEvent& e, const std::string& model, bool with_path);
+// {"event":"partial", "source":"partial", "reaches_goal":false, ...}: --partial-path's path of a plan
+// without a solution (PlanResult::partial); with_path adds its "path" document.
+Json partial_event(const PlanPartialPath& p, const std::string& model, bool with_path);
 // {"event":"done", ...} of an offline plan.
 Json done_event(const PlanResult& r);
 // {"event":"error","exit_code":N,"message":...}: what went wrong, with the exit status that follows.

@@ -22,23 +22,49 @@ std::vector<std::string> state_keys(const std::string& model) {
   return {m->state_names.begin(), m->state_names.end()};
 }
 
-nlohmann::ordered_json path_document(const std::string& model, const PlanSolutionEvent& path) {
+namespace {
+// The one document of a path: a solution's, or (partial) a partial path's, marked as one.
+nlohmann::ordered_json document(const std::string& model, double cost, bool executable,
+                                const std::vector<std::vector<double>>& path, const std::vector<double>& times_s,
+                                bool partial) {
   const std::vector<std::string> keys = state_keys(model);
   nlohmann::ordered_json doc;
   doc["model"] = model;
   doc["frame"] = kPathFrame;
-  doc["cost"] = path.cost;
+  doc["cost"] = cost;
   doc["cost_unit"] = cost_unit(model);
-  doc["executable"] = path.executable;
+  doc["executable"] = executable;
+  if (partial) {
+    doc["source"] = "partial";
+    doc["partial"] = true;
+    doc["reaches_goal"] = false;
+  }
   nlohmann::ordered_json states = nlohmann::ordered_json::array();
-  for (std::size_t i = 0; i < path.path.size(); ++i) {
+  for (std::size_t i = 0; i < path.size(); ++i) {
     nlohmann::ordered_json s;
-    s["t"] = i < path.times_s.size() ? path.times_s[i] : 0.0;
-    for (std::size_t k = 0; k < keys.size() && k < path.path[i].size(); ++k) s[keys[k]] = path.path[i][k];
+    s["t"] = i < times_s.size() ? times_s[i] : 0.0;
+    for (std::size_t k = 0; k < keys.size() && k < path[i].size(); ++k) s[keys[k]] = path[i][k];
     states.push_back(std::move(s));
   }
   doc["states"] = std::move(states);
   return doc;
+}
+
+void write_document(const std::string& file, const nlohmann::ordered_json& doc) {
+  std::ofstream out(file, std::ios::binary | std::ios::trunc);
+  if (!out) throw std::runtime_error("--path-out " + file + ": cannot write: " + std::strerror(errno));
+  out << doc.dump(2) << "\n";
+  out.close();
+  if (!out) throw std::runtime_error("--path-out " + file + ": write failed: " + std::strerror(errno));
+}
+}  // namespace
+
+nlohmann::ordered_json path_document(const std::string& model, const PlanSolutionEvent& path) {
+  return document(model, path.cost, path.executable, path.path, path.times_s, false);
+}
+
+nlohmann::ordered_json path_document(const std::string& model, const PlanPartialPath& path) {
+  return document(model, path.cost, path.executable, path.path, path.times_s, true);
 }
 
 std::string path_json(const std::string& model, const PlanSolutionEvent& path) {
@@ -46,11 +72,11 @@ std::string path_json(const std::string& model, const PlanSolutionEvent& path) {
 }
 
 void write_path_json(const std::string& file, const std::string& model, const PlanSolutionEvent& path) {
-  std::ofstream out(file, std::ios::binary | std::ios::trunc);
-  if (!out) throw std::runtime_error("--path-out " + file + ": cannot write: " + std::strerror(errno));
-  out << path_json(model, path);
-  out.close();
-  if (!out) throw std::runtime_error("--path-out " + file + ": write failed: " + std::strerror(errno));
+  write_document(file, path_document(model, path));
+}
+
+void write_path_json(const std::string& file, const std::string& model, const PlanPartialPath& path) {
+  write_document(file, path_document(model, path));
 }
 
 PreviousPath read_path_json(const std::string& file, const std::string& model) {

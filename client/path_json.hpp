@@ -4,6 +4,8 @@
 //    "states": [{"t": ..., "x": ..., "y": ..., ...}, ...]}
 // with the model's own state keys only: point2d x, y; kinematic_car x, y, theta; kinodynamic_car
 // x, y, theta, v; hovercraft x, y, theta, vx, vy, omega. Metres, radians, seconds, m/s, rad/s.
+// A partial path's document (--partial-path, PlanOptions::partial_path) is the same with
+// "source": "partial", "partial": true, "reaches_goal": false after "executable".
 #include <string>
 #include <vector>
 
@@ -25,12 +27,14 @@ inline constexpr const char* kPathFrame = "map";
 
 // The document (also the "path" of --json-path solution events).
 nlohmann::ordered_json path_document(const std::string& model, const PlanSolutionEvent& path);
+nlohmann::ordered_json path_document(const std::string& model, const PlanPartialPath& path);
 
 // The document as text (two-space indentation).
 std::string path_json(const std::string& model, const PlanSolutionEvent& path);
 
 // Writes it to `file`; throws std::runtime_error naming the file when that fails.
 void write_path_json(const std::string& file, const std::string& model, const PlanSolutionEvent& path);
+void write_path_json(const std::string& file, const std::string& model, const PlanPartialPath& path);
 
 // `bigha plan --warm-start FILE`: reads such a document back as a warm start's previous path for a plan
 // of `model` (the states with their time stamps; cost and executable are recomputed by the planner).

@@ -45,7 +45,11 @@ const char* const kPlanFooter =
     "path to every solution event. --warm-start FILE (a --path-out document of the same model) joins the\n"
     "start to that path and, if it is still drivable on the map and ends in the goal region, reports it as\n"
     "solution 0 (source previous) before searching; later solutions must be cheaper than (1 - M) times its\n"
-    "cost, M = --warm-start-margin (default 0.05). --security DIR plans through a daemon in secure mode (DDS Security)\n"
+    "cost, M = --warm-start-margin (default 0.05). --partial-path: a plan that ends without a solution (budget\n"
+    "spent or search space exhausted, not stopped; planner forward or bi) reports the drivable path from the\n"
+    "start to the forward vertex nearest the goal region among those the vehicle can stop at, braking to rest\n"
+    "appended: never a solution (exit status 3); --path-out writes it marked \"partial\": true, \"reaches_goal\":\n"
+    "false; --png draws it dashed. --security DIR plans through a daemon in secure mode (DDS Security)\n"
     "with the certificate, key, CAs and signed governance and permissions in DIR.\n";
 
 void set_region(const std::string& text, auto& region) {
@@ -111,6 +115,8 @@ void add_plan_options(CLI::App& cmd, PlanArgs& a) {
   cmd.add_flag("--json", a.json, "one JSON event per line on stdout (docs/EVENTS.md)");
   cmd.add_flag("--json-path", a.json_path, "solution events carry the path (with --json)");
   cmd.add_option("--path-out", a.path_out, "write the best path as JSON to FILE");
+  cmd.add_flag("--partial-path", a.options.partial_path,
+               "without a solution, report the drivable path to rest nearest the goal (never a solution)");
   cmd.add_option("--warm-start", a.warm_start, "a previous path (a --path-out FILE) to start from")
       ->check(cs::non_empty("a file written by --path-out"));
   cmd.add_option("--warm-start-margin", a.options.warm_start_margin,
@@ -190,6 +196,8 @@ void finish_plan_args(PlanArgs& a) {
   if (!a.security_dir.empty() && !a.daemon)
     throw UsageError("--security: applies only with --daemon (offline planning uses no DDS)");
   if (a.json_path && !a.json) throw UsageError("--json-path: applies only with --json");
+  if (a.options.partial_path && a.daemon)
+    throw UsageError("--partial-path: offline only for now (the daemon's requests do not carry it yet)");
   if (!(a.options.warm_start_margin < 1)) throw UsageError("--warm-start-margin: a fraction of the cost in [0, 1)");
   if (!a.warm_start.empty()) {
     if (a.daemon) throw UsageError("--warm-start: offline only for now (the daemon takes no previous path yet)");

@@ -26,6 +26,18 @@ void print_solution(const PlanSolutionEvent& e, const std::string& model, bool j
   std::fflush(stdout);
 }
 
+void print_partial(const PlanPartialPath& p, const std::string& model, bool json, bool with_path) {
+  if (json) {
+    emit(partial_event(p, model, with_path));
+    return;
+  }
+  std::printf("partial path (not a solution: it does not reach the goal region): cost %.3f %s, %zu states (%u braking to "
+              "rest), heuristic to the goal %.3f %s (from %.3f at the start)\n",
+              p.cost, cost_unit(model), p.path.size(), p.braking_states, p.heuristic_to_goal, cost_unit(model),
+              p.heuristic_start);
+  std::fflush(stdout);
+}
+
 void print_done(const PlanResult& r, bool json) {
   if (json) {
     emit(done_event(r));
@@ -91,15 +103,19 @@ int run_offline_plan(PlanArgs a) {
   const bool json = a.json, with_path = a.json_path;
   const PlanResult r =
       plan(map, a.problem, a.options, [&](const PlanSolutionEvent& e) { print_solution(e, model, json, with_path); });
+  if (r.partial) print_partial(*r.partial, model, json, with_path);
   print_done(r, a.json);
+  if (!a.json && !r.partial_reason.empty()) std::printf("no partial path: %s\n", r.partial_reason.c_str());
   if (!a.json && !r.warm_start.empty()) std::printf("warm start: %s (%.2f ms)\n", r.warm_start.c_str(), r.warm_start_ms);
   if (!a.path_out.empty()) {
-    if (!r.best) {
+    if (!r.best && !r.partial) {
       fail(a.json, kExitNoPath, "--path-out " + a.path_out + ": no path to write (" + std::string(to_string(r.status)) + ")");
     } else {
       try {
-        write_path_json(a.path_out, a.problem.model, *r.best);
-        if (!a.json) std::printf("wrote %s\n", a.path_out.c_str());
+        // Without a solution, --partial-path's path, marked partial (it does not reach the goal).
+        if (r.best) write_path_json(a.path_out, a.problem.model, *r.best);
+        else write_path_json(a.path_out, a.problem.model, *r.partial);
+        if (!a.json) std::printf("wrote %s%s\n", a.path_out.c_str(), r.best ? "" : " (the partial path)");
       } catch (const std::exception& e) {
         return fail(a.json, kExitInput, e.what());
       }

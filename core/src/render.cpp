@@ -17,6 +17,7 @@ constexpr Rgb kBackwardExpanded{230, 120, 10};
 constexpr Rgb kBackwardFrozen{250, 200, 140};
 constexpr Rgb kPath{200, 0, 40};
 constexpr Rgb kNearMeet{200, 0, 200};
+constexpr Rgb kPartial{0, 140, 140};  // dashed: a partial path is not a solution
 constexpr Rgb kStart{0, 160, 60};
 constexpr Rgb kGoal{200, 20, 20};
 constexpr Rgb kText{20, 20, 20};
@@ -158,6 +159,15 @@ RgbImage render_plan(const MapSnapshot& map, const PlanProblem& problem, const P
       img.draw_line(m.x_px(path[i - 1][0]), m.y_px(path[i - 1][1]), m.x_px(path[i][0]), m.y_px(path[i][1]), kPath, 3.0);
     }
   }
+  if (result.partial) {  // dashes of 8 px along the path, whatever its integration steps
+    const auto& path = result.partial->path;
+    double along_px = 0;
+    for (std::size_t i = 1; i < path.size(); ++i) {
+      const double x0 = m.x_px(path[i - 1][0]), y0 = m.y_px(path[i - 1][1]), x1 = m.x_px(path[i][0]), y1 = m.y_px(path[i][1]);
+      if (std::fmod(along_px, 16.0) < 8.0) img.draw_line(x0, y0, x1, y1, kPartial, 3.0);
+      along_px += std::hypot(x1 - x0, y1 - y0);
+    }
+  }
   for (const auto& s : result.near_meet) {
     if (s.size() >= 2) img.fill_circle(m.x_px(s[0]), m.y_px(s[1]), 6, kNearMeet);
   }
@@ -174,8 +184,8 @@ RgbImage render_plan(const MapSnapshot& map, const PlanProblem& problem, const P
                   result.solutions, static_cast<unsigned long long>(result.expansions_forward),
                   static_cast<unsigned long long>(result.expansions_backward), result.elapsed_ms);
   } else {
-    std::snprintf(stats, sizeof stats, "no path (%s)  expansions F %llu B %llu  %.1f ms",
-                  std::string(to_string(result.status)).c_str(),
+    std::snprintf(stats, sizeof stats, "no path (%s)%s  expansions F %llu B %llu  %.1f ms",
+                  std::string(to_string(result.status)).c_str(), result.partial ? ", a partial path" : "",
                   static_cast<unsigned long long>(result.expansions_forward),
                   static_cast<unsigned long long>(result.expansions_backward), result.elapsed_ms);
   }
@@ -186,6 +196,7 @@ RgbImage render_plan(const MapSnapshot& map, const PlanProblem& problem, const P
                                {kBackwardExpanded, "backward expanded"}, {kBackwardFrozen, "backward frozen/open"}});
   }
   if (result.best) items.push_back({kPath, "best path"});
+  if (result.partial) items.push_back({kPartial, "partial (not a solution)"});
   if (!result.near_meet.empty()) items.push_back({kNearMeet, "near-meet"});
   items.insert(items.end(), {{kStart, "start"}, {kGoal, "goal and goal region"}, {kMapObstacleColour, "obstacle"}});
   if (map.grid.has_unknown()) {

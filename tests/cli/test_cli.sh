@@ -241,6 +241,31 @@ else echo "FAIL: --warm-start error event"; cat "$TMP/ev_warm_err" "$TMP/err"; f
 expect 2 "--warm-start: offline only" -- "$BIGHA" plan --daemon --map-id city --warm-start "$TMP/warm.json"
 expect 2 "--warm-start-margin: a fraction" -- "$BIGHA" plan --warm-start "$TMP/warm.json" --warm-start-margin 1
 
+# --partial-path: a plan without a solution (3 expansions per direction) reports, as its own event
+# before done, a path from the exact start that ends at rest short of the goal (never a solution: exit
+# status 3, no solution event); --path-out writes it marked partial; without the flag there is none.
+"$BIGHA" plan --model kinodynamic_car --max-expansions 3 --partial-path --json --json-path \
+  --path-out "$TMP/partial.json" --png "$TMP/partial.png" >"$TMP/ev_partial" 2>"$TMP/err"; partial_rc=$?
+if [ "$partial_rc" -eq 3 ] && [ ! -s "$TMP/err" ] && [ -s "$TMP/partial.png" ] && $VALIDATE "$TMP/ev_partial:partial,done" \
+   && /usr/bin/python3 - "$TMP/ev_partial" "$TMP/partial.json" "$TMP/ev_nopath" <<'PY'
+import json, sys
+events = [json.loads(l) for l in open(sys.argv[1])]
+assert [e["event"] for e in events] == ["partial", "done"], events
+p, done = events
+assert p["source"] == "partial" and p["reaches_goal"] is False and p["heuristic_to_goal"] < p["heuristic_start"], p
+assert done["status"] == "no_path_in_budget" and done["solutions"] == 0 and done["best_cost"] is None, done
+doc = json.load(open(sys.argv[2]))
+assert doc["partial"] is True and doc["reaches_goal"] is False and doc["source"] == "partial", doc.keys()
+assert doc == p["path"] and len(doc["states"]) == p["path_states"] and abs(doc["cost"] - p["cost"]) < 1e-9
+assert doc["states"][0]["t"] == 0.0 and doc["states"][-1]["v"] == 0.0, doc["states"][-1]
+assert not any(e["event"] == "partial" or "partial_reason" in e for e in map(json.loads, open(sys.argv[3])))
+PY
+then pass=$((pass + 1)); else echo "FAIL: --partial-path rc $partial_rc"; cat "$TMP/err" "$TMP/ev_partial"; failures=$((failures + 1)); fi
+"$BIGHA" plan --planner backward --max-expansions 3 --partial-path >"$TMP/out" 2>"$TMP/err"
+if [ $? -eq 3 ] && grep -q "^no partial path: the backward planner has no tree rooted at the start" "$TMP/out"; then
+  pass=$((pass + 1)); else echo "FAIL: --partial-path (backward)"; cat "$TMP/out" "$TMP/err"; failures=$((failures + 1)); fi
+expect 2 "--partial-path: offline only" -- "$BIGHA" plan --daemon --map-id city --partial-path
+
 # Secure mode with an incomplete folder fails before joining any DDS domain (builds with the client).
 if ! "$BIGHA" status --help 2>&1 | grep -q "no DDS client"; then
   expect 4 "identity_ca.pem is missing" -- "$BIGHA" status --security "$TMP" --domain-id 232 --timeout 1
