@@ -94,6 +94,40 @@ void print_status(const StatusUpdate& u, bool json) {
   std::fflush(stdout);
 }
 
+// The daemon's partial path (a Solution with reaches_goal false) in the core's form, for the printers,
+// --path-out and --png. The wire does not carry braking_states or the heuristic values: left at 0
+// here and left out of the JSON event.
+PlanPartialPath as_partial_path(const Solution& s) {
+  const PlanSolutionEvent e = as_plan_event(s);
+  PlanPartialPath p;
+  p.cost = e.cost;
+  p.path = e.path;
+  p.times_s = e.times_s;
+  p.pieces = e.pieces;
+  p.executable = e.executable;
+  p.expansions_forward = e.expansions_forward;
+  p.expansions_backward = e.expansions_backward;
+  return p;
+}
+
+void print_daemon_partial(const Solution& s, const std::string& model, bool json, bool with_path) {
+  if (!json) {
+    std::printf("partial path (not a solution: it does not reach the goal region): cost %.3f %s, %zu states, ending at rest\n",
+                s.cost, cost_unit(model), s.path.size());
+    std::fflush(stdout);
+    return;
+  }
+  Json j = partial_event(as_partial_path(s), model, with_path);
+  for (const char* key : {"braking_states", "heuristic_to_goal", "heuristic_start", "depth_forward", "candidates_tried"}) {
+    j.erase(key);  // offline only: the wire's solution does not carry them
+  }
+  j["path_states_planned"] = s.path_states_planned;
+  j["request_id"] = s.request_id;
+  j["daemon"] = s.daemon;
+  j["map_version"] = s.map_version;
+  emit(j);
+}
+
 void print_daemon_solution(const Solution& s, const std::string& model, bool json, bool with_path) {
   if (!json) {
     print_solution(as_plan_event(s), model, false);
@@ -317,11 +351,15 @@ int run_daemon_plan(PlanArgs a) {
     return fail(json, kExitNoDaemon, e.what());
   }
   const PlanOutcome& outcome = handle.wait();
+  if (outcome.partial) print_daemon_partial(*outcome.partial, model, json, with_path);
   print_status(outcome.final_status, json);
   if (!a.path_out.empty()) {
     if (auto best = outcome.best()) {
       write_path_json(a.path_out, model, as_plan_event(*best));
       if (!json) std::printf("wrote %s\n", a.path_out.c_str());
+    } else if (outcome.partial) {  // marked partial: it does not reach the goal
+      write_path_json(a.path_out, model, as_partial_path(*outcome.partial));
+      if (!json) std::printf("wrote %s (the partial path)\n", a.path_out.c_str());
     } else {
       fail(json, kExitNoPath, "--path-out " + a.path_out + ": no path to write");
     }
@@ -332,6 +370,7 @@ int run_daemon_plan(PlanArgs a) {
     PlanResult r;
     r.status = outcome.final_status.status == RequestStatus::kSucceeded ? PlanStatus::kSolved : PlanStatus::kNoPathInBudget;
     if (auto best = outcome.best()) r.best = as_plan_event(*best);
+    if (outcome.partial) r.partial = as_partial_path(*outcome.partial);
     r.solutions = outcome.final_status.solutions;  // found by the daemon, as offline; the title says how many arrived
     r.expansions_forward = outcome.final_status.expansions_forward;
     r.expansions_backward = outcome.final_status.expansions_backward;

@@ -195,8 +195,6 @@ void finish_plan_args(PlanArgs& a) {
   if (!a.security_dir.empty() && !a.daemon)
     throw UsageError("--security: applies only with --daemon (offline planning uses no DDS)");
   if (a.json_path && !a.json) throw UsageError("--json-path: applies only with --json");
-  if (a.options.partial_path && a.daemon)
-    throw UsageError("--partial-path: offline only for now (the daemon's requests do not carry it yet)");
   if (!(a.options.warm_start_margin < 1)) throw UsageError("--warm-start-margin: a fraction of the cost in [0, 1)");
   if (!a.warm_start.empty()) {
     if (a.daemon) throw UsageError("--warm-start: offline only for now (the daemon takes no previous path yet)");

@@ -37,7 +37,7 @@ const WireSchema& plan_request_options() {
   static const WireSchema s{"PlanRequestOptions",
                             {u32("planner"), u32("schedule"), u32("variant"), u32("fixed_level"), u32("levels"),
                              u32("hysteresis"), doubles("lcr", BIGHA_MAX_STATE_DIM), u32("near_meet"), u32("goal_samples"),
-                             u64("seed"), u32("debug_tree_max_vertices"), u32("heuristic")}};
+                             u64("seed"), u32("debug_tree_max_vertices"), u32("heuristic"), {"partial_path", K::kBool}}};
   return s;
 }
 const WireSchema& path_piece() {
@@ -51,7 +51,8 @@ const WireSchema& path_state() {
 const WireSchema& plan_statistics() {
   static const WireSchema s{"PlanStatistics",
                             {u32("solutions"), u32("solutions_dropped"), f64("best_cost"), u64("expansions_forward"),
-                             u64("expansions_backward"), u64("vertices"), f64("planning_ms"), f64("total_ms")}};
+                             u64("expansions_backward"), u64("vertices"), f64("planning_ms"), f64("total_ms"),
+                             {"partial_sent", K::kBool}}};
   return s;
 }
 const WireSchema& map_version() {
@@ -119,7 +120,7 @@ const WireSchema& plan_solution_schema() {
                              u32("level_forward"), u32("level_backward"), u64("expansions_forward"),
                              u64("expansions_backward"), f64("elapsed_ms"), u64("map_version"),
                              u32("path_states_planned"), {"executable", K::kBool},
-                             {"pieces", K::kStructSeq, BIGHA_MAX_PATH_STATES, &path_piece()}}};
+                             {"pieces", K::kStructSeq, BIGHA_MAX_PATH_STATES, &path_piece()}, {"reaches_goal", K::kBool}}};
   return s;
 }
 

@@ -295,6 +295,9 @@ struct Daemon::Impl : SessionSink, ReplyWriters {
   void on_solution(const ReplyRoute& route, uint32_t sequence, uint64_t map_version, const PlanSolutionEvent& solution) override {
     outbox->solution(route, to_wire_solution(name, route, sequence, map_version, solution, options.config.limits().max_path_states()));
   }
+  void on_partial(const ReplyRoute& route, uint32_t sequence, uint64_t map_version, const PlanPartialPath& partial) override {
+    outbox->solution(route, to_wire_partial(name, route, sequence, map_version, partial, options.config.limits().max_path_states()));
+  }
 
   // ReplyWriters: the outbox's thread writes through the endpoints (absent only while starting).
   std::optional<Clock::time_point> status_matched(const ReplyRoute& r) override {

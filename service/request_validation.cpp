@@ -60,6 +60,7 @@ std::optional<Rejection> convert_options(const wire::PlanRequestOptions& w, Plan
   o.lcr = w.lcr();
   o.goal_samples = w.goal_samples();
   o.seed = w.seed();
+  o.partial_path = w.partial_path();
   return std::nullopt;
 }
 

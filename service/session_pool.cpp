@@ -358,6 +358,13 @@ void SessionPool::run(const std::shared_ptr<Session>& session) {
     e.vertices = result.vertices;
     e.tree = std::move(result.tree);  // empty unless the request asked (options.record_tree)
     if (result.best) e.best_cost = result.best->cost;
+    if (result.partial && !result.best) {
+      std::lock_guard lock(s.mutex);
+      if (!s.terminal) {
+        sink_.on_partial(s.job.route, s.published, map_version, *result.partial);
+        e.partial_sent = true;
+      }
+    }
     expansions_total_ += result.expansions_forward + result.expansions_backward;
     switch (result.status) {
       case PlanStatus::kSolved:

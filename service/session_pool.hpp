@@ -39,6 +39,7 @@ struct StatusEvent {
   uint64_t expansions_forward = 0, expansions_backward = 0, vertices = 0;
   double planning_ms = 0, total_ms = 0;
   std::vector<TreeVertex> tree;  // a sample of both search trees, when the request asked (terminal only)
+  bool partial_sent = false;     // a partial path went out before this (terminal) status
 };
 
 // Where the pool's events go (the DDS publishers, or a test double). Called from pool and search
@@ -49,6 +50,9 @@ class SessionSink {
   virtual void on_status(const StatusEvent& event) = 0;
   virtual void on_solution(const ReplyRoute& route, uint32_t sequence, uint64_t map_version,
                            const PlanSolutionEvent& solution) = 0;
+  // A partial path (PlanOptions::partial_path) of a plan that found no solution, before its terminal
+  // status; `sequence` is the number of solutions (0).
+  virtual void on_partial(const ReplyRoute& route, uint32_t sequence, uint64_t map_version, const PlanPartialPath& partial) = 0;
 };
 
 // The planning call, replaceable in tests.

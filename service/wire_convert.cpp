@@ -68,6 +68,7 @@ wire::PlanSolution to_wire_solution(const std::string& daemon, const ReplyRoute&
   s.map_version(map_version);
   s.path_states_planned(static_cast<uint32_t>(std::min<std::size_t>(n, UINT32_MAX)));
   s.executable(e.executable);
+  s.reaches_goal(true);
   if (keep == n) {  // a thinned path's states no longer match the pieces' indices
     s.pieces().reserve(e.pieces.size());
     for (const PathPiece& p : e.pieces) {
@@ -80,6 +81,24 @@ wire::PlanSolution to_wire_solution(const std::string& daemon, const ReplyRoute&
       s.pieces().push_back(w);
     }
   }
+  return s;
+}
+
+wire::PlanSolution to_wire_partial(const std::string& daemon, const ReplyRoute& route, uint32_t sequence,
+                                   uint64_t map_version, const PlanPartialPath& p, uint32_t max_path_states) {
+  PlanSolutionEvent e;  // the same path fields, sent the same way (thinned alike)
+  e.sequence = sequence;
+  e.cost = p.cost;
+  e.path = p.path;
+  e.times_s = p.times_s;
+  e.pieces = p.pieces;
+  e.executable = p.executable;
+  e.depth = p.depth;
+  e.expansions_forward = p.expansions_forward;
+  e.expansions_backward = p.expansions_backward;
+  wire::PlanSolution s = to_wire_solution(daemon, route, sequence, map_version, e, max_path_states);
+  s.source(wire::SOURCE_PARTIAL);
+  s.reaches_goal(false);
   return s;
 }
 
@@ -101,6 +120,7 @@ wire::PlanStatus to_wire_status(const std::string& daemon, const StatusEvent& e)
   st.vertices(e.vertices);
   st.planning_ms(e.planning_ms);
   st.total_ms(e.total_ms);
+  st.partial_sent(e.partial_sent);
   s.statistics(st);
   // validate_request capped the request's sample at limits.max_debug_tree_vertices (<= the wire's bound).
   const std::size_t edges = std::min<std::size_t>(e.tree.size(), BIGHA_MAX_TREE_EDGES);

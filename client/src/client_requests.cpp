@@ -64,11 +64,15 @@ void Client::Impl::on_solution(const wire::PlanSolution& s, const Info& info) {
       *state,
       [&] {
         if (state->done) return false;
-        state->outcome.solutions.push_back(solution);
+        if (solution.reaches_goal) {
+          state->outcome.solutions.push_back(solution);
+        } else {
+          state->outcome.partial = solution;  // never a solution
+        }
         return true;
       },
       [&] {
-        if (state->on_solution) state->on_solution(solution);
+        if (state->on_solution && solution.reaches_goal) state->on_solution(solution);
       });
 }
 

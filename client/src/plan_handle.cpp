@@ -24,7 +24,8 @@ void PlanHandle::State::maybe_complete_locked() {
   if (done || !terminal) return;
   const uint32_t sent_solutions = outcome.final_status.solutions - std::min(outcome.final_status.solutions,
                                                                             outcome.final_status.solutions_dropped);
-  if (outcome.solutions.size() >= sent_solutions || Clock::now() - terminal_at > std::chrono::seconds(2)) {
+  const bool partial_in = !outcome.final_status.partial_sent || outcome.partial.has_value();
+  if ((outcome.solutions.size() >= sent_solutions && partial_in) || Clock::now() - terminal_at > std::chrono::seconds(2)) {
     outcome.solutions_after_terminal = 0;
     for (const auto& s : outcome.solutions) {
       if (s.sequence >= outcome.final_status.solutions) ++outcome.solutions_after_terminal;

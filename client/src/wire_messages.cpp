@@ -80,6 +80,7 @@ wire::PlanRequest to_wire_request(const PlanRequest& r, const std::string& targe
   options.seed(o.seed);
   options.debug_tree_max_vertices(r.debug_tree_max_vertices);
   options.heuristic(o.heuristic == HeuristicKind::kObstacle ? wire::HEURISTIC_OBSTACLE : wire::HEURISTIC_MODEL);
+  options.partial_path(o.partial_path);
   w.options(options);
   w.replaces(r.replaces);
   w.start_tolerance(to_wire_tolerance(r.problem.start_tolerance));
@@ -131,7 +132,9 @@ Solution from_wire(const wire::PlanSolution& s) {
     case wire::SOURCE_BACKWARD: out.source = SolutionSource::kBackwardGoal; break;
     case wire::SOURCE_NEAR_MEET: out.source = SolutionSource::kNearMeet; break;
     case wire::SOURCE_PREVIOUS: out.source = SolutionSource::kPrevious; break;
+    case wire::SOURCE_PARTIAL: out.source = SolutionSource::kForwardGoal; break;  // the Forward tree's branch
   }
+  out.reaches_goal = s.reaches_goal() && s.source() != wire::SOURCE_PARTIAL;
   out.level_forward = s.level_forward();
   out.level_backward = s.level_backward();
   out.expansions_forward = s.expansions_forward();
@@ -196,6 +199,7 @@ StatusUpdate from_wire(const wire::PlanStatus& s) {
   out.vertices = s.statistics().vertices();
   out.planning_ms = s.statistics().planning_ms();
   out.total_ms = s.statistics().total_ms();
+  out.partial_sent = s.statistics().partial_sent();
   const std::size_t edges = std::min(s.tree_flags().size(), s.tree_xy_m().size() / 4);
   out.tree.reserve(edges);
   for (std::size_t i = 0; i < edges; ++i) {

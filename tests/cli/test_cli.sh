@@ -263,7 +263,6 @@ then pass=$((pass + 1)); else echo "FAIL: --partial-path rc $partial_rc"; cat "$
 "$BIGHA" plan --planner backward --max-expansions 3 --partial-path >"$TMP/out" 2>"$TMP/err"
 if [ $? -eq 3 ] && grep -q "^no partial path: the backward planner has no tree rooted at the start" "$TMP/out"; then
   pass=$((pass + 1)); else echo "FAIL: --partial-path (backward)"; cat "$TMP/out" "$TMP/err"; failures=$((failures + 1)); fi
-expect 2 "--partial-path: offline only" -- "$BIGHA" plan --daemon --map-id city --partial-path
 
 # Secure mode with an incomplete folder fails before joining any DDS domain (builds with the client).
 if ! "$BIGHA" status --help 2>&1 | grep -q "no DDS client"; then

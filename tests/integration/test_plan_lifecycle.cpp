@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "bigha/core/collision.hpp"
+#include "bigha/core/map_generator.hpp"
 #include "bigha/core/map_io.hpp"
 #include "daemon_process.hpp"
 #include "fault_support.hpp"
@@ -83,6 +84,48 @@ TEST(PlanLifecycle, RequestOnShippedMapSucceedsWithValidPaths) {
       }
     }
   }
+  EXPECT_EQ(daemon.terminate(), 0);
+}
+
+// options.partial_path on a budget too small for a solution: ABORTED with NO_PATH_IN_BUDGET and no
+// solution, but a partial path from the exact start that the validator passes without the goal test
+// and that ends at rest; the same request without the flag gets none.
+TEST(PlanLifecycle, APartialPathComesOnlyWhenAskedAndIsNoSolution) {
+  DaemonProcess daemon(test_config("partial", 1, 4));
+  Client client(test_client_options());
+  ASSERT_TRUE(wait_for_daemon(client, "partial", 30)) << "bighad did not come up";
+  PlanRequest request = city_request("city");
+  request.problem.model = "kinodynamic_car";
+  request.problem.start.resize(4, 0.0);
+  request.problem.goal.resize(4, 0.0);
+  request.options.max_expansions_per_direction = 30;
+  request.options.partial_path = true;
+  const PlanOutcome asked = client.plan(request).wait();
+  ASSERT_EQ(asked.final_status.status, RequestStatus::kAborted) << asked.final_status.message;
+  EXPECT_EQ(asked.final_status.code, ErrorCode::kNoPathInBudget);
+  EXPECT_EQ(asked.final_status.solutions, 0u);
+  EXPECT_TRUE(asked.solutions.empty());
+  EXPECT_TRUE(asked.final_status.partial_sent);
+  ASSERT_TRUE(asked.partial.has_value());
+  const Solution& p = *asked.partial;
+  EXPECT_FALSE(p.reaches_goal);
+  EXPECT_EQ(p.sequence, 0u);
+  ASSERT_GE(p.path.size(), 2u);
+  EXPECT_NEAR(p.path.front()[0], request.problem.start[0], 1e-4);  // float vertex states, as above
+  EXPECT_NEAR(p.path.front()[1], request.problem.start[1], 1e-4);
+  EXPECT_EQ(p.path.back()[3], 0.0) << "a partial path ends at rest";
+  const MapSnapshotPtr map = MapSnapshot::build(generate_city_map(7), "city", 1);
+  PlanPartialPath core;
+  const PlanSolutionEvent e = as_plan_event(p);
+  core.cost = e.cost, core.path = e.path, core.times_s = e.times_s, core.pieces = e.pieces, core.depth = e.depth;
+  EXPECT_EQ(validate_partial_path(map, request.problem, core), "");
+  EXPECT_NE(validate_solution(map, request.problem, e), "") << "it must not pass as a solution";
+
+  request.options.partial_path = false;
+  const PlanOutcome plain = client.plan(request).wait();
+  EXPECT_EQ(plain.final_status.status, RequestStatus::kAborted);
+  EXPECT_FALSE(plain.final_status.partial_sent);
+  EXPECT_FALSE(plain.partial.has_value());
   EXPECT_EQ(daemon.terminate(), 0);
 }
 

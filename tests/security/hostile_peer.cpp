@@ -87,8 +87,8 @@ std::vector<uint8_t> RawRequest::encode() const {
   b.string(map_id).u64(0);                 // map, min version
   b.u64(max_expansions_per_direction).u64(0).f64(0);  // budget
   // options: planner BIDIRECTIONAL, schedule DAEMON_CHOICE, variant IGHA, fixed_level 2, levels 0 (default),
-  // hysteresis -1, lcr, near_meet EXACT, goal_samples 0, seed 1, no debug trees, heuristic MODEL
-  b.u32(2).u32(0).u32(0).u32(2).u32(0).u32(static_cast<uint32_t>(-1)).doubles({}).u32(0).u32(0).u64(1).u32(0).u32(0);
+  // hysteresis -1, lcr, near_meet EXACT, goal_samples 0, seed 1, no debug trees, heuristic MODEL, no partial path
+  b.u32(2).u32(0).u32(0).u32(2).u32(0).u32(static_cast<uint32_t>(-1)).doubles({}).u32(0).u32(0).u64(1).u32(0).u32(0).u8(0);
   b.string(replaces);
   b.f64(0).f64(0).f64(0).f64(0);  // start_tolerance: the start itself
   b.string("");                   // vehicle: the model's defaults

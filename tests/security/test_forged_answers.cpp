@@ -20,7 +20,7 @@ namespace {
 std::vector<uint8_t> forged_status(const std::string& request_id, const std::string& requester, uint32_t status) {
   CdrBuilder b;
   b.string(request_id).string(requester).string("forged").u32(status).u32(0).string("forged by the attacker").u64(1);
-  b.u32(1).u32(0).f64(1.0).u64(1).u64(1).u64(1).f64(1).f64(1);  // statistics: one solution
+  b.u32(1).u32(0).f64(1.0).u64(1).u64(1).u64(1).f64(1).f64(1).u8(0);  // statistics: one solution, no partial path
   b.u32(0).u32(0);  // no search trees (tree_xy_m, tree_flags)
   return b.bytes();
 }
@@ -30,7 +30,7 @@ std::vector<uint8_t> forged_solution(const std::string& request_id, const std::s
   b.string(request_id).string(requester).string("forged").u32(0).f64(1.0);
   b.u32(2).doubles({0, 0, 0}).f64(0).doubles({1, 1, 0}).f64(1);  // a 2-state path
   b.u32(0).u32(0).u32(0).u64(1).u64(1).f64(1).u64(1).u32(2);
-  b.u8(1).u32(0);  // executable, no pieces
+  b.u8(1).u32(0).u8(1);  // executable, no pieces, reaches the goal
   return b.bytes();
 }
 

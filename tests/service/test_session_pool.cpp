@@ -35,6 +35,14 @@ class RecordingSink : public SessionSink {
     cv_.notify_all();
   }
   void on_solution(const ReplyRoute&, uint32_t, uint64_t, const PlanSolutionEvent&) override {}
+  void on_partial(const ReplyRoute& route, uint32_t sequence, uint64_t, const PlanPartialPath&) override {
+    std::lock_guard lock(mutex_);
+    partials_.emplace_back(route.request_id, sequence);
+  }
+  std::vector<std::pair<std::string, uint32_t>> partials() const {
+    std::lock_guard lock(mutex_);
+    return partials_;
+  }
 
   // The status events of one request.
   std::vector<StatusEvent> of(const std::string& request_id) const {
@@ -67,6 +75,7 @@ class RecordingSink : public SessionSink {
   mutable std::mutex mutex_;
   std::condition_variable cv_;
   std::vector<StatusEvent> events_;
+  std::vector<std::pair<std::string, uint32_t>> partials_;  // request id, sequence
 };
 
 // Each plan call waits until release() lets one finish (or the stop flag is set).
@@ -234,6 +243,72 @@ TEST(SessionPool, EveryRequestEndsOnceUnderShutdown) {
     for (const auto& e : sink.of(id)) terminal += (e.status != wire::ACCEPTED && e.status != wire::EXECUTING) ? 1 : 0;
     EXPECT_EQ(terminal, 1) << id;
   }
+}
+
+bool wait_terminal(const RecordingSink& sink, const std::string& id) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (std::chrono::steady_clock::now() < until) {
+    for (const auto& e : sink.of(id)) {
+      if (e.status != wire::ACCEPTED && e.status != wire::EXECUTING) return true;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return false;
+}
+
+// A plan without a solution that has a partial path (PlanOptions::partial_path): the sink gets it
+// once, numbered after the (no) solutions, before a terminal status that says it was sent and is
+// still ABORTED with NO_PATH_IN_BUDGET; a plan with a solution sends none, whatever it holds.
+TEST(SessionPool, APartialPathGoesOutBeforeItsTerminalStatusAndIsNoSolution) {
+  RecordingSink sink;
+  const PlanFunction partial_only = [](const MapSnapshotPtr&, const PlanProblem&, const PlanOptions&,
+                                       const std::function<void(const PlanSolutionEvent&)>& on_solution,
+                                       const std::atomic<bool>*) {
+    PlanResult r;
+    r.status = PlanStatus::kNoPathInBudget;
+    r.partial = PlanPartialPath{};
+    r.partial->path = {{1, 1, 0}, {2, 1, 0}};
+    r.partial->times_s = {0, 1};
+    if (false) on_solution(PlanSolutionEvent{});
+    return r;
+  };
+  {
+    SessionPool pool(1, 4, sink, partial_only, 4);
+    ASSERT_TRUE(pool.submit(job("p0", "c0")));
+    ASSERT_TRUE(wait_terminal(sink, "p0"));
+  }
+  const auto events = sink.of("p0");
+  ASSERT_FALSE(events.empty());
+  const StatusEvent& last = events.back();
+  EXPECT_EQ(last.status, wire::ABORTED);
+  EXPECT_EQ(last.code, wire::NO_PATH_IN_BUDGET);
+  EXPECT_EQ(last.solutions, 0u);
+  EXPECT_TRUE(last.partial_sent);
+  ASSERT_EQ(sink.partials().size(), 1u);
+  EXPECT_EQ(sink.partials()[0], std::make_pair(std::string("p0"), 0u));
+
+  RecordingSink solved_sink;
+  const PlanFunction solved = [](const MapSnapshotPtr&, const PlanProblem&, const PlanOptions&,
+                                 const std::function<void(const PlanSolutionEvent&)>& on_solution, const std::atomic<bool>*) {
+    PlanResult r;
+    PlanSolutionEvent e;
+    e.cost = 3;
+    on_solution(e);
+    r.status = PlanStatus::kSolved;
+    r.best = e;
+    r.solutions = 1;
+    r.partial = PlanPartialPath{};  // a planner bug would not leak out as a partial path
+    return r;
+  };
+  {
+    SessionPool pool(1, 4, solved_sink, solved, 4);
+    ASSERT_TRUE(pool.submit(job("s0", "c0")));
+    ASSERT_TRUE(wait_terminal(solved_sink, "s0"));
+  }
+  EXPECT_TRUE(solved_sink.partials().empty());
+  ASSERT_FALSE(solved_sink.of("s0").empty());
+  EXPECT_FALSE(solved_sink.of("s0").back().partial_sent);
+  EXPECT_EQ(solved_sink.of("s0").back().status, wire::SUCCEEDED);
 }
 
 TEST(SessionPool, RequestsBelongToTheirIdentity) {

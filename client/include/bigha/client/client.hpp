@@ -117,6 +117,9 @@ struct Solution {
   uint32_t path_states_planned = 0;
   bool executable = true;          // false when the path holds a paper-mode bridge
   std::vector<PathPiece> pieces;   // edges, connections, bridges (planned_path.hpp); empty when thinned
+  // false only for a partial path (PlanOutcome::partial; the wire's SOURCE_PARTIAL): it ends at rest
+  // short of the goal region and is no solution. Its source then reads kForwardGoal (its tree).
+  bool reaches_goal = true;
 };
 
 // The solution as the core's event (path, times, pieces, source, counts), e.g. for
@@ -136,6 +139,7 @@ struct StatusUpdate {
   double best_cost = 0;
   uint64_t expansions_forward = 0, expansions_backward = 0, vertices = 0;
   double planning_ms = 0, total_ms = 0;
+  bool partial_sent = false;       // a partial path was sent (PlanOutcome::partial)
   // Terminal statuses of a request with debug_tree_max_vertices: the sampled vertices' edges from
   // their parents (metres, the map's frame), as PlanResult::tree offline.
   std::vector<TreeVertex> tree;
@@ -146,6 +150,9 @@ struct PlanOutcome {
   std::vector<RequestStatus> statuses;     // every status received, in order
   std::vector<Solution> solutions;         // every solution received, in order of arrival
   uint32_t solutions_after_terminal = 0;   // solutions whose sequence the terminal status did not count (a daemon bug)
+  // With options.partial_path and no solution: the daemon's partial path (reaches_goal false), never
+  // in `solutions` and never passed to the on_solution callback.
+  std::optional<Solution> partial;
   std::optional<Solution> best() const;
 };
 
