@@ -94,22 +94,8 @@ void print_status(const StatusUpdate& u, bool json) {
   std::fflush(stdout);
 }
 
-// The daemon's partial path (a Solution with reaches_goal false) in the core's form, for the printers,
-// --path-out and --png. The wire does not carry braking_states or the heuristic values: left at 0
-// here and left out of the JSON event.
-PlanPartialPath as_partial_path(const Solution& s) {
-  const PlanSolutionEvent e = as_plan_event(s);
-  PlanPartialPath p;
-  p.cost = e.cost;
-  p.path = e.path;
-  p.times_s = e.times_s;
-  p.pieces = e.pieces;
-  p.executable = e.executable;
-  p.expansions_forward = e.expansions_forward;
-  p.expansions_backward = e.expansions_backward;
-  return p;
-}
-
+// The daemon's partial path (as_partial_path: the wire does not carry braking_states or the
+// heuristic values, so they are left out of the JSON event).
 void print_daemon_partial(const Solution& s, const std::string& model, bool json, bool with_path) {
   if (!json) {
     std::printf("partial path (not a solution: it does not reach the goal region): cost %.3f %s, %zu states, ending at rest\n",

@@ -21,4 +21,18 @@ PlanSolutionEvent as_plan_event(const Solution& s) {
   return e;
 }
 
+PlanPartialPath as_partial_path(const Solution& s) {
+  const PlanSolutionEvent e = as_plan_event(s);
+  PlanPartialPath p;
+  p.cost = e.cost;
+  p.path = e.path;
+  p.times_s = e.times_s;
+  p.pieces = e.pieces;
+  p.executable = e.executable;
+  p.depth = e.depth;
+  p.expansions_forward = e.expansions_forward;
+  p.expansions_backward = e.expansions_backward;
+  return p;
+}
+
 }  // namespace bigha

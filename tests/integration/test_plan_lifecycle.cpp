@@ -115,11 +115,8 @@ TEST(PlanLifecycle, APartialPathComesOnlyWhenAskedAndIsNoSolution) {
   EXPECT_NEAR(p.path.front()[1], request.problem.start[1], 1e-4);
   EXPECT_EQ(p.path.back()[3], 0.0) << "a partial path ends at rest";
   const MapSnapshotPtr map = MapSnapshot::build(generate_city_map(7), "city", 1);
-  PlanPartialPath core;
-  const PlanSolutionEvent e = as_plan_event(p);
-  core.cost = e.cost, core.path = e.path, core.times_s = e.times_s, core.pieces = e.pieces, core.depth = e.depth;
-  EXPECT_EQ(validate_partial_path(map, request.problem, core), "");
-  EXPECT_NE(validate_solution(map, request.problem, e), "") << "it must not pass as a solution";
+  EXPECT_EQ(validate_partial_path(map, request.problem, as_partial_path(p)), "");
+  EXPECT_NE(validate_solution(map, request.problem, as_plan_event(p)), "") << "it must not pass as a solution";
 
   request.options.partial_path = false;
   const PlanOutcome plain = client.plan(request).wait();

@@ -125,6 +125,9 @@ struct Solution {
 // The solution as the core's event (path, times, pieces, source, counts), e.g. for
 // validate_solution (bigha/core/planner.hpp).
 PlanSolutionEvent as_plan_event(const Solution& s);
+// A partial path (PlanOutcome::partial) as the core's, e.g. for validate_partial_path; braking_states
+// and the heuristic values do not travel and stay 0.
+PlanPartialPath as_partial_path(const Solution& s);
 
 struct StatusUpdate {
   std::string request_id;
