@@ -525,14 +525,28 @@ PlanResult plan(const MapSnapshotPtr& map, const PlanProblem& problem, const Pla
 
 std::string validate_solution(const MapSnapshotPtr& map, const PlanProblem& problem, const PlanSolutionEvent& solution,
                               bool allow_bridges) {
-  if (!map) return "no map";
-  if (PlanError e = validate_without_model(*map, problem, PlanOptions{}); !e.ok()) return "problem: " + e.message;
+  return check_solution(map, problem, solution, allow_bridges).message;
+}
+
+SolutionCheck check_solution(const MapSnapshotPtr& map, const PlanProblem& problem, const PlanSolutionEvent& solution,
+                             bool allow_bridges) {
+  auto refused = [](std::string why) { return SolutionCheck{false, -1, std::move(why)}; };
+  if (!map) return refused("no map");
+  if (PlanError e = validate_without_model(*map, problem, PlanOptions{}); !e.ok()) {
+    // Every path begins at the start: an obstacle on it makes state 0 the first invalid one.
+    if (e.code == PlanErrorCode::kStartInCollision && !solution.path.empty()) return SolutionCheck{false, 0, "state 0: " + e.message};
+    return refused("problem: " + e.message);
+  }
   for (const auto& s : solution.path) {
-    if (s.size() != static_cast<std::size_t>(model_state_dim(problem.model))) return "a path state has the wrong size";
+    if (s.size() != static_cast<std::size_t>(model_state_dim(problem.model))) return refused("a path state has the wrong size");
   }
   return with_model(map, problem, [&](const auto& model) {
     using M = std::decay_t<decltype(model)>;
-    return check_path(model, map, to_planned_path<M>(solution), allow_bridges);
+    PathValidationOptions o;
+    o.allow_bridges = allow_bridges;
+    const PathValidation v = validate_path(model, map, to_planned_path<M>(solution), o);
+    if (v.ok) return SolutionCheck{true, -1, {}};
+    return SolutionCheck{false, static_cast<int64_t>(v.first_invalid_index), v.message};
   });
 }
 

@@ -214,6 +214,16 @@ PlanError validate_problem(const MapSnapshot& map, const PlanProblem& problem, c
 // Paper-mode bridges are refused unless allow_bridges. Returns an empty string when it passes.
 std::string validate_solution(const MapSnapshotPtr& map, const PlanProblem& problem, const PlanSolutionEvent& solution,
                               bool allow_bridges = false);
+// The same check, typed: where the path first fails. first_invalid_index is -1 when it passes, and
+// also when what fails is not one state of the path (no map, the problem itself, a state of the
+// wrong size: message says). A start in collision is state 0.
+struct SolutionCheck {
+  bool ok = false;
+  int64_t first_invalid_index = -1;
+  std::string message;  // empty when ok
+};
+SolutionCheck check_solution(const MapSnapshotPtr& map, const PlanProblem& problem, const PlanSolutionEvent& solution,
+                             bool allow_bridges = false);
 
 // Plans; calls on_solution (from a search thread) for every improved solution, in increasing
 // sequence and decreasing cost. `stop` (may be null) is polled often; setting it ends the search

@@ -41,6 +41,7 @@ struct PathValidationOptions {
 struct PathValidation {
   bool ok = false;
   std::string message;               // empty when ok; else the first failure
+  std::size_t first_invalid_index = 0;  // when not ok: the state the first failure names (the message's "state N")
   std::size_t steps_checked = 0;     // consecutive pairs reproduced
   std::size_t bridge_pieces = 0;     // kBridge pieces met (accepted only with allow_bridges)
   double recomputed_cost = 0;
@@ -85,6 +86,7 @@ PathValidation validate_path(const M& model, const MapSnapshotPtr& map, const Pl
   PathValidation r;
   auto fail = [&](std::size_t index, const std::string& what) {
     r.ok = false;
+    r.first_invalid_index = index;
     r.message = "state " + std::to_string(index) + ": " + what;
     return r;
   };
