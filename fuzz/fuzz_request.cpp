@@ -176,6 +176,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, std::size_t size) {
   r.map_id(pick_string(in, {"m", "tiny", "far", "fine", "none"}));
   r.replaces(pick_string(in, {"", "r1", "r0"}));
   r.warm_start(in.ConsumeBool());
+  r.watch(in.ConsumeBool());
   r.vehicle(pick_string(in, {"", "kinematic_car", "kinodynamic_car", "hovercraft", "long_wheelbase_car", "none"}));
   r.min_map_version(pick_count(in, 3));
   const int dim = std::max(model_state_dim(r.model().to_string()), 2);

@@ -57,7 +57,7 @@ void nothing(const T&) {}
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, std::size_t size) {
   if (size < 1) return 0;
-  const uint8_t which = data[0] % 7;
+  const uint8_t which = data[0] % 8;  // 7: PathValidity (issue 24), after the first seven
   Payload payload(static_cast<uint32_t>(size - 1));
   if (size > 1) std::memcpy(payload.data, data + 1, size - 1);
   payload.length = static_cast<uint32_t>(size - 1);
@@ -74,7 +74,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, std::size_t size) {
     }
     case 4: decode<wire::PlanSolutionPubSubType, wire::PlanSolution>(wire::plan_solution_schema(), payload, check_solution); break;
     case 5: decode<wire::PlanStatusPubSubType, wire::PlanStatus>(wire::plan_status_schema(), payload, nothing<wire::PlanStatus>); break;
-    default: decode<wire::DaemonStatusPubSubType, wire::DaemonStatus>(wire::daemon_status_schema(), payload, check_daemon); break;
+    case 6: decode<wire::DaemonStatusPubSubType, wire::DaemonStatus>(wire::daemon_status_schema(), payload, check_daemon); break;
+    default: decode<wire::PathValidityPubSubType, wire::PathValidity>(wire::path_validity_schema(), payload, nothing<wire::PathValidity>); break;
   }
   return 0;
 }

@@ -62,7 +62,7 @@ TopicQos writer_side(TopicKind kind, bool per_identity) {
   // Secure mode: one answer writer per identity, whose only readers are that identity's (a few
   // requests at a time), so shallow histories bound the memory per identity.
   if (per_identity && kind == TopicKind::kPlanSolution) return {false, false, 16, 0};
-  if (per_identity && kind == TopicKind::kPlanStatus) return {false, false, 64, 0};
+  if (per_identity && (kind == TopicKind::kPlanStatus || kind == TopicKind::kPathValidity)) return {false, false, 64, 0};
   switch (kind) {
     // A burst of 1,000 requests in one second must fit: the excess is rejected by the daemon, not lost.
     case TopicKind::kPlanRequest: return {false, true, 0, 4096};
@@ -76,6 +76,8 @@ TopicQos writer_side(TopicKind kind, bool per_identity) {
     // ACCEPTED, EXECUTING and the terminal status of every request; a burst of rejections must fit.
     case TopicKind::kPlanStatus: return {false, false, 4096, 0};
     case TopicKind::kDaemonStatus: return {true, false, 1, 0};
+    // As statuses: one per watched request and map version; a burst of map versions must fit.
+    case TopicKind::kPathValidity: return {false, false, 4096, 0};
   }
   return {};
 }
@@ -96,6 +98,7 @@ TopicQos reader_side(TopicKind kind) {
     case TopicKind::kPlanSolution: return {false, true, 0, 256};
     case TopicKind::kPlanStatus: return {false, true, 0, 4096};
     case TopicKind::kDaemonStatus: return {true, false, 1, 0};
+    case TopicKind::kPathValidity: return {false, true, 0, 4096};
   }
   return {};
 }
@@ -182,7 +185,7 @@ dds::DataWriterQos writer_qos(TopicKind kind, bool per_identity) {
 dds::DataReaderQos reader_qos(TopicKind kind, const ReaderLimits& limits) {
   dds::DataReaderQos qos = dds::DataReaderQos();
   apply(qos, reader_side(kind), keyed(kind), limits.max_instances);
-  if (kind == TopicKind::kPlanStatus || kind == TopicKind::kPlanSolution) {
+  if (kind == TopicKind::kPlanStatus || kind == TopicKind::kPlanSolution || kind == TopicKind::kPathValidity) {
     qos.reliable_reader_qos().times.initialAcknackDelay = kAnswerInitialAcknackDelay;
   }
   // Preallocated at the (guarded) type's largest size: Fast DDS refuses a larger sample as it

@@ -86,7 +86,7 @@ const WireSchema& plan_request_schema() {
                              str("map_id", BIGHA_MAX_ID_LENGTH), u64("min_map_version"), nested("budget", plan_budget()),
                              nested("options", plan_request_options()), str("replaces", BIGHA_MAX_ID_LENGTH),
                              nested("start_tolerance", goal_tolerance()), str("vehicle", BIGHA_MAX_ID_LENGTH),
-                             {"warm_start", K::kBool}}};
+                             {"warm_start", K::kBool}, {"watch", K::kBool}}};
   return s;
 }
 
@@ -131,6 +131,15 @@ const WireSchema& plan_status_schema() {
                              nested("statistics", plan_statistics()),
                              {"tree_xy_m", K::kFloats, BIGHA_MAX_TREE_COORDS},
                              {"tree_flags", K::kOctets, BIGHA_MAX_TREE_EDGES}}};
+  return s;
+}
+
+const WireSchema& path_validity_schema() {
+  static const WireSchema s{"PathValidity",
+                            {str("request_id", BIGHA_MAX_ID_LENGTH), str("requester", BIGHA_MAX_IDENTITY_LENGTH),
+                             str("daemon", BIGHA_MAX_ID_LENGTH), u64("map_version"), {"valid", K::kBool},
+                             u32("first_invalid_index"), str("reason", BIGHA_MAX_MESSAGE_LENGTH), u32("sequence_number"),
+                             f64("check_ms")}};
   return s;
 }
 

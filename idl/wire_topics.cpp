@@ -40,6 +40,7 @@ WireTopics make_wire_topics(dds::DomainParticipant* participant, std::shared_ptr
   t.solution = make_topic<PlanSolutionPubSubType>(participant, kPlanSolutionTopic, plan_solution_schema(), log);
   t.status = make_topic<PlanStatusPubSubType>(participant, kPlanStatusTopic, plan_status_schema(), log);
   t.daemon_status = make_topic<DaemonStatusPubSubType>(participant, kDaemonStatusTopic, daemon_status_schema(), log);
+  t.validity = make_topic<PathValidityPubSubType>(participant, kPathValidityTopic, path_validity_schema(), log);
   return t;
 }
 

@@ -116,7 +116,7 @@ new_cert rogue "/O=bigha test/CN=rogue" rogue_ca
 # Every topic of the wire protocol (idl/include/bigha/wire/topics.hpp): access control on reads and
 # writes, metadata and data encrypted; discovery, liveliness and every RTPS message encrypted too.
 # Only authenticated participants may join. Fast DDS parses these elements in exactly this order.
-TOPICS=(plan_request plan_cancel map_update plan_solution plan_status daemon_status)
+TOPICS=(plan_request plan_cancel map_update plan_solution plan_status daemon_status path_validity)
 {
   cat <<'EOF'
 <?xml version="1.0" encoding="UTF-8"?>
@@ -189,14 +189,14 @@ grant_close() {
 # The daemon: every partition of every pool (its readers subscribe bigha.pool.<pool>.id.*).
 daemon_grant() {  # NAME SUBJECT
   grant_open "$1" "$2"
-  rule publish 'bigha.pool.*' plan_solution plan_status daemon_status
+  rule publish 'bigha.pool.*' plan_solution plan_status daemon_status path_validity
   rule subscribe 'bigha.pool.*' plan_request plan_cancel map_update daemon_status
   grant_close
 }
 planner_grant() {  # NAME SUBJECT
   grant_open "$1" "$2"
   rule publish "bigha.pool.*.id.$2" plan_request plan_cancel
-  rule subscribe "bigha.pool.*.id.$2" plan_solution plan_status
+  rule subscribe "bigha.pool.*.id.$2" plan_solution plan_status path_validity
   rule subscribe 'bigha.pool.*' daemon_status
   grant_close
 }

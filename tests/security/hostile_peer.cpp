@@ -93,6 +93,7 @@ std::vector<uint8_t> RawRequest::encode() const {
   b.f64(0).f64(0).f64(0).f64(0);  // start_tolerance: the start itself
   b.string("");                   // vehicle: the model's defaults
   b.u8(0);                        // warm_start: no
+  b.u8(0);                        // watch: no
   return b.bytes();
 }
 

@@ -48,6 +48,7 @@ wire::PlanRequest request_sample() {
   }
   r.vehicle("long_wheelbase_car");
   r.warm_start(true);
+  r.watch(true);
   return r;
 }
 
@@ -87,6 +88,20 @@ wire::PlanSolution solution_sample() {
   s.executable(true);
   s.path_states_planned(3);
   return s;
+}
+
+wire::PathValidity validity_sample() {
+  wire::PathValidity v;
+  v.request_id("5f1e0c9d8b7a69584736251403f2e1d0");
+  v.requester("guid:010f7f01a6480f9d2d000000");
+  v.daemon("bighad");
+  v.map_version(7);
+  v.valid(false);
+  v.first_invalid_index(28);
+  v.reason("state 28: (12.5, 3.1, 0.2) collides (exact check)");
+  v.sequence_number(3);
+  v.check_ms(0.4);
+  return v;
 }
 
 wire::PlanStatus status_sample() {
@@ -179,6 +194,8 @@ std::vector<Seed> seeds() {
        [](const auto& b, auto* w) { return accepted<PlanStatusPubSubType, PlanStatus>(plan_status_schema(), b, w); }},
       {"daemon_status", encode<DaemonStatusPubSubType>(6, daemon_sample()),
        [](const auto& b, auto* w) { return accepted<DaemonStatusPubSubType, DaemonStatus>(daemon_status_schema(), b, w); }},
+      {"validity", encode<PathValidityPubSubType>(7, validity_sample()),
+       [](const auto& b, auto* w) { return accepted<PathValidityPubSubType, PathValidity>(path_validity_schema(), b, w); }},
   };
 }
 

@@ -6,7 +6,7 @@
 // filter class.
 //
 // The filter reads the serialized sample directly: it takes the second field of the CDR payload,
-// which is `requester` in both PlanSolution and PlanStatus (bigha.idl; the first is request_id).
+// which is `requester` in PlanSolution, PlanStatus and PathValidity (bigha.idl; the first is request_id).
 #include <cstddef>
 #include <string>
 #include <string_view>

@@ -18,6 +18,7 @@ inline constexpr const char* kMapUpdateTopic = "bigha/map_update";
 inline constexpr const char* kPlanSolutionTopic = "bigha/plan_solution";
 inline constexpr const char* kPlanStatusTopic = "bigha/plan_status";
 inline constexpr const char* kDaemonStatusTopic = "bigha/daemon_status";
+inline constexpr const char* kPathValidityTopic = "bigha/path_validity";
 
 inline constexpr const char* kDefaultPool = "default";
 
@@ -53,6 +54,7 @@ enum class TopicKind {
   kPlanSolution,  // reliable, volatile, unkeyed: every anytime solution of every request
   kPlanStatus,    // reliable, volatile, unkeyed
   kDaemonStatus,  // reliable, transient local, keep last 1 per daemon: a new client sees daemons at once
+  kPathValidity,  // reliable, volatile, unkeyed: a watched path re-validated on a map version (QoS as kPlanStatus)
 };
 
 // Readers of samples from peers, bounded: a reader keeps at most this many samples (and keyed

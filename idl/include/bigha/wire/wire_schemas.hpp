@@ -19,5 +19,6 @@ const WireSchema& plan_status_schema();
 // limits.max_debug_tree_vertices), for its memory budget.
 WireSchema plan_status_schema_within(uint32_t max_tree_edges);
 const WireSchema& daemon_status_schema();
+const WireSchema& path_validity_schema();
 
 }  // namespace bigha::wire

@@ -1,5 +1,5 @@
 #pragma once
-// Registers the bigha types with a participant, guarded (guarded_type.hpp), and creates the six
+// Registers the bigha types with a participant, guarded (guarded_type.hpp), and creates the seven
 // topics; and the one reader listener both sides use.
 #include <cstdint>
 #include <functional>
@@ -29,6 +29,7 @@ struct WireTopics {
   eprosima::fastdds::dds::Topic* solution = nullptr;
   eprosima::fastdds::dds::Topic* status = nullptr;
   eprosima::fastdds::dds::Topic* daemon_status = nullptr;
+  eprosima::fastdds::dds::Topic* validity = nullptr;  // bigha/path_validity
 };
 
 // Bounds this participant enforces below the wire's own (a daemon's configured limits).
