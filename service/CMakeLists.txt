@@ -38,12 +38,14 @@ add_library(bigha_service STATIC
   memory_budget.cpp
   peer_registry.cpp
   pool_membership.cpp
+  path_watches.cpp
   recent_paths.cpp
   reply_outbox.cpp
   request_validation.cpp
   session_pool.cpp
   signals.cpp
   vehicle_profiles.cpp
+  watch_checker.cpp
   wire_convert.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/default_config.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/builtin_vehicles.cpp)

@@ -183,6 +183,8 @@ void apply_default_limits(DaemonConfig& config) {
   if (l.max_memory_mb() == 0) l.set_max_memory_mb(kDefaultMaxMemoryMb);
   if (l.max_maps_per_owner() == 0) l.set_max_maps_per_owner(std::max<uint32_t>(l.max_maps() / 4, 1));
   if (l.reply_match_timeout_s() == 0) l.set_reply_match_timeout_s(kDefaultReplyMatchTimeoutS);
+  if (l.max_watches() == 0) l.set_max_watches(kDefaultMaxWatches);
+  if (l.max_watches_per_client() == 0) l.set_max_watches_per_client(kDefaultMaxWatchesPerClient);
   if (config.participant_lease_s() == 0) config.set_participant_lease_s(kDefaultDaemonLeaseS);
 }
 

@@ -35,6 +35,8 @@ inline constexpr uint32_t kDefaultRequestBurstPerClient = 25;
 inline constexpr uint32_t kDefaultQueuedPerClient = 4;
 inline constexpr double kDefaultReplyMatchTimeoutS = 2.0;
 inline constexpr double kDefaultDaemonLeaseS = 10.0;
+inline constexpr uint32_t kDefaultMaxWatches = 256;
+inline constexpr uint32_t kDefaultMaxWatchesPerClient = 16;
 // Sets those fields (parse_config calls it after validate_config).
 void apply_default_limits(DaemonConfig& config);
 

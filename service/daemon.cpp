@@ -24,6 +24,7 @@
 #include "request_validation.hpp"
 #include "session_pool.hpp"
 #include "vehicle_profiles.hpp"
+#include "watch_checker.hpp"
 #include "wire_convert.hpp"
 
 namespace bigha::service {
@@ -67,6 +68,7 @@ struct Daemon::Impl : SessionSink, ReplyWriters {
   PeerRegistry peers;
   std::unique_ptr<ReplyOutbox> outbox;
   std::unique_ptr<SessionPool> pool;
+  std::unique_ptr<WatchChecker> watch_checker;  // re-validates watched paths on every map version
   std::unique_ptr<DaemonEndpoints> endpoints;  // made last: its listeners use everything above
   // The endpoints for the other threads (the outbox's, DDS's): null until they are made (DDS calls
   // back while they are being made) and after they are closed.
@@ -118,7 +120,19 @@ struct Daemon::Impl : SessionSink, ReplyWriters {
       const MapSnapshotPtr current = maps.get(map_id);
       return current ? current->version : 0;
     });
-    maps.set_on_installed([this](const MapInfo&) { request_status_now(); });
+    pool->watches().set_limits(options.config.limits().max_watches(), options.config.limits().max_watches_per_client());
+    watch_checker = std::make_unique<WatchChecker>(name, *pool, [this](const ReplyRoute& r, wire::PathValidity& s) {
+      DaemonEndpoints* e = live.load();
+      return e && e->write_validity(r, s);
+    });
+    maps.set_on_installed([this](const MapInfo& info) {
+      const auto at = Clock::now();
+      // On the store's worker, right after it installed this version: the current snapshot is it.
+      if (MapSnapshotPtr current = maps.get(info.id); current && current->version == info.version) {
+        watch_checker->installed(std::move(current), at);
+      }
+      request_status_now();
+    });
     maps.set_on_rejected([this](const MapRejection&) { request_status_now(); });
     endpoints = std::make_unique<DaemonEndpoints>(endpoints_config(), callbacks(), peers, wire_refusals);
     live = endpoints.get();
@@ -209,6 +223,7 @@ struct Daemon::Impl : SessionSink, ReplyWriters {
     job.route = std::move(*route);
     job.replaces = r.replaces().to_string();
     job.warm_start = r.warm_start();
+    job.watch = r.watch();
     job.request = std::move(std::get<ValidatedRequest>(checked));
     job.request.options.max_vertices = vertex_cap(memory, job.request.problem.model);
     job.received = received;
@@ -425,6 +440,7 @@ struct Daemon::Impl : SessionSink, ReplyWriters {
       // Stop taking input first, so nothing new starts while running requests are aborted.
       endpoints->stop_input();
       maps.stop();
+      watch_checker->stop();
       pool->shutdown(message);
       {
         std::lock_guard lock(status_mutex);

@@ -56,6 +56,7 @@ struct DaemonEndpoints::ReplyPair {
   dds::Publisher* publisher = nullptr;
   dds::DataWriter* status = nullptr;
   dds::DataWriter* solution = nullptr;
+  dds::DataWriter* validity = nullptr;  // bigha/path_validity: watched paths re-validated (watch_checker.hpp)
   std::unique_ptr<wire::MatchingWriterListener> status_listener, solution_listener;
 
   // The answer writers (the publisher made): statuses and solutions, each with a listener of its
@@ -69,6 +70,13 @@ struct DaemonEndpoints::ReplyPair {
                                      per_identity);
     } catch (const wire::EndpointRefused&) {
       return false;
+    }
+    // Optional: permissions written before issue 24 do not grant bigha/path_validity; planning
+    // works without it, watches then reach nobody.
+    try {
+      validity = wire::create_writer({}, publisher, topics.validity, wire::TopicKind::kPathValidity, nullptr, per_identity);
+    } catch (const wire::EndpointRefused&) {
+      spdlog::warn("no writer of {} (the permissions do not grant it): watched requests get no path validity", wire::kPathValidityTopic);
     }
     return true;
   }
@@ -284,6 +292,19 @@ bool DaemonEndpoints::write_solution(const ReplyRoute& route, wire::PlanSolution
   return p && wire::write_sample(p->solution, &sample);
 }
 
+bool DaemonEndpoints::write_validity(const ReplyRoute& route, wire::PathValidity& sample) {
+  // Secure mode: only an identity whose answer writers exist (its request was answered through them).
+  ReplyPair* p = nullptr;
+  if (!secure()) {
+    p = &impl_->shared;
+  } else {
+    std::lock_guard lock(impl_->pairs_mutex);
+    auto it = impl_->pairs.find(route.identity);
+    if (it != impl_->pairs.end()) p = it->second.get();
+  }
+  return p && wire::write_sample(p->validity, &sample);
+}
+
 bool DaemonEndpoints::write_daemon_status(wire::DaemonStatus& sample) {
   return wire::write_sample(impl_->daemon_status_writer, &sample);
 }
@@ -296,10 +317,10 @@ void DaemonEndpoints::wait_for_acknowledgments(double ack_timeout_s) {
   const eprosima::fastrtps::Duration_t timeout(ack_timeout_s);
   std::vector<dds::DataWriter*> writers;
   if (!secure()) {
-    writers = {impl_->shared.status, impl_->shared.solution};
+    writers = {impl_->shared.status, impl_->shared.solution, impl_->shared.validity};
   } else {
     std::lock_guard lock(impl_->pairs_mutex);
-    for (const auto& [id, p] : impl_->pairs) writers.insert(writers.end(), {p->status, p->solution});
+    for (const auto& [id, p] : impl_->pairs) writers.insert(writers.end(), {p->status, p->solution, p->validity});
   }
   for (auto* w : writers) {
     if (w) w->wait_for_acknowledgments(timeout);

@@ -70,6 +70,8 @@ class DaemonEndpoints : public ReplyWriters {
   std::optional<Clock::time_point> solution_matched(const ReplyRoute& route) override;
   bool write_status(const ReplyRoute& route, wire::PlanStatus& sample) override;
   bool write_solution(const ReplyRoute& route, wire::PlanSolution& sample) override;
+  // A watched path's validity (the watch checker's thread; keep-last: never blocks on a reader).
+  bool write_validity(const ReplyRoute& route, wire::PathValidity& sample);
   // Secure mode: makes the answer writers of an identity whose readers appeared, so that they have
   // matched before its first request (the outbox's thread), and deletes those of an identity no
   // participant uses any more.

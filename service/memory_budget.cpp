@@ -1,5 +1,7 @@
 #include "memory_budget.hpp"
 
+#include "config_loader.hpp"
+#include "path_watches.hpp"
 #include "recent_paths.hpp"
 
 #include <algorithm>
@@ -82,10 +84,14 @@ MemoryBudget plan_memory(const DaemonConfig& c, bool secure) {
   const uint64_t pairs = secure ? wire::kMaxReplyIdentities : 1;
   const uint64_t writers = pairs * (uint64_t(wire::writer_max_samples(wire::TopicKind::kPlanSolution, secure)) * solution +
                                     uint64_t(wire::writer_max_samples(wire::TopicKind::kPlanStatus, secure)) *
-                                        wire::max_payload_bytes(wire::plan_status_schema_within(l.max_debug_tree_vertices())));
+                                        wire::max_payload_bytes(wire::plan_status_schema_within(l.max_debug_tree_vertices())) +
+                                    uint64_t(wire::writer_max_samples(wire::TopicKind::kPathValidity, secure)) *
+                                        wire::max_payload_bytes(wire::path_validity_schema()));
   const uint64_t outboxes = uint64_t{b.slots} * kOutboxSolutions * solution;
-  // The kept solutions warm starts begin from (session_pool.hpp, recent_paths.hpp), at their bound.
-  b.reserve_bytes = kProcessBytes + readers + writers + outboxes + RecentPaths::kMaxBytes;
+  // The kept solutions warm starts begin from and watches check (session_pool.hpp, recent_paths.hpp),
+  // at their bound, and the watches' own state (path_watches.hpp).
+  const uint64_t watches = uint64_t{l.max_watches() ? l.max_watches() : kDefaultMaxWatches} * PathWatches::kBytesPerWatch;
+  b.reserve_bytes = kProcessBytes + readers + writers + outboxes + RecentPaths::kMaxBytes + watches;
 
   // The map reader keeps one sample per map id it may hold (topics.cpp: max_maps + 2 instances).
   b.intake_queue_bytes = kIntakeQueueMaps * largest_map_sample;

@@ -8,11 +8,18 @@
 // kPerAccount paths and kMaxNumbersPerAccount numbers; kMaxPaths paths and kMaxNumbers numbers
 // (states' values and time stamps) in all. The oldest go first: an account's own beyond its share,
 // anyone's beyond the totals (which only more than 16 accounts can reach). Thread-safe.
+//
+// The same store keeps the path of every watched request (PlanRequest.watch, path_watches.hpp): a
+// pinned request's entry is never pushed out to make room (its identity may then keep more than
+// kPerIdentity paths), it goes when the watch ends (unpin) or its request's next solution replaces
+// it. Pins do not raise the bounds: a path that finds no room among the pinned ones is not kept
+// (the watch reports it). The pins themselves are bounded by the caller (limits.max_watches).
 #include <cstdint>
 #include <list>
 #include <map>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <string>
 #include <utility>
 
@@ -31,27 +38,37 @@ class RecentPaths {
 
   // The request's newest solution, in place of its earlier one. A path longer than the whole bound
   // is not kept.
+  // `sequence`: the solution's number as the requester got it (PlanSolution.sequence_number).
   void remember(const std::string& identity, const std::string& account, const std::string& request_id,
-                const std::string& model, const PlanSolutionEvent& solution);
+                const std::string& model, const PlanSolutionEvent& solution, uint32_t sequence = 0);
   // The newest solution of that request of that identity, if it is still kept and of `model`.
   std::optional<PreviousPath> find(const std::string& identity, const std::string& request_id,
                                    const std::string& model) const;
+  // The whole newest solution (path, times, pieces, cost, executable; `sequence` as remembered), for
+  // re-validating a watched path.
+  std::optional<PlanSolutionEvent> solution(const std::string& identity, const std::string& request_id) const;
+  // Keeps the request's entry (and its later ones) from being pushed out until unpinned.
+  void pin(const std::string& identity, const std::string& request_id);
+  void unpin(const std::string& identity, const std::string& request_id);
+  std::size_t pins() const;
   std::size_t paths() const;
   std::size_t numbers() const;
 
  private:
   struct Entry {
     std::string identity, account, request_id, model;
-    PreviousPath path;
+    PlanSolutionEvent solution;  // path, times_s, pieces, cost, executable, sequence only
     std::size_t numbers = 0;
   };
   using Key = std::pair<std::string, std::string>;  // identity, request id
   void drop_locked(std::list<Entry>::iterator it);
+  std::set<Key> pinned_;
 
   mutable std::mutex mutex_;
   std::list<Entry> order_;  // oldest first
   std::map<Key, std::list<Entry>::iterator> by_key_;
-  // Drops the oldest entry of `owner` (matched by `field`), if any; false when it holds none.
+  // Drops the oldest unpinned entry of `owner` (matched by `field`; null: anyone's), if any; false
+  // when there is none.
   bool drop_oldest_locked(std::string Entry::*field, const std::string& owner);
   struct Share {
     std::size_t paths = 0, numbers = 0;

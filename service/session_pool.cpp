@@ -66,6 +66,8 @@ bool SessionPool::finish(Session& s, StatusEvent e) {
   std::lock_guard lock(s.mutex);
   if (s.terminal) return false;
   s.terminal = true;
+  // A watch outlives SUCCEEDED only: the vehicle drives that path.
+  if (e.status != wire::SUCCEEDED) watches_.remove(s.job.route.identity, s.job.route.request_id);
   e.solutions = s.published;
   if (e.best_cost == 0) e.best_cost = s.best_cost;
   if (e.code == wire::ERROR_NONE) {
@@ -150,6 +152,17 @@ bool SessionPool::submit(PoolJob job) {
                  "subject in secure mode); send `replaces` to supersede one, or wait for them");
       return true;
     }
+    if (session->job.watch) {
+      Watch w{route, session->job.request.map->id, session->job.request.problem,
+              session->job.request.options.near_meet == NearMeetMode::kPaper};
+      if (std::string why = watches_.add(std::move(w), session->job.replaces); !why.empty()) {
+        lock.unlock();
+        reject(route, wire::OVER_CAPACITY, why);
+        return true;
+      }
+    } else if (!session->job.replaces.empty()) {
+      watches_.remove(client, session->job.replaces);  // replaced: the vehicle no longer drives that path
+    }
     ++requests_total_;
     active_[{client, id}] = session;
     if (replaced) {
@@ -185,9 +198,9 @@ bool SessionPool::cancel(const std::string& identity, const std::string& request
   {
     std::lock_guard lock(mutex_);
     auto it = active_.find({identity, request_id});
-    if (it == active_.end()) return false;
-    session = it->second;
+    if (it != active_.end()) session = it->second;
   }
+  if (!session) return watches_.remove(identity, request_id);  // ended: only its watch was left
   return cancel_session(session, message);
 }
 
@@ -234,6 +247,7 @@ std::size_t SessionPool::cancel_from(const wire::GuidPrefix& participant, const 
   }
   std::size_t n = 0;
   for (const auto& s : sessions) n += cancel_session(s, message) ? 1 : 0;
+  watches_.remove_participant(participant);
   return n;
 }
 
@@ -344,7 +358,8 @@ void SessionPool::run(const std::shared_ptr<Session>& session) {
     std::lock_guard lock(s.mutex);
     if (s.terminal) return;
     s.best_cost = event.cost;
-    recent_.remember(s.job.route.identity, s.job.route.account, s.job.route.request_id, s.job.request.problem.model, event);
+    recent_.remember(s.job.route.identity, s.job.route.account, s.job.route.request_id, s.job.request.problem.model, event,
+                     s.published);
     sink_.on_solution(s.job.route, s.published, map_version, event);
     ++s.published;
   };

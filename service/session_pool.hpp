@@ -20,6 +20,7 @@
 #include "bigha/core/planner.hpp"
 #include "bigha/wire/bigha.h"
 #include "reply_route.hpp"
+#include "path_watches.hpp"
 #include "recent_paths.hpp"
 #include "request_validation.hpp"
 
@@ -60,6 +61,7 @@ struct PoolJob {
   ReplyRoute route;      // request id and requester; requests are keyed by (route.identity, route.request_id)
   std::string replaces;  // a request of the same identity
   bool warm_start = false;  // with replaces: plan from the replaced request's newest solution (recent_paths.hpp)
+  bool watch = false;       // re-validate its newest solution on every map version (path_watches.hpp)
   ValidatedRequest request;
   std::chrono::steady_clock::time_point received;
 };
@@ -103,12 +105,14 @@ class SessionPool {
   // With log = false the caller logs (the daemon summarises rate-limit refusals).
   void reject(const ReplyRoute& route, wire::ErrorCode code, std::string message, bool log = true);
   // Cancels a queued or running request of `identity`: CANCELED at once; the search stops within
-  // about a millisecond. Returns false when that identity has no such active request.
+  // about a millisecond; its watch ends. A request that already ended only has its watch ended.
+  // Returns false when that identity has no such active or watched request.
   bool cancel(const std::string& identity, const std::string& request_id,
               const std::string& message = "canceled by the client");
   // Whether an identity other than `identity` has an active request of that id.
   bool active_for_another(const std::string& identity, const std::string& request_id) const;
-  // Cancels every request sent by `participant` (its client is gone); returns how many.
+  // Cancels every request sent by `participant` (its client is gone) and ends its watches; returns
+  // how many requests it canceled.
   std::size_t cancel_from(const wire::GuidPrefix& participant, const std::string& message);
   // The requests still active (queued or running) of one participant.
   std::size_t active_from(const wire::GuidPrefix& participant) const;
@@ -116,6 +120,14 @@ class SessionPool {
   void shutdown(const std::string& message);
 
   PoolStats stats() const;
+
+  // Watched requests (PlanRequest.watch) and their newest solutions. A job with `watch` beyond the
+  // watch limits is REJECTED (OVER_CAPACITY); a replacement without it ends the replaced one's
+  // watch, as does every terminal status but SUCCEEDED.
+  PathWatches& watches() { return watches_; }
+  std::optional<PlanSolutionEvent> newest_solution(const std::string& identity, const std::string& request_id) const {
+    return recent_.solution(identity, request_id);
+  }
 
   // Where finish() learns the current version of a map, to say so when a request ends on an older
   // snapshot than the map's current one. Set before the first submit.
@@ -154,7 +166,8 @@ class SessionPool {
   uint64_t requests_total_ = 0;
   uint64_t duplicates_ = 0;
   std::atomic<uint64_t> expansions_total_{0};
-  RecentPaths recent_;  // every request's newest solution, for warm starts (its own lock)
+  RecentPaths recent_;  // every request's newest solution, for warm starts and watches (its own lock)
+  PathWatches watches_{recent_, 0, 0};  // set_limits before the first submit
   bool stopping_ = false;
   std::vector<std::thread> workers_;
 };
