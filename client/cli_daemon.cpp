@@ -1,7 +1,9 @@
 #include "cli_daemon.hpp"
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
@@ -252,6 +254,51 @@ std::optional<DaemonInfo::Vehicle> listed_vehicle(const Client& client, const st
   return std::nullopt;
 }
 
+Json validity_event(const PathValidity& v) {
+  Json j = {{"event", "validity"}, {"request_id", v.request_id}, {"daemon", v.daemon}, {"map_version", v.map_version},
+            {"valid", v.valid}, {"sequence", v.sequence}, {"check_ms", v.check_ms}};
+  j["first_invalid_index"] = v.valid ? Json(nullptr) : Json(v.first_invalid_index);
+  j["reason"] = v.reason;
+  return j;
+}
+
+void print_validity(const PathValidity& v, bool json) {
+  if (json) {
+    emit(validity_event(v));
+  } else if (v.valid) {
+    std::printf("path of request %s (solution %u) valid on map version %llu (checked %.2f ms after it was applied)\n",
+                v.request_id.c_str(), v.sequence, static_cast<unsigned long long>(v.map_version), v.check_ms);
+  } else {
+    std::printf("path of request %s (solution %u) INVALID on map version %llu from state %d: %s (checked %.2f ms after it was applied)\n",
+                v.request_id.c_str(), v.sequence, static_cast<unsigned long long>(v.map_version), v.first_invalid_index,
+                v.reason.c_str(), v.check_ms);
+  }
+  std::fflush(stdout);
+}
+
+std::atomic<bool> interrupted{false};
+
+// --watch: after SUCCEEDED the watch goes on (the vehicle drives the path): print every validity (also
+// those of map versions applied while it planned) until Ctrl-C, then end the watch.
+void watch_until_interrupted(Client& client, const PlanHandle& handle, bool json) {
+  auto on_signal = [](int) { interrupted.store(true); };
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  std::size_t seen = 0;
+  while (!interrupted.load()) {
+    const std::size_t now = handle.wait_validities(seen, std::chrono::milliseconds(200));
+    if (now <= seen) continue;
+    const auto all = handle.validities();
+    // The handle keeps the last 1,024: print what came since `seen`.
+    for (std::size_t i = all.size() - std::min(all.size(), now - seen); i < all.size(); ++i) print_validity(all[i], json);
+    seen = now;
+  }
+  try {
+    client.cancel(handle.request_id());
+  } catch (const ClientError&) {
+  }
+}
+
 }  // namespace
 
 int run_daemon_plan(PlanArgs a) {
@@ -302,6 +349,7 @@ int run_daemon_plan(PlanArgs a) {
   request.options = a.options;
   request.vehicle = a.vehicle_name;
   request.override_footprint = a.footprint_given;
+  request.watch = a.watch;
   // --png draws both search trees, as offline: a sample of them arrives with the final status.
   if (!a.png_path.empty()) request.debug_tree_max_vertices = kDaemonPngTreeVertices;
   const std::string model = a.problem.model;
@@ -342,6 +390,7 @@ int run_daemon_plan(PlanArgs a) {
                        std::to_string(outcome.solutions.size()) + " of its solutions received)");
     if (!json) std::printf("wrote %s\n", a.png_path.c_str());
   }
+  if (a.watch && outcome.final_status.status == RequestStatus::kSucceeded) watch_until_interrupted(*client, handle, json);
   switch (outcome.final_status.status) {
     case RequestStatus::kSucceeded: return kExitOk;
     case RequestStatus::kTimedOut: return kExitNoDaemon;

@@ -119,6 +119,8 @@ void add_plan_options(CLI::App& cmd, PlanArgs& a) {
   // Through the daemon.
   cmd.add_flag("--daemon", a.daemon, "plan through a running bighad instead of in-process");
   cmd.add_option("--map-id", a.map_id, "the daemon's map (with --daemon)");
+  cmd.add_flag("--watch", a.watch,
+               "with --daemon: keep printing whether the path is still valid on every map version, until Ctrl-C");
   cmd.add_option("--domain-id", a.domain_id, "DDS domain (default $BIGHA_DOMAIN_ID, else 0)")
       ->envname("BIGHA_DOMAIN_ID")->check(cs::domain_id());
   cmd.add_option("--timeout", a.timeout_s, "seconds to wait for the daemon")->check(cs::positive("seconds"))
@@ -190,6 +192,7 @@ void finish_plan_args(PlanArgs& a) {
   if (!a.security_dir.empty() && !a.daemon)
     throw UsageError("--security: applies only with --daemon (offline planning uses no DDS)");
   if (a.json_path && !a.json) throw UsageError("--json-path: applies only with --json");
+  if (a.watch && !a.daemon) throw UsageError("--watch: applies only with --daemon (the daemon re-validates the path on its map versions)");
   if (!(a.options.warm_start_margin < 1)) throw UsageError("--warm-start-margin: a fraction of the cost in [0, 1)");
   if (!a.warm_start.empty()) {
     if (a.daemon) throw UsageError("--warm-start: offline only for now (the daemon takes no previous path yet)");

@@ -41,6 +41,7 @@ struct PlanArgs {
   std::string warm_start;         // --warm-start FILE: a --path-out document, the previous path (problem.previous)
   bool json = false;              // --json: one JSON event per line (docs/EVENTS.md)
   bool json_path = false;         // --json-path: solution events carry the path
+  bool watch = false;             // --watch (with --daemon): after SUCCEEDED, print the path's validity on every map version until Ctrl-C
   bool have_start = false, have_goal = false;
   // The vehicle profile's name: offline --vehicle FILE's (its model, footprint and parameters are in
   // problem); with --daemon --vehicle-name NAME, one of the daemon's profiles (sent by name).

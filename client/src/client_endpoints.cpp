@@ -80,6 +80,14 @@ void Client::Impl::ensure_planning_endpoints() {
     status_listener = make_reader<wire::PlanStatus>(
         subscriber, own_samples_of(topics.status), wire::TopicKind::kPlanStatus,
         [this](wire::PlanStatus&& s, const Info& i) { on_status(s, i); }, &status_reader);
+    // Optional: permissions written before issue 24 may not grant it; planning works without.
+    try {
+      make_reader<wire::PathValidity>(
+          subscriber, own_samples_of(topics.validity), wire::TopicKind::kPathValidity,
+          [this](wire::PathValidity&& v, const Info& i) { on_validity(v, i); }, &validity_reader);
+    } catch (const ClientError&) {
+      validity_reader = nullptr;
+    }
   } catch (const ClientError& e) {
     planning_refused = e.what();
     if (requests_w) publisher->delete_datawriter(requests_w);

@@ -79,6 +79,10 @@ struct Client::Impl {
 
   mutable std::mutex mutex;
   std::map<std::string, std::shared_ptr<PlanHandle::State>> requests;
+  // Watched requests (PlanRequest::watch), also after their terminal status: until cancel(), a
+  // replacement, or a terminal status other than SUCCEEDED.
+  std::map<std::string, std::shared_ptr<PlanHandle::State>> watched;
+  eprosima::fastdds::dds::DataReader* validity_reader = nullptr;  // null when the permissions refuse it
 
   // Maps this client published, kept to re-send the full map to late-joining daemons after patches.
   std::mutex maps_mutex;
@@ -133,6 +137,7 @@ struct Client::Impl {
   std::shared_ptr<PlanHandle::State> request_of(const std::string& id, const Info& info);
   void on_solution(const wire::PlanSolution& s, const Info& info);
   void on_status(const wire::PlanStatus& s, const Info& info);
+  void on_validity(const wire::PathValidity& v, const Info& info);
 
   // ---- discovery and liveness (client_discovery.cpp)
   void on_daemon_status(const wire::DaemonStatus& s, const Info& info);

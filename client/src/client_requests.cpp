@@ -93,8 +93,30 @@ void Client::Impl::on_status(const wire::PlanStatus& s, const Info& info) {
       });
 }
 
+void Client::Impl::on_validity(const wire::PathValidity& v, const Info& info) {
+  std::shared_ptr<PlanHandle::State> state;
+  {
+    std::lock_guard lock(mutex);
+    auto it = watched.find(v.request_id().to_string());
+    if (it != watched.end()) state = it->second;
+  }
+  if (!state || state->daemon_participant != wire::participant_of(info.publication_handle)) {
+    ignored.fetch_add(1, std::memory_order_relaxed);
+    return;
+  }
+  const PathValidity validity = from_wire(v);
+  {
+    std::lock_guard lock(state->mutex);
+    if (state->validities.size() == PlanHandle::State::kMaxValidities) state->validities.pop_front();
+    state->validities.push_back(validity);
+    ++state->validities_total;
+    state->cv.notify_all();
+  }
+  if (state->on_validity) state->on_validity(validity);
+}
+
 PlanHandle Client::plan(PlanRequest request, std::function<void(const Solution&)> on_solution,
-                        std::function<void(const StatusUpdate&)> on_status) {
+                        std::function<void(const StatusUpdate&)> on_status, std::function<void(const PathValidity&)> on_validity) {
   impl_->ensure_planning_endpoints();
   if (request.request_id.empty()) request.request_id = random_request_id();
   const std::string id = request.request_id;
@@ -112,7 +134,19 @@ PlanHandle Client::plan(PlanRequest request, std::function<void(const Solution&)
   state->daemon = daemon.info.name;
   state->daemon_participant = daemon.participant;
   state->on_solution = std::move(on_solution);
-  state->on_status = std::move(on_status);
+  state->on_validity = std::move(on_validity);
+  // A watch ends with any terminal status but SUCCEEDED (the daemon ends it too).
+  if (request.watch) {
+    state->on_status = [impl = impl_.get(), id, user = std::move(on_status)](const StatusUpdate& u) {
+      if (is_terminal(u.status) && u.status != RequestStatus::kSucceeded) {
+        std::lock_guard lock(impl->mutex);
+        impl->watched.erase(id);
+      }
+      if (user) user(u);
+    };
+  } else {
+    state->on_status = std::move(on_status);
+  }
   state->answer_timeout = seconds(impl_->options.answer_timeout_s);
   state->daemons = impl_->daemons;
   state->outcome.final_status.request_id = id;
@@ -125,6 +159,8 @@ PlanHandle Client::plan(PlanRequest request, std::function<void(const Solution&)
     std::lock_guard lock(impl_->mutex);
     if (impl_->requests.count(id)) throw ClientError("request id '" + id + "' is still in use by this client");
     impl_->requests[id] = state;
+    if (!request.replaces.empty()) impl_->watched.erase(request.replaces);  // replaced: its watch ends
+    if (request.watch) impl_->watched[id] = state;
   }
   // The daemon holds its answers until its writers matched this client's readers (docs/WIRE.md);
   // the request itself needs this client's writer to have matched the daemon's reader.
@@ -134,6 +170,7 @@ PlanHandle Client::plan(PlanRequest request, std::function<void(const Solution&)
   if (!wire::write_sample(impl_->request_writer.load(), &sample)) {
     std::lock_guard lock(impl_->mutex);
     impl_->requests.erase(id);
+    impl_->watched.erase(id);
     throw ClientError("request " + id + " could not be written to DDS");
   }
   PlanHandle handle;
@@ -143,6 +180,10 @@ PlanHandle Client::plan(PlanRequest request, std::function<void(const Solution&)
 
 void Client::cancel(const std::string& request_id) {
   impl_->ensure_planning_endpoints();
+  {
+    std::lock_guard lock(impl_->mutex);
+    impl_->watched.erase(request_id);
+  }
   wire::PlanCancel sample;
   sample.request_id(request_id);
   if (!wire::write_sample(impl_->cancel_writer, &sample)) throw ClientError("cancel of " + request_id + " could not be written to DDS");

@@ -83,6 +83,19 @@ const PlanOutcome* PlanHandle::wait_for(std::chrono::milliseconds timeout) const
   return &state_->outcome;
 }
 
+std::vector<PathValidity> PlanHandle::validities() const {
+  if (!state_) return {};
+  std::lock_guard lock(state_->mutex);
+  return {state_->validities.begin(), state_->validities.end()};
+}
+
+std::size_t PlanHandle::wait_validities(std::size_t seen, std::chrono::milliseconds timeout) const {
+  if (!state_) return 0;
+  std::unique_lock lock(state_->mutex);
+  state_->cv.wait_for(lock, timeout, [&] { return state_->validities_total > seen; });
+  return state_->validities_total;
+}
+
 const PlanOutcome& PlanHandle::wait() const& { return *wait_for(std::chrono::hours(24 * 365)); }
 PlanOutcome PlanHandle::wait() const&& { return *wait_for(std::chrono::hours(24 * 365)); }
 

@@ -3,6 +3,7 @@
 // judged by whoever waits on it.
 #include <chrono>
 #include <condition_variable>
+#include <deque>
 #include <functional>
 #include <memory>
 #include <mutex>
@@ -21,6 +22,10 @@ struct PlanHandle::State {
   wire::GuidPrefix daemon_participant;  // answers from any other participant are ignored
   std::function<void(const Solution&)> on_solution;
   std::function<void(const StatusUpdate&)> on_status;
+  std::function<void(const PathValidity&)> on_validity;
+  static constexpr std::size_t kMaxValidities = 1024;
+  std::deque<PathValidity> validities;  // a watched request's, the last kMaxValidities (under mutex)
+  std::size_t validities_total = 0;     // received in all
   Clock::time_point sent;
   Clock::duration answer_timeout{};
 

@@ -49,6 +49,7 @@ wire::PlanRequest to_wire_request(const PlanRequest& r, const std::string& targe
   w.tolerance(to_wire_tolerance(r.problem.tolerance));
   w.vehicle(r.vehicle);
   w.warm_start(r.warm_start);
+  w.watch(r.watch);
   if (r.vehicle.empty() || r.override_footprint) w.footprint(wire::to_wire(r.problem.footprint));  // else all zero: the profile's
   w.map_id(r.map_id);
   w.min_map_version(r.min_map_version);
@@ -111,6 +112,19 @@ wire::MapUpdate to_wire_patch(const std::string& map_id, uint32_t epoch, uint64_
   u.patch_col(static_cast<uint32_t>(col));
   u.patch_row(static_cast<uint32_t>(row));
   return u;
+}
+
+PathValidity from_wire(const wire::PathValidity& v) {
+  PathValidity out;
+  out.request_id = v.request_id().to_string();
+  out.daemon = v.daemon().to_string();
+  out.map_version = v.map_version();
+  out.valid = v.valid();
+  out.first_invalid_index = v.first_invalid_index();
+  out.reason = v.reason().to_string();
+  out.sequence = v.sequence_number();
+  out.check_ms = v.check_ms();
+  return out;
 }
 
 Solution from_wire(const wire::PlanSolution& s) {

@@ -17,6 +17,7 @@ wire::MapUpdate to_wire_patch(const std::string& map_id, uint32_t epoch, uint64_
                               int row, const GridMap& patch);
 Solution from_wire(const wire::PlanSolution& s);
 StatusUpdate from_wire(const wire::PlanStatus& s);
+PathValidity from_wire(const wire::PathValidity& v);
 DaemonInfo from_wire(const wire::DaemonStatus& s);
 
 }  // namespace bigha::client_detail

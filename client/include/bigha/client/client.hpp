@@ -98,6 +98,12 @@ struct PlanRequest {
   // identity's last 2, also after they ended), re-validated on its current map: solution 0 is that
   // path (SolutionSource::kPrevious) when it is still drivable. problem.previous does not travel.
   bool warm_start = false;
+  // Watch the path: on every version of map_id the daemon applies, it re-validates this request's
+  // newest solution and sends a PathValidity (PlanHandle::validities, plan()'s on_validity). The
+  // watch lasts after SUCCEEDED, until cancel(request_id), a request that replaces this one (with
+  // `watch` it takes the watch over), any other terminal status, or this Client's end. Beyond the
+  // daemon's limits.max_watches (per process, and in all): REJECTED with kOverCapacity.
+  bool watch = false;
 };
 
 struct Solution {
@@ -141,6 +147,18 @@ struct StatusUpdate {
   std::vector<TreeVertex> tree;
 };
 
+// A watched request's newest solution, re-validated on a map version the daemon applied.
+struct PathValidity {
+  std::string request_id;
+  std::string daemon;
+  uint64_t map_version = 0;       // the version checked
+  bool valid = true;              // still drivable on it
+  int32_t first_invalid_index = -1;  // the first state of the solution's path that fails; -1 when valid
+  std::string reason;             // what failed there; empty when valid
+  uint32_t sequence = 0;          // of the solution checked (Solution::sequence)
+  double check_ms = 0;            // in the daemon: from the version's installation to the write
+};
+
 struct PlanOutcome {
   StatusUpdate final_status;
   std::vector<RequestStatus> statuses;     // every status received, in order
@@ -162,6 +180,11 @@ class PlanHandle {
   PlanOutcome wait() const&&;
   // As wait(), but gives up after `timeout` and returns null.
   const PlanOutcome* wait_for(std::chrono::milliseconds timeout) const;
+  // A watched request (PlanRequest::watch): the path validities received so far, oldest first (the
+  // last 1,024), also after the terminal status.
+  std::vector<PathValidity> validities() const;
+  // Waits until more than `seen` validities arrived in all (or `timeout`); returns how many did.
+  std::size_t wait_validities(std::size_t seen, std::chrono::milliseconds timeout) const;
 
   struct State;
 
@@ -253,12 +276,15 @@ class Client {
   bool wait_for_map_version(const std::string& map_id, uint64_t version, double timeout_s,
                             std::string* rejection = nullptr) const;
 
-  // Sends a request and returns at once. on_solution and on_status run on a DDS thread.
+  // Sends a request and returns at once. on_solution, on_status and on_validity (a watched request's
+  // path validities) run on a DDS thread.
   // Throws ClientError when no daemon of the pool is found within discovery_timeout_s, or in secure
   // mode when the permissions do not let this participant plan.
   PlanHandle plan(PlanRequest request, std::function<void(const Solution&)> on_solution = {},
-                  std::function<void(const StatusUpdate&)> on_status = {});
-  // Asks the daemon to cancel; the handle then ends as kCanceled (unless it already ended).
+                  std::function<void(const StatusUpdate&)> on_status = {},
+                  std::function<void(const PathValidity&)> on_validity = {});
+  // Asks the daemon to cancel; the handle then ends as kCanceled (unless it already ended). A
+  // watched request's watch ends, also after it SUCCEEDED.
   void cancel(const std::string& request_id);
 
   // Answers ignored because they did not come from the participant of the daemon asked, and
