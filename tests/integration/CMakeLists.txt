@@ -57,6 +57,7 @@ add_dependencies(bigha_itest_fairness bigha_flood_process)
 bigha_integration_test(immediate_replies)  # domain 111
 bigha_integration_test(parity)           # domain 112: offline/daemon parity (issue 14)
 bigha_integration_test(debug_trees)      # domain 113: search trees in daemon mode (issue 14)
+bigha_integration_test(watch)            # domain 114: path-validity events (issue 24)
 
 # Secure mode (DDS Security, issue 7): domains 107-109. A fixture makes the test PKI in the build tree
 # (scripts/make_security_ca.sh; keys never leave the build folder).
