@@ -76,8 +76,9 @@ TopicQos writer_side(TopicKind kind, bool per_identity) {
     // ACCEPTED, EXECUTING and the terminal status of every request; a burst of rejections must fit.
     case TopicKind::kPlanStatus: return {false, false, 4096, 0};
     case TopicKind::kDaemonStatus: return {true, false, 1, 0};
-    // As statuses: one per watched request and map version; a burst of map versions must fit.
-    case TopicKind::kPathValidity: return {false, false, 4096, 0};
+    // One per watched request and map version: two versions' worth of a daemon's default 256
+    // watches (limits.max_watches) at once; each of them small (about 1 KB).
+    case TopicKind::kPathValidity: return {false, false, 512, 0};
   }
   return {};
 }

@@ -30,7 +30,7 @@ class PathWatches {
  public:
   // What one watch costs the daemon beyond its path (which RecentPaths' bound holds): the request's
   // problem and route, and its share of the validity writer's history. Charged in memory_budget.cpp.
-  static constexpr uint64_t kBytesPerWatch = 4096;
+  static constexpr uint64_t kBytesPerWatch = 2048;
 
   PathWatches(RecentPaths& paths, uint32_t max_total, uint32_t max_per_account);
 

@@ -247,11 +247,11 @@ TEST(Security, TrafficIsEncryptedAndEndpointsAreHiddenFromPlainParticipants) {
     EXPECT_NE(governance.find(std::string("<") + kind + "_protection_kind>ENCRYPT<"), std::string::npos) << kind;
   }
   for (const char* topic : {wire::kPlanRequestTopic, wire::kPlanCancelTopic, wire::kMapUpdateTopic, wire::kPlanSolutionTopic,
-                            wire::kPlanStatusTopic, wire::kDaemonStatusTopic}) {
+                            wire::kPlanStatusTopic, wire::kDaemonStatusTopic, wire::kPathValidityTopic}) {
     EXPECT_NE(governance.find(std::string("<topic_expression>") + topic + "<"), std::string::npos) << topic;
   }
-  EXPECT_EQ(lines_with(governance, "<data_protection_kind>ENCRYPT<").size(), 6u);
-  EXPECT_EQ(lines_with(governance, "<metadata_protection_kind>ENCRYPT<").size(), 6u);
+  EXPECT_EQ(lines_with(governance, "<data_protection_kind>ENCRYPT<").size(), 7u);
+  EXPECT_EQ(lines_with(governance, "<metadata_protection_kind>ENCRYPT<").size(), 7u);
   EXPECT_TRUE(lines_with(governance, "<allow_unauthenticated_participants>true").empty());
 
   // An eavesdropper without security on the domain of a secure daemon and client at work.
