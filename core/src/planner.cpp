@@ -404,28 +404,44 @@ PlanResult plan(const MapSnapshotPtr& map, const PlanProblem& problem, const Pla
 }
 
 namespace {
-// What validate_solution and validate_partial_path check before building the model; empty when fine.
-std::string check_before_model(const MapSnapshotPtr& map, const PlanProblem& problem, const std::vector<std::vector<double>>& path) {
-  if (!map) return "no map";
-  if (PlanError e = validate_without_model(*map, problem, PlanOptions{}); !e.ok()) return "problem: " + e.message;
-  for (const auto& s : path) {
-    if (s.size() != static_cast<std::size_t>(model_state_dim(problem.model))) return "a path state has the wrong size";
+// What check_solution and validate_partial_path check before building the model: nothing when fine,
+// else the refusal (an obstacle on the start makes state 0, where every path begins, the first
+// invalid state).
+std::optional<SolutionCheck> check_before_model(const MapSnapshotPtr& map, const PlanProblem& problem,
+                                                const std::vector<std::vector<double>>& path) {
+  auto refused = [](std::string why) { return SolutionCheck{false, -1, std::move(why)}; };
+  if (!map) return refused("no map");
+  if (PlanError e = validate_without_model(*map, problem, PlanOptions{}); !e.ok()) {
+    if (e.code == PlanErrorCode::kStartInCollision && !path.empty()) return SolutionCheck{false, 0, "state 0: " + e.message};
+    return refused("problem: " + e.message);
   }
-  return {};
+  for (const auto& s : path) {
+    if (s.size() != static_cast<std::size_t>(model_state_dim(problem.model))) return refused("a path state has the wrong size");
+  }
+  return std::nullopt;
 }
 }  // namespace
 
 std::string validate_solution(const MapSnapshotPtr& map, const PlanProblem& problem, const PlanSolutionEvent& solution,
                               bool allow_bridges) {
-  if (std::string e = check_before_model(map, problem, solution.path); !e.empty()) return e;
+  return check_solution(map, problem, solution, allow_bridges).message;
+}
+
+SolutionCheck check_solution(const MapSnapshotPtr& map, const PlanProblem& problem, const PlanSolutionEvent& solution,
+                             bool allow_bridges) {
+  if (auto early = check_before_model(map, problem, solution.path)) return *early;
   return with_model(map, problem, [&](const auto& model) {
     using M = std::decay_t<decltype(model)>;
-    return check_path(model, map, to_planned_path<M>(solution), allow_bridges);
+    PathValidationOptions o;
+    o.allow_bridges = allow_bridges;
+    const PathValidation v = validate_path(model, map, to_planned_path<M>(solution), o);
+    if (v.ok) return SolutionCheck{true, -1, {}};
+    return SolutionCheck{false, static_cast<int64_t>(v.first_invalid_index), v.message};
   });
 }
 
 std::string validate_partial_path(const MapSnapshotPtr& map, const PlanProblem& problem, const PlanPartialPath& partial) {
-  if (std::string e = check_before_model(map, problem, partial.path); !e.empty()) return e;
+  if (auto early = check_before_model(map, problem, partial.path)) return early->message;
   return with_model(map, problem, [&](const auto& model) {
     using M = std::decay_t<decltype(model)>;
     std::string e = check_path(model, map, to_planned_path<M>(partial), false, false);
