@@ -31,6 +31,15 @@ void WatchChecker::installed(MapSnapshotPtr snapshot, Clock::time_point at) {
   {
     std::lock_guard lock(mutex_);
     if (stopping_) return;
+    // A newer version of a map still waiting replaces it: only the newest is worth checking, and each
+    // queued snapshot pins its version's memory (charged to the maps' budget by the map store).
+    for (Item& waiting : queue_) {
+      if (waiting.snapshot->id != snapshot->id) continue;
+      spdlog::debug("watches: map '{}' version {} not checked: version {} came before the checker reached it",
+                    waiting.snapshot->id, waiting.snapshot->version, snapshot->version);
+      waiting = {std::move(snapshot), at};
+      return;
+    }
     if (queue_.size() >= kMaxQueued) {
       spdlog::warn("watches: map '{}' version {} not checked: {} versions already wait for the checker", queue_.front().snapshot->id,
                    queue_.front().snapshot->version, kMaxQueued);
@@ -88,8 +97,10 @@ void WatchChecker::check(const Item& item) {
       std::lock_guard lock(mutex_);
       written_ += ok ? 1 : 0;
     }
-    spdlog::info("watch of request {} ({}): map '{}' v{}: {}{}; {:.3f} ms from the version's installation to the write "
-                 "(validation {:.3f} ms){}",
+    // A path that became invalid is an event; a valid one is routine at 25 Hz of patches.
+    spdlog::log(c.ok && ok ? spdlog::level::debug : spdlog::level::info,
+                "watch of request {} ({}): map '{}' v{}: {}{}; {:.3f} ms from the version's installation to the write "
+                "(validation {:.3f} ms){}",
                  w.route.request_id, w.route.identity, map->id, map->version, c.ok ? "valid" : "INVALID at state ",
                  c.ok ? std::string() : std::to_string(c.first_invalid_index), check_ms, validate_ms,
                  ok ? "" : "; the sample could not be written");

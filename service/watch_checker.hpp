@@ -24,7 +24,8 @@ class WatchChecker {
   using Clock = std::chrono::steady_clock;
   // Writes one sample to the requester (false: it could not be written). Called on the checker's thread.
   using Publish = std::function<bool(const ReplyRoute&, wire::PathValidity&)>;
-  // Versions waiting to be checked at most; beyond, the oldest waiting one is skipped (and logged).
+  // Versions waiting to be checked at most, one per map (a newer version of a waiting map replaces it);
+  // beyond, the oldest waiting one is skipped (and logged).
   static constexpr std::size_t kMaxQueued = 64;
 
   WatchChecker(std::string daemon, SessionPool& pool, Publish publish);

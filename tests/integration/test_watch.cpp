@@ -1,7 +1,8 @@
 // Path-validity events (issue 24): a watched request's newest solution is re-validated on every map
 // version the daemon applies and published on bigha/path_validity, for its requester only. The
 // 10 ms bound (version applied to PathValidity written) is measured and printed, not asserted: the
-// test asserts only that each event arrives within 2 s.
+// test asserts only that each event arrives within 10 s (a loaded CI machine), and waits 2 s for one
+// that must not come.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -18,7 +19,8 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
-constexpr auto kEventTimeout = std::chrono::seconds(2);
+constexpr auto kEventTimeout = std::chrono::seconds(10);  // for an event that must come
+constexpr auto kAbsenceWait = std::chrono::seconds(2);    // for one that must not (the daemon answers in ms)
 
 // A square patch of `side` cells, all obstacle (0) or all free (255).
 GridMap square_patch(int side, uint8_t value) {
@@ -47,9 +49,9 @@ std::pair<int, int> far_window(const GridMap& g, const std::vector<std::vector<d
   return {-1, -1};
 }
 
-// The validity of map version `version`, waiting up to kEventTimeout after `since` events.
-std::optional<PathValidity> validity_of(const PlanHandle& h, uint64_t version) {
-  const auto until = Clock::now() + kEventTimeout;
+// The validity of map version `version`, waiting up to `wait`.
+std::optional<PathValidity> validity_of(const PlanHandle& h, uint64_t version, Clock::duration wait = kEventTimeout) {
+  const auto until = Clock::now() + wait;
   while (Clock::now() < until) {
     for (const auto& v : h.validities()) {
       if (v.map_version == version) return v;
@@ -107,7 +109,7 @@ TEST(Watch, AnObstacleOnState30InvalidatesThePathAndAnUnrelatedPatchKeepsItValid
     const auto sent = Clock::now();
     const uint64_t v = w.client.publish_patch("watch", fc, fr, square_patch(4, i % 2 ? 0 : 255));
     const auto got = validity_of(w.handle, v);
-    ASSERT_TRUE(got.has_value()) << "no PathValidity for map version " << v << " within 2 s";
+    ASSERT_TRUE(got.has_value()) << "no PathValidity for map version " << v << " within 10 s";
     EXPECT_TRUE(got->valid) << got->reason;
     EXPECT_EQ(got->first_invalid_index, -1);
     EXPECT_EQ(got->sequence, w.best.sequence) << "the newest solution is the one checked";
@@ -125,7 +127,7 @@ TEST(Watch, AnObstacleOnState30InvalidatesThePathAndAnUnrelatedPatchKeepsItValid
   const auto [c, r] = cell_of(w.map, s30[0], s30[1]);
   const uint64_t blocked = w.client.publish_patch("watch", c - 1, r - 1, square_patch(3, 0));
   const auto got = validity_of(w.handle, blocked);
-  ASSERT_TRUE(got.has_value()) << "no PathValidity for map version " << blocked << " within 2 s";
+  ASSERT_TRUE(got.has_value()) << "no PathValidity for map version " << blocked << " within 10 s";
   EXPECT_FALSE(got->valid);
   EXPECT_GE(got->first_invalid_index, 0);
   EXPECT_LE(got->first_invalid_index, 30) << got->reason;
@@ -135,9 +137,11 @@ TEST(Watch, AnObstacleOnState30InvalidatesThePathAndAnUnrelatedPatchKeepsItValid
 
   // Canceling the SUCCEEDED request ends the watch: no event for the next version.
   w.client.cancel(w.handle.request_id());
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  // A cancel of an ended request sends no status: give the daemon time to take it (ms when idle) before
+  // the patch, which travels on another topic and could overtake it.
+  std::this_thread::sleep_for(std::chrono::seconds(2));
   const uint64_t after = w.client.publish_patch("watch", fc, fr, square_patch(4, 255));
-  EXPECT_FALSE(validity_of(w.handle, after).has_value()) << "the watch ended with the cancel";
+  EXPECT_FALSE(validity_of(w.handle, after, kAbsenceWait).has_value()) << "the watch ended with the cancel";
 }
 
 TEST(Watch, ARequestWithoutWatchGetsNoValidity) {
@@ -191,5 +195,5 @@ TEST(Watch, BeyondTheWatchLimitARequestIsRejectedNamingIt) {
   ASSERT_GE(fc, 0);
   const uint64_t v = w.client.publish_patch("watch", fc, fr, square_patch(4, 0));
   EXPECT_TRUE(validity_of(replacement, v).has_value()) << "the replacement's path is watched";
-  EXPECT_FALSE(validity_of(w.handle, v).has_value()) << "the replaced request's watch ended";
+  EXPECT_FALSE(validity_of(w.handle, v, kAbsenceWait).has_value()) << "the replaced request's watch ended";
 }
