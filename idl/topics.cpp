@@ -91,8 +91,11 @@ TopicQos reader_side(TopicKind kind) {
     // flooding peers (tests/security/test_id_flood.cpp) wedged the daemon's request and cancel
     // readers that way: no request of anyone was taken again, the victim's timed out, the daemon's
     // transport threads spun on the refused resends. A keep-last history makes room by dropping its
-    // oldest sample, so a flood can cost its own samples, never the intake; the depth still takes a
-    // burst of 1,000 requests that the daemon then refuses or serves.
+    // oldest sample, so a flood cannot wedge the intake; the depth still takes a burst of 1,000
+    // requests that the daemon then refuses or serves. The oldest sample may be another peer's: a
+    // flood that outruns the daemon's listener by more than the depth can push out a victim's
+    // request, so bigha's client writes a request again when no status came
+    // (ClientOptions::resend_after_s; seen once in about 20 runs of security.id_flood).
     case TopicKind::kPlanRequest: return {false, false, 4096, 0};
     case TopicKind::kPlanCancel: return {false, false, 1024, 0};
     case TopicKind::kMapUpdate: return {true, false, 1, 0};

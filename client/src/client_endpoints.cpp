@@ -1,6 +1,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cmath>
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -118,6 +119,9 @@ Client::Impl::Impl(ClientOptions opts) : options(std::move(opts)) {
   try {
     domain_id = options.domain_id >= 0 ? options.domain_id : wire::domain_id_from_env(0);
     wire::check_lease_s(options.lease_s, "ClientOptions::lease_s");
+    if (!(options.resend_after_s >= 0) || !std::isfinite(options.resend_after_s)) {
+      throw ClientError("ClientOptions::resend_after_s must be a finite number of seconds >= 0 (0 = never resend)");
+    }
   } catch (const std::invalid_argument& e) {
     throw ClientError(e.what());
   }

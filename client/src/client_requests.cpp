@@ -169,9 +169,15 @@ PlanHandle Client::plan(PlanRequest request, std::function<void(const Solution&)
   // The daemon holds its answers until its writers matched this client's readers (docs/WIRE.md);
   // the request itself needs this client's writer to have matched the daemon's reader.
   impl_->wait_for_writer_match(impl_->request_listener.peers, {daemon.participant});
-  state->sent = Clock::now();
-  wire::PlanRequest sample = to_wire_request(request, daemon.info.name);
-  if (!wire::write_sample(impl_->request_writer.load(), &sample)) {
+  auto sample = std::make_shared<wire::PlanRequest>(to_wire_request(request, daemon.info.name));
+  {
+    std::lock_guard lock(state->mutex);
+    state->sent = Clock::now();
+    state->resend_after = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(impl_->options.resend_after_s));
+    state->next_resend = state->sent + state->resend_after;
+    state->resend = [impl, sample] { (void)wire::write_sample(impl->request_writer.load(), sample.get()); };
+  }
+  if (!wire::write_sample(impl_->request_writer.load(), sample.get())) {
     std::lock_guard lock(impl_->mutex);
     impl_->requests.erase(id);
     impl_->watched.erase(id);

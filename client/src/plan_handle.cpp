@@ -35,6 +35,15 @@ void PlanHandle::State::maybe_complete_locked() {
   }
 }
 
+bool PlanHandle::State::take_resend_due_locked() {
+  if (done || answered || !resend || resend_after <= Clock::duration::zero()) return false;
+  const auto now = Clock::now();
+  if (now < next_resend) return false;
+  ++outcome.resends;
+  next_resend = now + resend_after * (1 << std::min<uint32_t>(outcome.resends, 10));
+  return true;
+}
+
 void PlanHandle::State::check_timeouts_locked() {
   if (done) return;
   if (!answered && Clock::now() - sent > answer_timeout) {
@@ -74,6 +83,13 @@ const PlanOutcome* PlanHandle::wait_for(std::chrono::milliseconds timeout) const
   while (true) {
     state_->check_timeouts_locked();
     if (state_->done) break;
+    if (state_->take_resend_due_locked()) {
+      const std::function<void()> resend = state_->resend;
+      lock.unlock();
+      resend();
+      lock.lock();
+      continue;
+    }
     if (Clock::now() >= until) return nullptr;
     state_->cv.wait_until(lock, std::min(until, Clock::now() + std::chrono::milliseconds(50)));
   }

@@ -28,6 +28,10 @@ struct PlanHandle::State {
   std::size_t validities_total = 0;     // received in all
   Clock::time_point sent;
   Clock::duration answer_timeout{};
+  // ClientOptions::resend_after_s: writes the request again (outside the lock; the Client's writer).
+  std::function<void()> resend;
+  Clock::duration resend_after{};  // zero: never
+  Clock::time_point next_resend;
 
   mutable std::mutex mutex;
   mutable std::condition_variable cv;
@@ -44,6 +48,8 @@ struct PlanHandle::State {
   // solutions; it says how many were sent, and the handle completes once they all arrived (or 2 s on).
   void maybe_complete_locked();
   void check_timeouts_locked();
+  // True (and the next resend scheduled, twice as far) when the request should be written again.
+  bool take_resend_due_locked();
 };
 
 }  // namespace bigha

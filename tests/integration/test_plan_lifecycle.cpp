@@ -1,6 +1,7 @@
 // A request on a shipped map: ACCEPTED, EXECUTING, solutions with valid paths, SUCCEEDED; and a clean
 // shutdown that ends a running request as ABORTED.
 #include <gtest/gtest.h>
+#include <signal.h>
 
 #include <atomic>
 #include <cmath>
@@ -123,6 +124,37 @@ TEST(PlanLifecycle, APartialPathComesOnlyWhenAskedAndIsNoSolution) {
   EXPECT_EQ(plain.final_status.status, RequestStatus::kAborted);
   EXPECT_FALSE(plain.final_status.partial_sent);
   EXPECT_FALSE(plain.partial.has_value());
+  EXPECT_EQ(daemon.terminate(), 0);
+}
+
+// A request without a status is written again (ClientOptions::resend_after_s): here the daemon is
+// stopped (SIGSTOP) while the client waits, so every copy arrives once it resumes; the first is
+// served, the others are duplicates of an active request and ignored: one terminal status, one set
+// of solutions. (A copy that replaces a lost one is what security.id_flood needs.)
+TEST(PlanLifecycle, ARequestWrittenAgainIsServedOnce) {
+  DaemonProcess daemon(test_config("resend", 1, 4));
+  ClientOptions o = test_client_options();
+  o.resend_after_s = 0.3;
+  Client client(o);
+  ASSERT_TRUE(wait_for_daemon(client, "resend", 30)) << "bighad did not come up";
+  PlanRequest request = city_request("city");
+  request.options.max_expansions_per_direction = 3000;
+  ASSERT_EQ(::kill(daemon.pid(), SIGSTOP), 0);
+  PlanHandle handle = client.plan(request);
+  const PlanOutcome* early = handle.wait_for(std::chrono::milliseconds(1500));  // resends at 0.3 s and 0.9 s
+  ASSERT_EQ(::kill(daemon.pid(), SIGCONT), 0);
+  EXPECT_EQ(early, nullptr) << "answered by a stopped daemon?";
+  const PlanOutcome& out = handle.wait();
+  EXPECT_GE(out.resends, 2u);
+  EXPECT_EQ(out.final_status.status, RequestStatus::kSucceeded) << out.final_status.message;
+  int terminal = 0, accepted = 0;
+  for (RequestStatus st : out.statuses) {
+    terminal += is_terminal(st) ? 1 : 0;
+    accepted += st == RequestStatus::kAccepted ? 1 : 0;
+  }
+  EXPECT_EQ(terminal, 1);
+  EXPECT_EQ(accepted, 1) << "the copies were not planned again";
+  EXPECT_EQ(out.solutions.size() + out.final_status.solutions_dropped, out.final_status.solutions);
   EXPECT_EQ(daemon.terminate(), 0);
 }
 

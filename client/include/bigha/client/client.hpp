@@ -37,6 +37,12 @@ struct ClientOptions {
   std::string client_id;
   double discovery_timeout_s = 10.0;  // how long plan() and publish_map() wait for a daemon
   double answer_timeout_s = 10.0;     // how long a request may wait for its first status
+  // A request without any status this long after it was written is written again (the same sample,
+  // same id), then after twice as long, and so on until answer_timeout_s: a daemon's request reader
+  // keeps the last samples of all peers together, so a flood from other processes can push a request
+  // out before the daemon took it (docs/WIRE.md). A copy the daemon already holds is ignored as a
+  // duplicate of an active request. 0 = never. Checked by whoever waits on the handle.
+  double resend_after_s = 2.0;
   // This client's DDS participant lease, seconds (1..3600): when it crashes, the daemons end its
   // requests this long after its last announcement. A host too loaded to deliver one announcement
   // within the lease makes the daemons drop a live client: keep it well above the announcement
@@ -174,6 +180,7 @@ struct PlanOutcome {
   // With options.partial_path and no solution: the daemon's partial path (reaches_goal false), never
   // in `solutions` and never passed to the on_solution callback.
   std::optional<Solution> partial;
+  uint32_t resends = 0;                    // times the request was written again for want of a first status
   std::optional<Solution> best() const;
 };
 
