@@ -113,6 +113,9 @@ MissionResult drive_mission(Client& client, WindowPublisher& windows, const Worl
       req.options.near_meet = o.near_meet;
       req.options.lcr = o.lcr;
       req.options.hysteresis = o.hysteresis;
+      req.options.heuristic = o.heuristic;
+      req.options.partial_path = o.partial_path;
+      req.warm_start = o.warm_start && !previous_request.empty();
       // A plan the daemon ended for being orphaned (on a loaded machine DDS liveliness can lapse
       // either way: CANCELED "its client is gone", or the client's time-out) says nothing about the
       // planner: it is sent again, in the same tick.
@@ -162,7 +165,15 @@ MissionResult drive_mission(Client& client, WindowPublisher& windows, const Worl
         best = &s;
         chosen = std::move(traj);
       }
-      if (best) {
+      if (best && best->source == SolutionSource::kPrevious) ++r.warm_solutions;
+      if (!best && out.partial) {  // drivable to a stop short of the goal: better than braking blind
+        const std::string err = validate_partial_path(MapSnapshot::build(window, windows.map_id(), version), req.problem,
+                                                      as_partial_path(*out.partial));
+        if (!err.empty() && r.plans_invalid++ == 0) r.first_invalid = "partial path of " + req.request_id + ": " + err;
+        vehicle.follow(classify_path(*world.car, out.partial->path, out.partial->times_s));
+        ++r.partials_driven;
+        ++r.plans_without_solution;
+      } else if (best) {
         // The path the vehicle takes, checked on the window the daemon planned it on (paper-mode
         // bridges excepted: they are what that mode is about).
         const std::string err = validate_solution(MapSnapshot::build(window, windows.map_id(), version), req.problem,

@@ -48,6 +48,13 @@ struct SimOptions {
   NearMeetMode near_meet = NearMeetMode::kExact;  // how Bi-IGHA* joins (paper: straight bridges)
   std::vector<double> lcr;           // near-meet radius per dimension; empty = the planner's default
   int hysteresis = -1;               // IGHA*'s H; -1 = infinity
+  // Issue 24's switches (all off: the study as before). warm_start: each request replaces the last
+  // with PlanRequest::warm_start (the daemon re-validates the path being driven and sends it as
+  // solution 0). heuristic: the planners' heuristic. partial_path: ask for a partial path and drive it
+  // when a plan has no solution (it ends at rest) rather than braking on the old plan's end.
+  bool warm_start = false;
+  HeuristicKind heuristic = HeuristicKind::kModel;
+  bool partial_path = false;
   double plan_deadline_ms = 2000;    // a safety net; the expansion budget is what limits a plan
   double map_wait_s = 10.0;          // for the daemon to report a published window
   std::string map_id = "closed-loop-window";
@@ -108,6 +115,8 @@ struct MissionResult {
   double max_bridge_heading_change_rad = 0, max_bridge_speed_change_mps = 0;
   int solutions_skipped = 0;    // kDrivable: better solutions not taken for an undrivable bridge in their first tick
   int plans_invalid = 0;        // plans taken whose path fails validate_solution on the window it was planned on
+  int warm_solutions = 0;       // plans whose solution 0 was the previous path (SOURCE_PREVIOUS), with warm_start
+  int partials_driven = 0;      // plans without a solution whose partial path the car took, with partial_path
   std::string first_invalid;    // why the first one failed
   std::vector<CarState> trajectory;  // the vehicle at the end of every tick (start first)
   CarState end_state{};

@@ -82,7 +82,7 @@ std::optional<int> parse_args(int argc, char** argv, Args& a) {
   a.sim.tolerance = GoalTolerance{2.0, 2.0, kPi, 20.0};  // 2 m box, any heading, any speed of the model's range
   a.spec.tolerance = a.sim.tolerance;
   bool smoke = false;
-  std::string budgets, planners, bridges, near_meet, lcr, hysteresis;
+  std::string budgets, planners, bridges, near_meet, lcr, hysteresis, heuristic;
   CLI::App app{"bigha-closed-loop: drives a simulated kinodynamic car through missions, replanning through bighad",
                "bigha-closed-loop"};
   cs::set_common_options(app);
@@ -114,6 +114,9 @@ std::optional<int> parse_args(int argc, char** argv, Args& a) {
   app.add_option("--hysteresis", hysteresis, "IGHA*'s H for both planners, N or inf (default inf)")
       ->check(cs::one_of({"inf"}) | cs::count("pops"));
   app.add_option("--bridges", bridges, "interpolate (default) or drivable")->check(cs::one_of({"interpolate", "drivable"}));
+  app.add_flag("--warm-start", a.sim.warm_start, "each plan replaces the last with warm_start (issue 24)");
+  app.add_option("--heuristic", heuristic, "model (default) or obstacle")->check(cs::one_of({"model", "obstacle"}));
+  app.add_flag("--partial-path", a.sim.partial_path, "drive the partial path of a plan without a solution (issue 24)");
   app.add_option("--out", a.out_dir, "missions.jsonl, table.md and one PNG per configuration of mission 0")->capture_default_str();
   app.add_option("--domain-id", a.domain_id, "DDS domain of the daemon")->check(cs::domain_id())->capture_default_str();
   app.add_flag("--daemon-running", a.daemon_running, "use a bighad already running on that domain");
@@ -142,6 +145,7 @@ std::optional<int> parse_args(int argc, char** argv, Args& a) {
   if (!near_meet.empty()) a.sim.near_meet = *parse_near_meet_mode(near_meet);
   if (!lcr.empty()) a.sim.lcr = cs::numbers(lcr);
   if (!hysteresis.empty()) a.sim.hysteresis = hysteresis == "inf" ? -1 : std::stoi(hysteresis);
+  if (!heuristic.empty()) a.sim.heuristic = *parse_heuristic_kind(heuristic);
   if (a.missions_file.empty()) {
     a.missions_file = std::string(BIGHA_MISSIONS_DIR) + (smoke ? "/race-2_smoke.csv" : "/race-2_study.csv");
   }
