@@ -95,7 +95,7 @@ TopicQos reader_side(TopicKind kind) {
     // requests that the daemon then refuses or serves. The oldest sample may be another peer's: a
     // flood that outruns the daemon's listener by more than the depth can push out a victim's
     // request, so bigha's client writes a request again when no status came
-    // (ClientOptions::resend_after_s; seen once in about 20 runs of security.id_flood).
+    // (ClientOptions::resend_after_s).
     case TopicKind::kPlanRequest: return {false, false, 4096, 0};
     case TopicKind::kPlanCancel: return {false, false, 1024, 0};
     case TopicKind::kMapUpdate: return {true, false, 1, 0};

@@ -135,6 +135,9 @@ TEST(PlanLifecycle, ARequestWrittenAgainIsServedOnce) {
   DaemonProcess daemon(test_config("resend", 1, 4));
   ClientOptions o = test_client_options();
   o.resend_after_s = 0.3;
+  // Longer than the stop: a daemon that resumes after more than the client's lease drops it, and Fast
+  // DDS 2.9.1 never matches them again (docs/WIRE.md, "A client dropped by a stalled daemon stays deaf").
+  o.lease_s = 10;
   Client client(o);
   ASSERT_TRUE(wait_for_daemon(client, "resend", 30)) << "bighad did not come up";
   PlanRequest request = city_request("city");

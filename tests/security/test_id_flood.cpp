@@ -39,9 +39,14 @@ void flood_while_victim_plans(Client& victim) {
 
 // The victim waits for its answers as long as the flood may take to pass on a loaded (or sanitized)
 // host: the defects this file found left it unanswered for ever, not late, and that still fails.
+// Its lease is 10 s: a flood that stalls the daemon's receive threads past a 2 s lease makes the
+// daemon drop the live victim, and Fast DDS 2.9.1 never matches their endpoints again (docs/WIRE.md,
+// "A client dropped by a stalled daemon stays deaf"): 2 of 2 clean full-suite runs on 2026-12-25.
+// That defect is not this test's subject; the flood's is.
 ClientOptions victim_options() {
   ClientOptions o = itest::test_client_options();
   o.answer_timeout_s = 60;
+  o.lease_s = 10;
   return o;
 }
 
