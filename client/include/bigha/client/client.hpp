@@ -40,9 +40,11 @@ struct ClientOptions {
   // A request without any status this long after it was written is written again (the same sample,
   // same id), then after twice as long, and so on until answer_timeout_s: a daemon's request reader
   // keeps the last samples of all peers together, so a flood from other processes can push a request
-  // out before the daemon took it (docs/WIRE.md). A copy the daemon already holds is ignored as a
-  // duplicate of an active request. 0 = never. Checked by whoever waits on the handle.
-  double resend_after_s = 2.0;
+  // out before the daemon took it (docs/WIRE.md). A copy the daemon still holds is ignored as a
+  // duplicate of an active request, but one that arrives after the first ended is planned again
+  // (the daemon keeps no ended ids): a second terminal status, which this client ignores and other
+  // observers see. So 0 (never) by default; set it where losing a request is worse.
+  double resend_after_s = 0.0;
   // This client's DDS participant lease, seconds (1..3600): when it crashes, the daemons end its
   // requests this long after its last announcement. A host too loaded to deliver one announcement
   // within the lease makes the daemons drop a live client: keep it well above the announcement
